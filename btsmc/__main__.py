@@ -1,0 +1,3 @@
+from btsmc.cli.main import entry
+
+entry()

@@ -1,0 +1,113 @@
+"""What the commands share: exit statuses, error lines, JSON lines, progress bars, tables."""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from btsmc import CHANNELS
+from btsmc.scenario import Scenario, ScenarioError, load_scenario
+
+EXIT_OK = 0
+EXIT_INTERNAL = 1
+EXIT_BAD_INPUT = 2
+EXIT_RUN_FAILED = 3
+EXIT_SIGINT = 130
+EXIT_SIGTERM = 143
+
+
+class BadInput(Exception):
+    """Bad input found by a command: its lines go to stderr and the exit status is 2."""
+
+    def __init__(self, lines: list[str]) -> None:
+        super().__init__("\n".join(lines))
+        self.lines = lines
+
+
+def error(line: str) -> None:
+    """One line on stderr."""
+    print(line, file=sys.stderr, flush=True)
+
+
+def emit_json(obj: dict[str, Any]) -> None:
+    """One JSON object on one line of stdout."""
+    sys.stdout.write(json.dumps(obj, separators=(",", ":"), allow_nan=False, default=str) + "\n")
+    sys.stdout.flush()
+
+
+def load_all(files: Iterable[str]) -> list[Scenario]:
+    """Load every file first, so that one bad file stops the command before any physics runs."""
+    scenarios, problems = [], []
+    for f in files:
+        try:
+            scenarios.append(load_scenario(Path(f)))
+        except ScenarioError as exc:
+            problems.append(str(exc))
+    if problems:
+        raise BadInput(problems)
+    return scenarios
+
+
+def show_progress(json_mode: bool) -> bool:
+    """A progress bar only for a person at a terminal: not under --json, not into a pipe."""
+    return not json_mode and sys.stderr.isatty()
+
+
+@contextmanager
+def progress_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[int], None] | None]:
+    """A tqdm bar on stderr counting physics steps; yields an update(done) callback or None."""
+    if not enabled:
+        yield None
+        return
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, desc=label, unit="step", unit_scale=True, leave=False, file=sys.stderr)
+    last = [0]
+
+    def update(done: int) -> None:
+        bar.update(done - last[0])
+        last[0] = done
+
+    try:
+        yield update
+    finally:
+        bar.close()
+
+
+def metrics_table(metrics: dict[str, dict[str, float]], names: Iterable[str] | None = None) -> str:
+    """A per-channel table of the metrics, one row per channel."""
+    names = list(names or metrics.keys())
+    head = f"{'channel':<8}" + "".join(f"{n:>18}" for n in names)
+    rows = [head]
+    for c in CHANNELS:
+        rows.append(f"{c:<8}" + "".join(f"{metrics[n][c]:>18.6g}" for n in names))
+    return "\n".join(rows)
+
+
+def add_run_options(parser: Any, plant: bool = True) -> None:
+    """--plant, --actuation, --controller, --log-dir, --no-log and --json."""
+    from btsmc.controllers import CONTROLLER_NAMES
+
+    if plant:
+        parser.add_argument(
+            "--plant", choices=("mujoco", "analytic"), help="override the file's plant"
+        )
+    parser.add_argument(
+        "--actuation", choices=("rotors", "ideal"), help="override the file's actuation"
+    )
+    parser.add_argument(
+        "--controller", choices=CONTROLLER_NAMES, help="override the file's controller"
+    )
+    parser.add_argument(
+        "--log-dir",
+        type=Path,
+        help="where MCAP logs go (default: the scenario's log.dir, else logs/)",
+    )
+    parser.add_argument("--no-log", action="store_true", help="write no MCAP log")
+    parser.add_argument(
+        "--json", action="store_true", help="one JSON object per run per line on stdout"
+    )

@@ -1,0 +1,67 @@
+"""The `btsmc` program: parse the command line, dispatch, map outcomes to exit statuses.
+
+Exit statuses (SCENARIOS.md): 0 success; 1 an internal error (a bug); 2 bad input; 3 a run
+failed (its log written and closed); 130 SIGINT; 143 SIGTERM.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+
+from btsmc import __version__
+from btsmc.cli import common
+
+COMMANDS = ("run", "validate", "paper", "compare", "report", "recover", "sweep")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="btsmc",
+        description="Quadrotor flight-control testbed: BTSMC, SMC and PID on MuJoCo and the "
+        "paper's analytic model.",
+    )
+    parser.add_argument("--version", action="version", version=f"btsmc {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"btsmc.cli.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"btsmc.cli.{name}":
+                raise
+            continue
+        module.add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except common.BadInput as exc:
+        for line in exc.lines:
+            common.error(line)
+        return common.EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        common.error("btsmc: interrupted")
+        return common.EXIT_SIGINT
+    except BrokenPipeError:
+        return common.EXIT_OK
+    except Exception as exc:  # a bug: one line, the traceback only on request
+        if os.environ.get("BTSMC_DEBUG"):
+            raise
+        common.error(
+            f"btsmc: internal error: {type(exc).__name__}: {exc} (set BTSMC_DEBUG=1 for the traceback)"
+        )
+        return common.EXIT_INTERNAL
+
+
+def entry() -> None:
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    entry()

@@ -1,0 +1,60 @@
+"""The controller interface (ARCHITECTURE.md): reset, then __call__(t, state, ref) -> (u1..u4).
+
+A controller maps the state and the reference to the paper's inputs (u1, u2, u3, u4): total
+thrust [N], the differential forces u2, u3 [N] (torques d u2, d u3) and the yaw command u4
+(SPEC.md B§1.2, §1.5). It holds its own integrator and adaptive states, and exposes its per-step
+internals as `diagnostics`, a list of floats in the order of `diagnostic_names`, overwritten on
+every call (no allocation per step), which the recorders log.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from typing import ClassVar
+
+from btsmc.controllers.params import ControllerParams
+from btsmc.dynamics import ModelCoefficients
+from btsmc.state import Reference, State, Vec4
+
+
+class Controller(ABC):
+    """Base of the PID, SMC and BTSMC controllers.
+
+    Args:
+        params: validated parameters (the class's `Params`).
+        model: the nominal Eq. 13 coefficients for the yaw convention in `params`.
+        control_period_s: the time between calls [s], for integrators and adaptation laws.
+    """
+
+    name: ClassVar[str]
+    Params: ClassVar[type[ControllerParams]]
+
+    def __init__(
+        self, params: ControllerParams, model: ModelCoefficients, control_period_s: float
+    ) -> None:
+        self.params = params
+        self.model = model
+        self.dt = control_period_s
+        self.diagnostic_names: tuple[str, ...] = self._diagnostic_names()
+        self.diagnostics: list[float] = [0.0] * len(self.diagnostic_names)
+
+    def _diagnostic_names(self) -> tuple[str, ...]:
+        """Names of the diagnostics, e.g. 'phi.surface'; none by default."""
+        return ()
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Clear every internal state (integrators, weights, gains) to its initial value."""
+
+    @abstractmethod
+    def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
+        """The command (u1, u2, u3, u4) at time t [s]."""
+
+    def input_gains(self, state: State) -> Vec4:
+        """g_i of Eq. 14 at this state, in CHANNELS order: b1, b2, b3 and cos(phi)cos(theta)/m,
+        the last clamped to >= 0.1/m (SPEC.md B§5.3, g_z singularity)."""
+
+        m = self.model
+        cz = math.cos(state.phi) * math.cos(state.theta)
+        return (m.b1, m.b2, m.b3, max(cz, 0.1) / m.mass)

@@ -1,0 +1,73 @@
+"""Controller parameters: validated once when the scenario loads, per channel where they vary.
+
+A per-channel parameter is written in a scenario as a plain number (all four channels) or as a
+mapping naming some channels (the others keep their defaults), SCENARIOS.md `controller.params`.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Generic, TypeVar
+
+from pydantic import BaseModel, ConfigDict, model_validator
+
+from btsmc import CHANNELS
+from btsmc.dynamics import YawConvention
+
+T = TypeVar("T")
+
+STRICT = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
+
+
+class Channels(BaseModel, Generic[T]):
+    """One value per channel: phi, theta, psi (attitude) and z (height)."""
+
+    model_config = STRICT
+
+    phi: T
+    theta: T
+    psi: T
+    z: T
+
+    @classmethod
+    def all(cls, value: Any) -> Channels[Any]:
+        return cls(phi=value, theta=value, psi=value, z=value)
+
+    def as_tuple(self) -> tuple[T, T, T, T]:
+        """The values in CHANNELS order."""
+        return (self.phi, self.theta, self.psi, self.z)
+
+
+def _is_channels(annotation: Any) -> bool:
+    return isinstance(annotation, type) and issubclass(annotation, Channels)
+
+
+class ControllerParams(BaseModel):
+    """Parameters every controller has. Subclasses add their own fields; a field typed
+    `Channels[...]` accepts a number or a partial channel mapping."""
+
+    model_config = STRICT
+
+    yaw_convention: YawConvention = YawConvention.TORQUE
+    """what u4 means: `torque` (N m, b3 = 1/J_z) or `paper` (b3 = C_d/J_z), SPEC.md B§1.5(a)"""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _expand_channels(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            return data
+        out = dict(data)
+        for name, field in cls.model_fields.items():
+            if name not in out or not _is_channels(field.annotation):
+                continue
+            raw = out[name]
+            if isinstance(raw, bool):
+                continue  # let the field's own type reject it
+            if isinstance(raw, int | float):
+                out[name] = {c: raw for c in CHANNELS}
+            elif isinstance(raw, dict) and isinstance(field.default, Channels):
+                out[name] = {**field.default.model_dump(), **raw}
+        return out
+
+    def resolved(self) -> dict[str, Any]:
+        """Every parameter with its value, for logs and reports."""
+        return self.model_dump(mode="json")

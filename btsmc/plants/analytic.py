@@ -1,0 +1,132 @@
+"""The paper's analytic model as a plant: Eq. 12 (SPEC.md B§1.3) integrated with RK4.
+
+State: x, y, z [m], their rates [m/s], phi, theta, psi [rad] and their rates [rad/s]. The Euler
+rates stand in for the body rates (the paper drops Eq. 3 in Eq. 12), rotational friction is the
+paper's -K_fa x'^2 (Eq. 8, element-wise square, no sign), and the gyroscopic term keeps the
+paper's sign with Xi-bar = w1 - w2 + w3 - w4 (Eq. 9, erratum 2). The rotors have no dynamics:
+the commanded w_i^2 act at once. A disturbance in physical units (SCENARIOS.md) becomes the
+paper's d(t) by dividing the body torque by J and the z force by m.
+
+The torque acting is physical whatever the controller's yaw convention: tau_z = C_d sum(+-w^2).
+"""
+
+from __future__ import annotations
+
+import math
+
+from btsmc.plants.base import InitialState
+from btsmc.rotations import body_from_euler_rates, quat_from_euler
+from btsmc.state import Disturbance, State, Vec4
+from btsmc.vehicle import Vehicle
+
+_State12 = tuple[float, float, float, float, float, float, float, float, float, float, float, float]
+
+
+class AnalyticPlant:
+    """Eq. 12 with RK4 at a fixed step, inputs held over the step (ZOH, SPEC.md B§5.3)."""
+
+    name = "analytic"
+
+    def __init__(self, vehicle: Vehicle, timestep_s: float) -> None:
+        self.vehicle = vehicle
+        self.timestep_s = timestep_s
+        v = vehicle
+        self._m = v.mass_kg
+        self._jx, self._jy, self._jz = v.inertia_kgm2
+        self._jr = v.rotor_inertia_kgm2
+        self._d = v.arm_length_m
+        self._kp = v.thrust_coeff
+        self._cd = v.yaw_drag_coeff
+        self._sg = v.yaw_signs
+        self._kfd = v.translational_drag
+        self._kfa = v.rotational_drag
+        self._g = v.gravity_m_s2
+        self._x: _State12 = (0.0,) * 12  # type: ignore[assignment]
+        self._t = 0.0
+        self._speeds: Vec4 = (0.0, 0.0, 0.0, 0.0)
+        self._state: State | None = None
+
+    def reset(self, initial: InitialState, rotor_speeds: Vec4) -> State:
+        i = initial
+        self._x = (0.0, 0.0, i.z, 0.0, 0.0, i.z_rate, i.phi, i.theta, i.psi)  # type: ignore[assignment]
+        self._x = (*self._x[:9], i.phi_rate, i.theta_rate, i.psi_rate)  # type: ignore[assignment]
+        self._t = 0.0
+        self._speeds = rotor_speeds
+        self._state = self._read()
+        return self._state
+
+    def derivative(
+        self, x: _State12, u1: float, tau: tuple[float, float, float], xi: float, dist: Disturbance
+    ) -> _State12:
+        """Eq. 12: the time derivative of the 12-state at thrust u1 [N], rotor torques tau [N m]
+        (d u2, d u3, yaw), residual Xi-bar [rad/s] and a physical disturbance."""
+        _, _, _, dx, dy, dz, phi, theta, psi, dphi, dtheta, dpsi = x
+        m, jx, jy, jz, jr = self._m, self._jx, self._jy, self._jz, self._jr
+        kfd, kfa = self._kfd, self._kfa
+        cphi, sphi = math.cos(phi), math.sin(phi)
+        cth, sth = math.cos(theta), math.sin(theta)
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        tdx, tdy, tdz = dist.torque_body
+        ddx = (-kfd[0] * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
+        ddy = (-kfd[1] * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+        ddz = (-kfd[2] * dz + cphi * cth * u1 + dist.force_z) / m - self._g
+        ddphi = (
+            (jy - jz) * dpsi * dtheta - kfa[0] * dphi * dphi - jr * xi * dtheta + tau[0] + tdx
+        ) / jx
+        ddtheta = (
+            (jz - jx) * dpsi * dphi - kfa[1] * dtheta * dtheta + jr * xi * dphi + tau[1] + tdy
+        ) / jy
+        ddpsi = ((jx - jy) * dphi * dtheta - kfa[2] * dpsi * dpsi + tau[2] + tdz) / jz
+        return (dx, dy, dz, ddx, ddy, ddz, dphi, dtheta, dpsi, ddphi, ddtheta, ddpsi)
+
+    def step(self, omega_sq: Vec4, disturbance: Disturbance) -> State:
+        w1, w2, w3, w4 = omega_sq
+        kp, cd, d, sg = self._kp, self._cd, self._d, self._sg
+        u1 = kp * (w1 + w2 + w3 + w4)  # Eq. 10 row 1
+        tau = (
+            d * kp * (w3 - w1),
+            d * kp * (w4 - w2),
+            cd * (sg[0] * w1 + sg[1] * w2 + sg[2] * w3 + sg[3] * w4),
+        )
+        speeds = tuple(math.sqrt(w) if w > 0.0 else 0.0 for w in omega_sq)
+        xi = speeds[0] - speeds[1] + speeds[2] - speeds[3]  # Xi-bar, Eq. 9
+        h = self.timestep_s
+        x = self._x
+        f = self.derivative
+        k1 = f(x, u1, tau, xi, disturbance)
+        k2 = f(tuple(a + 0.5 * h * b for a, b in zip(x, k1, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
+        k3 = f(tuple(a + 0.5 * h * b for a, b in zip(x, k2, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
+        k4 = f(tuple(a + h * b for a, b in zip(x, k3, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
+        h6 = h / 6.0
+        self._x = tuple(
+            a + h6 * (b + 2.0 * c + 2.0 * e + g)
+            for a, b, c, e, g in zip(x, k1, k2, k3, k4, strict=True)
+        )  # type: ignore[assignment]
+        self._t += h
+        self._speeds = speeds  # type: ignore[assignment]
+        self._state = self._read()
+        return self._state
+
+    @property
+    def state(self) -> State:
+        assert self._state is not None, "reset() first"
+        return self._state
+
+    def _read(self) -> State:
+        px, py, pz, vx, vy, vz, phi, theta, psi, dphi, dtheta, dpsi = self._x
+        return State(
+            t=self._t,
+            phi=phi,
+            theta=theta,
+            psi=psi,
+            phi_rate=dphi,
+            theta_rate=dtheta,
+            psi_rate=dpsi,
+            z=pz,
+            z_rate=vz,
+            position=(px, py, pz),
+            velocity=(vx, vy, vz),
+            quat_xyzw=quat_from_euler(phi, theta, psi),
+            body_rates=body_from_euler_rates(phi, theta, dphi, dtheta, dpsi),
+            rotor_speeds=self._speeds,
+        )

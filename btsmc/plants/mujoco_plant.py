@@ -1,0 +1,162 @@
+"""The MuJoCo plant: rigid-body physics of the MJCF quadrotor (SPEC.md Part A.1, A.3).
+
+Thrust and yaw reaction torque come from the rotor actuators (control w_i^2, gear
+(0, 0, K_P, 0, 0, +-C_d)); the spinning rotor bodies give the gyroscopic and spin-up torques.
+Drag is applied each step as generalised forces on the free joint, whose translational DOFs take
+world-frame forces and whose rotational DOFs take body-frame torques:
+
+  translational drag, Eq. 5: F = -diag(K_fd) p'                         (world frame)
+  rotational friction, Eq. 8: tau = -diag(K_fa) Omega o |Omega|        (body rates)
+
+The rotational friction uses the signed quadratic form on body rates; the analytic plant keeps
+the paper's -K_fa x'^2 on Euler rates (docs/analytic-vs-mujoco.md lists the differences).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import mujoco
+
+from btsmc.plants.base import InitialState
+from btsmc.rotations import (
+    body_from_euler_rates,
+    euler_from_quat,
+    euler_rates_from_body,
+    quat_from_euler,
+    unwrap,
+)
+from btsmc.state import Disturbance, State, Vec4
+from btsmc.vehicle import (
+    BASE_BODY,
+    ROTOR_ACTUATORS,
+    SPIN_ACTUATORS,
+    load_model,
+    vehicle_from_model,
+)
+
+
+class MujocoPlant:
+    """MuJoCo physics behind the Plant interface.
+
+    Args:
+        model: a compiled quadrotor MJCF (see models/quadrotor.xml for the names it needs).
+        timestep_s: the physics step [s]; overrides the model's <option timestep>.
+        ideal: `ideal` actuation (SPEC.md Part A.2): the rotor actuators' ctrlrange is lifted so
+            that any w_i^2, negative included, acts, and (u1..u4) are realised exactly.
+    """
+
+    name = "mujoco"
+
+    def __init__(self, model: mujoco.MjModel, timestep_s: float, ideal: bool = False) -> None:
+        self.model = model
+        self.vehicle = vehicle_from_model(model, Path("<compiled>"))
+        model.opt.timestep = timestep_s
+        self.timestep_s = timestep_s
+        self.ideal = ideal
+        self._rotor_ids = [model.actuator(n).id for n in ROTOR_ACTUATORS]
+        self._spin_ids = [model.actuator(n).id for n in SPIN_ACTUATORS]
+        if self._rotor_ids != [0, 1, 2, 3] or self._spin_ids != [4, 5, 6, 7]:
+            raise ValueError("the model's actuators must be rotor1..rotor4 then spin1..spin4")
+        if ideal:
+            for i in self._rotor_ids:
+                model.actuator_ctrllimited[i] = 0
+        joint = model.body(BASE_BODY).jntadr[0]
+        if model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
+            raise ValueError(f"the body {BASE_BODY!r} must have a free joint")
+        self._qpos0 = int(model.jnt_qposadr[joint])
+        self._dof0 = int(model.jnt_dofadr[joint])
+        self._spin_dofs = [int(model.jnt_dofadr[model.joint(f"spin{i}").id]) for i in range(1, 5)]
+        # spin direction about +z: the yaw reaction opposes the spin (SPEC.md B§1.2)
+        self._spin_dir = tuple(-s for s in self.vehicle.yaw_signs)
+        self._kfd = self.vehicle.translational_drag
+        self._kfa = self.vehicle.rotational_drag
+        self.data = mujoco.MjData(model)
+        self._psi = 0.0
+        self._state: State | None = None
+
+    @classmethod
+    def from_path(cls, path: str, timestep_s: float, ideal: bool = False) -> MujocoPlant:
+        return cls(load_model(path), timestep_s, ideal)
+
+    def reset(self, initial: InitialState, rotor_speeds: Vec4) -> State:
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        x, y, z, w = quat_from_euler(initial.phi, initial.theta, initial.psi)
+        q0, v0 = self._qpos0, self._dof0
+        d.qpos[q0 : q0 + 3] = (0.0, 0.0, initial.z)
+        d.qpos[q0 + 3 : q0 + 7] = (w, x, y, z)
+        pqr = body_from_euler_rates(
+            initial.phi, initial.theta, initial.phi_rate, initial.theta_rate, initial.psi_rate
+        )
+        d.qvel[v0 : v0 + 3] = (0.0, 0.0, initial.z_rate)
+        d.qvel[v0 + 3 : v0 + 6] = pqr
+        for i, (dof, sgn) in enumerate(zip(self._spin_dofs, self._spin_dir, strict=True)):
+            d.qvel[dof] = sgn * rotor_speeds[i]
+            d.ctrl[self._spin_ids[i]] = sgn * rotor_speeds[i]
+        mujoco.mj_forward(m, d)
+        self._psi = initial.psi
+        self._state = self._read()
+        return self._state
+
+    def step(self, omega_sq: Vec4, disturbance: Disturbance) -> State:
+        d = self.data
+        ctrl = d.ctrl
+        ctrl[0:4] = omega_sq
+        s = self._spin_dir
+        ctrl[4] = s[0] * math.sqrt(omega_sq[0]) if omega_sq[0] > 0.0 else 0.0
+        ctrl[5] = s[1] * math.sqrt(omega_sq[1]) if omega_sq[1] > 0.0 else 0.0
+        ctrl[6] = s[2] * math.sqrt(omega_sq[2]) if omega_sq[2] > 0.0 else 0.0
+        ctrl[7] = s[3] * math.sqrt(omega_sq[3]) if omega_sq[3] > 0.0 else 0.0
+        st = self._state
+        assert st is not None
+        vx, vy, vz = st.velocity
+        p, q, r = st.body_rates
+        kfd, kfa = self._kfd, self._kfa
+        tx, ty, tz = disturbance.torque_body
+        v0 = self._dof0
+        d.qfrc_applied[v0 : v0 + 6] = (
+            -kfd[0] * vx,
+            -kfd[1] * vy,
+            -kfd[2] * vz + disturbance.force_z,
+            -kfa[0] * p * abs(p) + tx,
+            -kfa[1] * q * abs(q) + ty,
+            -kfa[2] * r * abs(r) + tz,
+        )
+        mujoco.mj_step(self.model, d)
+        self._state = self._read()
+        return self._state
+
+    @property
+    def state(self) -> State:
+        assert self._state is not None, "reset() first"
+        return self._state
+
+    def _read(self) -> State:
+        d = self.data
+        q0, v0 = self._qpos0, self._dof0
+        px, py, pz, qw, qx, qy, qz = d.qpos[q0 : q0 + 7].tolist()
+        vx, vy, vz, p, q, r = d.qvel[v0 : v0 + 6].tolist()
+        phi, theta, psi = euler_from_quat(qx, qy, qz, qw)
+        psi = unwrap(psi, self._psi)
+        self._psi = psi
+        dphi, dtheta, dpsi = euler_rates_from_body(phi, theta, p, q, r)
+        qv = d.qvel
+        sd = self._spin_dofs
+        return State(
+            t=d.time,
+            phi=phi,
+            theta=theta,
+            psi=psi,
+            phi_rate=dphi,
+            theta_rate=dtheta,
+            psi_rate=dpsi,
+            z=pz,
+            z_rate=vz,
+            position=(px, py, pz),
+            velocity=(vx, vy, vz),
+            quat_xyzw=(qx, qy, qz, qw),
+            body_rates=(p, q, r),
+            rotor_speeds=(abs(qv[sd[0]]), abs(qv[sd[1]]), abs(qv[sd[2]]), abs(qv[sd[3]])),
+        )

@@ -1,0 +1,73 @@
+"""The recorder interface (ARCHITECTURE.md): start(info), record(sample) per sample, close(summary).
+
+The loop hands every recorder the same `Sample` at each logged control step. A sample's
+`diagnostics` list is the controller's own, overwritten on the next step: a recorder that keeps
+it must copy it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+from btsmc.mixer import MixerOutput
+from btsmc.state import Disturbance, Reference, State, Vec4
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    """What a recorder knows about the run before it starts."""
+
+    scenario: str
+    plant: str
+    actuation: str
+    controller: str
+    seed: int
+    duration_s: float
+    timestep_s: float
+    control_period_s: float
+    sample_period_s: float
+    """time between recorded samples [s]"""
+    n_samples: int
+    """how many samples the run records if it completes"""
+    diagnostic_names: tuple[str, ...]
+    scenario_text: str = ""
+    scenario_path: str | None = None
+    controller_params: dict[str, Any] = field(default_factory=dict)
+    vehicle: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(slots=True)
+class Sample:
+    """One control step: what the loop saw and did at time t [s]."""
+
+    t: float
+    state: State
+    ref: Reference
+    u_cmd: Vec4
+    """(u1..u4) the controller asked for"""
+    mix: MixerOutput
+    """rotor speeds and the (u1..u4) they realise"""
+    disturbance: Disturbance
+    diagnostics: list[float]
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """How the run ended."""
+
+    status: str
+    """'ok', 'failed' or 'interrupted'"""
+    steps: int
+    wall_s: float
+    metrics: dict[str, dict[str, float]]
+    message: str = ""
+    exit_code: int = 0
+
+
+class Recorder(Protocol):
+    def start(self, info: RunInfo) -> None: ...
+
+    def record(self, sample: Sample) -> None: ...
+
+    def close(self, summary: RunSummary) -> None: ...

@@ -1,0 +1,171 @@
+"""The simulation loop: the only place that knows the order of things (ARCHITECTURE.md).
+
+Per physics step n (t = n * timestep):
+  every control period: read state -> reference -> controller -> mixer -> record (at log rate)
+  every step:           disturbance -> plant step (command held, ZOH) -> numeric health check
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from btsmc.controllers import make_controller
+from btsmc.health import HealthError, check_state
+from btsmc.metrics import TrackingMetrics
+from btsmc.mixer import Mixer
+from btsmc.plants import make_plant
+from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
+from btsmc.scenario import Scenario
+
+CHUNK_STEPS = 2000
+"""physics steps between checks of the stop flag and progress updates"""
+
+
+class RunStopped(Exception):
+    """Raised inside the loop when the caller asks the run to stop (a signal)."""
+
+
+@dataclass
+class RunResult:
+    """The outcome of one run: the `btsmc run --json` object, plus what the caller may need."""
+
+    scenario: str
+    plant: str
+    actuation: str
+    controller: str
+    status: str
+    steps: int
+    wall_s: float
+    metrics: dict[str, dict[str, float]]
+    log: str | None = None
+    message: str = ""
+    exit_code: int = 0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def as_json(self) -> dict[str, Any]:
+        return {
+            "scenario": self.scenario,
+            "plant": self.plant,
+            "actuation": self.actuation,
+            "controller": self.controller,
+            "status": self.status,
+            "log": self.log,
+            "steps": self.steps,
+            "wall_s": round(self.wall_s, 6),
+            "metrics": self.metrics,
+            **({"message": self.message} if self.message else {}),
+            **self.extra,
+        }
+
+
+def run_info(scenario: Scenario, diagnostic_names: tuple[str, ...], vehicle: dict) -> RunInfo:
+    sub = scenario.control_substeps
+    log_sub = scenario.log_substeps
+    n_control = math.ceil(scenario.n_steps / sub)
+    return RunInfo(
+        scenario=scenario.name,
+        plant=scenario.plant,
+        actuation=scenario.actuation,
+        controller=scenario.controller,
+        seed=scenario.seed,
+        duration_s=scenario.duration_s,
+        timestep_s=scenario.timestep_s,
+        control_period_s=scenario.control_period_s,
+        sample_period_s=scenario.control_period_s * log_sub,
+        n_samples=math.ceil(n_control / log_sub),
+        diagnostic_names=diagnostic_names,
+        scenario_text=scenario.text,
+        scenario_path=str(scenario.path) if scenario.path else None,
+        controller_params=scenario.controller_params.resolved(),
+        vehicle=vehicle,
+    )
+
+
+def simulate(
+    scenario: Scenario,
+    recorders: Sequence[Recorder] = (),
+    progress: Callable[[int], None] | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> RunResult:
+    """Run `scenario` to its end (or to a numeric fault, or until `should_stop()`).
+
+    `progress(n)` is told of every CHUNK_STEPS physics steps done. Recorders are started before
+    the first step and always closed, whatever ends the run.
+    """
+    wall0 = time.perf_counter()
+    plant = make_plant(
+        scenario.plant, str(scenario.model_path), scenario.timestep_s, scenario.actuation == "ideal"
+    )
+    vehicle = plant.vehicle
+    controller = make_controller(
+        scenario.controller, scenario.controller_params, vehicle, scenario.control_period_s
+    )
+    mixer = Mixer(
+        vehicle, scenario.controller_params.yaw_convention, limits=scenario.actuation == "rotors"
+    )
+    references = scenario.references()
+    disturbances = scenario.disturbances()
+    metrics = TrackingMetrics()
+    info = run_info(scenario, controller.diagnostic_names, vehicle.as_dict())
+    started: list[Recorder] = []
+    status, message, exit_code = "ok", "", 0
+    steps = 0
+    try:
+        for rec in recorders:
+            rec.start(info)
+            started.append(rec)
+        hover = vehicle.hover_speed_rad_s
+        state = plant.reset(scenario.initial_state(), (hover, hover, hover, hover))
+        dt = scenario.timestep_s
+        sub = scenario.control_substeps
+        log_sub = scenario.log_substeps
+        n_steps = scenario.n_steps
+        diagnostics = controller.diagnostics
+        record = [r.record for r in started]
+        control_count = 0
+        mix = None
+        for chunk0 in range(0, n_steps, CHUNK_STEPS):
+            if should_stop is not None and should_stop():
+                raise RunStopped
+            for n in range(chunk0, min(chunk0 + CHUNK_STEPS, n_steps)):
+                t = n * dt
+                if n % sub == 0:
+                    ref = references(t)
+                    u = controller(t, state, ref)
+                    mix = mixer(u)
+                    metrics.add(state, ref)
+                    if record and control_count % log_sub == 0:
+                        sample = Sample(t, state, ref, u, mix, disturbances(t), diagnostics)
+                        for rec_fn in record:
+                            rec_fn(sample)
+                    control_count += 1
+                state = plant.step(mix.omega_sq, disturbances(t))  # type: ignore[union-attr]
+                steps = n + 1
+                check_state(state)
+            if progress is not None:
+                progress(steps)
+    except HealthError as exc:
+        status, message, exit_code = "failed", str(exc), 3
+    except RunStopped:
+        status, message, exit_code = "interrupted", "stopped by a signal", 130
+    finally:
+        wall = time.perf_counter() - wall0
+        summary = RunSummary(status, steps, wall, metrics.result(), message, exit_code)
+        for rec in started:
+            rec.close(summary)
+    return RunResult(
+        scenario=scenario.name,
+        plant=scenario.plant,
+        actuation=scenario.actuation,
+        controller=scenario.controller,
+        status=status,
+        steps=steps,
+        wall_s=wall,
+        metrics=summary.metrics,
+        message=message,
+        exit_code=exit_code,
+    )
