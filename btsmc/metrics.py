@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 
 from btsmc import CHANNELS
-from btsmc.state import Reference, State
+from btsmc.state import Vec4
 
 METRIC_NAMES = ("rmse", "max_abs_error", "final_abs_error")
 
@@ -24,18 +24,23 @@ class ChannelMetrics:
     last_abs: float = 0.0
 
 
-class TrackingMetrics:
-    """Accumulates e = x - x_d for phi, theta, psi (rad) and z (m) at each control sample."""
+class RunMetrics:
+    """Accumulates the run's metrics at each control sample, from values a log also holds.
 
-    def __init__(self) -> None:
+    `add` takes only what the MCAP log records, so `btsmc report` can replay a log through the
+    same accumulator and get the same numbers as the run (issue 4).
+
+    Args of `add`: t [s]; x = (phi, theta, psi [rad], z [m]); ref = the references, same order;
+    u_cmd = the controller's (u1..u4); saturated = whether any rotor saturated at this sample.
+    """
+
+    def __init__(self, scenario: object | None = None) -> None:
         self.count = 0
         self._sum_sq = [0.0, 0.0, 0.0, 0.0]
         self._max = [0.0, 0.0, 0.0, 0.0]
         self._last = [0.0, 0.0, 0.0, 0.0]
 
-    def add(self, state: State, ref: Reference) -> None:
-        x = (state.phi, state.theta, state.psi, state.z)
-        r = ref.value
+    def add(self, t: float, x: Vec4, r: Vec4, u_cmd: Vec4, saturated: bool) -> None:
         sum_sq, mx, last = self._sum_sq, self._max, self._last
         for i in range(4):
             e = abs(x[i] - r[i])

@@ -15,7 +15,7 @@ from typing import Any
 
 from btsmc.controllers import make_controller
 from btsmc.health import HealthError, check_state
-from btsmc.metrics import TrackingMetrics
+from btsmc.metrics import RunMetrics
 from btsmc.mixer import Mixer
 from btsmc.plants import make_plant
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
@@ -109,7 +109,7 @@ def simulate(
     )
     references = scenario.references()
     disturbances = scenario.disturbances()
-    metrics = TrackingMetrics()
+    metrics = RunMetrics(scenario)
     info = run_info(scenario, controller.diagnostic_names, vehicle.as_dict())
     started: list[Recorder] = []
     status, message, exit_code = "ok", "", 0
@@ -137,7 +137,13 @@ def simulate(
                     ref = references(t)
                     u = controller(t, state, ref)
                     mix = mixer(u)
-                    metrics.add(state, ref)
+                    metrics.add(
+                        t,
+                        (state.phi, state.theta, state.psi, state.z),
+                        ref.value,
+                        u,
+                        mix.any_saturated,
+                    )
                     if record and control_count % log_sub == 0:
                         sample = Sample(t, state, ref, u, mix, disturbances(t), diagnostics)
                         for rec_fn in record:
