@@ -1,0 +1,72 @@
+"""`btsmc run` and `btsmc validate` through the real CLI in a subprocess."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from tests.conftest import run_cli, write_scenario
+
+JSON_KEYS = {"scenario", "plant", "actuation", "controller", "status", "log", "steps", "wall_s", "metrics"}
+
+
+def test_run_json_prints_one_object_per_run(tmp_path):
+    a = write_scenario(tmp_path, name="a", duration=0.5)
+    b = write_scenario(tmp_path, name="b", duration=0.5, plant="analytic", actuation="ideal")
+    proc = run_cli("run", str(a), str(b), "--json", "--no-log")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert len(lines) == 2
+    runs = [json.loads(line) for line in lines]
+    assert [r["scenario"] for r in runs] == ["a", "b"]
+    assert [(r["plant"], r["actuation"]) for r in runs] == [("mujoco", "rotors"), ("analytic", "ideal")]
+    for r in runs:
+        assert JSON_KEYS <= set(r)
+        assert r["status"] == "ok" and r["steps"] == 500 and r["controller"] == "pid"
+        assert r["log"] is None
+        for metric in ("rmse", "max_abs_error", "final_abs_error"):
+            assert set(r["metrics"][metric]) == {"phi", "theta", "psi", "z"}
+    assert proc.stderr == ""  # no progress bar into a pipe
+
+
+@pytest.mark.parametrize("option", [("--plant", "analytic"), ("--actuation", "ideal")])
+def test_options_override_the_file(tmp_path, option):
+    path = write_scenario(tmp_path, duration=0.2)
+    proc = run_cli("run", str(path), "--json", "--no-log", *option)
+    assert proc.returncode == 0, proc.stderr
+    run = json.loads(proc.stdout)
+    assert run[option[0].removeprefix("--")] == option[1]
+
+
+def test_readable_table(tmp_path):
+    path = write_scenario(tmp_path, duration=0.2)
+    proc = run_cli("run", str(path), "--no-log")
+    assert proc.returncode == 0, proc.stderr
+    out = proc.stdout
+    assert "test-step: plant=mujoco actuation=rotors controller=pid status=ok steps=200" in out
+    for channel in ("phi", "theta", "psi", "z"):
+        assert any(line.split()[:1] == [channel] for line in out.splitlines())
+    assert "rmse" in out and "max_abs_error" in out and "final_abs_error" in out
+
+
+def test_one_bad_file_stops_before_any_run(tmp_path):
+    good = write_scenario(tmp_path, name="good", duration=0.2)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(good.read_text().replace("type: step, value: 0.18", "type: sin, value: 0.18"))
+    logs = tmp_path / "logs"
+    proc = run_cli("run", str(good), str(bad), "--log-dir", str(logs))
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    assert proc.stderr.strip() == (
+        f"{bad}:10: references.phi.type: unknown reference type 'sin' "
+        "(expected one of: constant, ramp, sine, step)"
+    )
+    assert not logs.exists()
+
+
+def test_validate_reports_each_file(tmp_path):
+    good = write_scenario(tmp_path, name="good")
+    proc = run_cli("validate", str(good))
+    assert proc.returncode == 0
+    assert proc.stdout.startswith(f"{good}: ok")
