@@ -15,11 +15,12 @@ from __future__ import annotations
 import math
 
 from btsmc.plants.base import InitialState
-from btsmc.rotations import body_from_euler_rates, quat_from_euler
+from btsmc.rotations import body_from_euler_rates, euler_rates_from_body, quat_from_euler
 from btsmc.state import Disturbance, State, Vec4
 from btsmc.vehicle import Vehicle
 
 _State12 = tuple[float, float, float, float, float, float, float, float, float, float, float, float]
+_GYRO_SIGNS = {"paper": 1.0, "physical": -1.0, "none": 0.0}
 
 
 class AnalyticPlant:
@@ -27,7 +28,34 @@ class AnalyticPlant:
 
     name = "analytic"
 
-    def __init__(self, vehicle: Vehicle, timestep_s: float) -> None:
+    def __init__(
+        self,
+        vehicle: Vehicle,
+        timestep_s: float,
+        *,
+        gyro_sign: str = "paper",
+        friction: str = "paper",
+        euler_as_body_rates: bool = True,
+    ) -> None:
+        """Keyword options isolate the model's departures from rigid-body physics one at a time
+        (docs/analytic-vs-mujoco.md); every default is the paper's Eq. 12.
+
+        gyro_sign: 'paper' (Xi-bar = w1 - w2 + w3 - w4, Eq. 9), 'physical' (its negative,
+            erratum 2, what the spinning rotors give) or 'none' (no gyroscopic term).
+        friction: 'paper' (-K_fa x'^2, Eq. 8) or 'signed' (-K_fa x'|x'|, always opposing).
+        euler_as_body_rates: True (Eq. 12: the Euler rates stand in for the body rates, Eq. 3
+            dropped); False: the rigid body, Euler's equations in the body rates (p, q, r) with
+            the inverse of Eq. 3 for the angles (SPEC.md B§1.1).
+        """
+        if gyro_sign not in _GYRO_SIGNS:
+            raise ValueError(f"gyro_sign must be one of {sorted(_GYRO_SIGNS)}, not {gyro_sign!r}")
+        if friction not in ("paper", "signed"):
+            raise ValueError(f"friction must be 'paper' or 'signed', not {friction!r}")
+        self._gyro_sign = _GYRO_SIGNS[gyro_sign]
+        self._signed_friction = friction == "signed"
+        self.euler_as_body_rates = euler_as_body_rates
+        if self._signed_friction or not euler_as_body_rates:
+            self.derivative = self._derivative_variant  # type: ignore[method-assign]
         self.vehicle = vehicle
         self.timestep_s = timestep_s
         v = vehicle
@@ -50,6 +78,9 @@ class AnalyticPlant:
         i = initial
         self._x = (0.0, 0.0, i.z, 0.0, 0.0, i.z_rate, i.phi, i.theta, i.psi)  # type: ignore[assignment]
         self._x = (*self._x[:9], i.phi_rate, i.theta_rate, i.psi_rate)  # type: ignore[assignment]
+        if not self.euler_as_body_rates:
+            pqr = body_from_euler_rates(i.phi, i.theta, i.phi_rate, i.theta_rate, i.psi_rate)
+            self._x = (*self._x[:9], *pqr)  # type: ignore[assignment]
         self._t = 0.0
         self._speeds = rotor_speeds
         self._state = self._read()
@@ -79,6 +110,35 @@ class AnalyticPlant:
         ddpsi = ((jx - jy) * dphi * dtheta - kfa[2] * dpsi * dpsi + tau[2] + tdz) / jz
         return (dx, dy, dz, ddx, ddy, ddz, dphi, dtheta, dpsi, ddphi, ddtheta, ddpsi)
 
+    def _derivative_variant(
+        self, x: _State12, u1: float, tau: tuple[float, float, float], xi: float, dist: Disturbance
+    ) -> _State12:
+        """`derivative` under the keyword options: signed friction, and/or slots 9-11 holding the
+        body rates (p, q, r) of Euler's equations J W' = -W x J W + torques (SPEC.md B§1.1), the
+        angles moving by the inverse of Eq. 3."""
+        _, _, _, dx, dy, dz, phi, theta, psi, w1, w2, w3 = x
+        m, jx, jy, jz, jr = self._m, self._jx, self._jy, self._jz, self._jr
+        kfd, kfa = self._kfd, self._kfa
+        if self.euler_as_body_rates:
+            dphi, dtheta, dpsi = w1, w2, w3
+        else:
+            dphi, dtheta, dpsi = euler_rates_from_body(phi, theta, w1, w2, w3)
+        if self._signed_friction:
+            fr = (kfa[0] * w1 * abs(w1), kfa[1] * w2 * abs(w2), kfa[2] * w3 * abs(w3))
+        else:
+            fr = (kfa[0] * w1 * w1, kfa[1] * w2 * w2, kfa[2] * w3 * w3)
+        cphi, sphi = math.cos(phi), math.sin(phi)
+        cth, sth = math.cos(theta), math.sin(theta)
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        tdx, tdy, tdz = dist.torque_body
+        ddx = (-kfd[0] * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
+        ddy = (-kfd[1] * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+        ddz = (-kfd[2] * dz + cphi * cth * u1 + dist.force_z) / m - self._g
+        dw1 = ((jy - jz) * w3 * w2 - fr[0] - jr * xi * w2 + tau[0] + tdx) / jx
+        dw2 = ((jz - jx) * w3 * w1 - fr[1] + jr * xi * w1 + tau[1] + tdy) / jy
+        dw3 = ((jx - jy) * w1 * w2 - fr[2] + tau[2] + tdz) / jz
+        return (dx, dy, dz, ddx, ddy, ddz, dphi, dtheta, dpsi, dw1, dw2, dw3)
+
     def step(self, omega_sq: Vec4, disturbance: Disturbance) -> State:
         w1, w2, w3, w4 = omega_sq
         kp, cd, d, sg = self._kp, self._cd, self._d, self._sg
@@ -89,7 +149,7 @@ class AnalyticPlant:
             cd * (sg[0] * w1 + sg[1] * w2 + sg[2] * w3 + sg[3] * w4),
         )
         speeds = tuple(math.sqrt(w) if w > 0.0 else 0.0 for w in omega_sq)
-        xi = speeds[0] - speeds[1] + speeds[2] - speeds[3]  # Xi-bar, Eq. 9
+        xi = self._gyro_sign * (speeds[0] - speeds[1] + speeds[2] - speeds[3])  # Xi-bar, Eq. 9
         h = self.timestep_s
         x = self._x
         f = self.derivative
@@ -114,6 +174,9 @@ class AnalyticPlant:
 
     def _read(self) -> State:
         px, py, pz, vx, vy, vz, phi, theta, psi, dphi, dtheta, dpsi = self._x
+        if not self.euler_as_body_rates:
+            pqr = (dphi, dtheta, dpsi)
+            dphi, dtheta, dpsi = euler_rates_from_body(phi, theta, *pqr)
         return State(
             t=self._t,
             phi=phi,

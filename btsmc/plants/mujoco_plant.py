@@ -45,11 +45,21 @@ class MujocoPlant:
         timestep_s: the physics step [s]; overrides the model's <option timestep>.
         ideal: `ideal` actuation (SPEC.md Part A.2): the rotor actuators' ctrlrange is lifted so
             that any w_i^2, negative included, acts, and (u1..u4) are realised exactly.
+        spin_rotors: keyword only; False holds the rotor bodies at rest relative to the frame
+            (the spin servos' gain is zeroed, so they only brake), which removes the gyroscopic
+            and spin-up torques while keeping the inertia (docs/analytic-vs-mujoco.md).
     """
 
     name = "mujoco"
 
-    def __init__(self, model: mujoco.MjModel, timestep_s: float, ideal: bool = False) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        timestep_s: float,
+        ideal: bool = False,
+        *,
+        spin_rotors: bool = True,
+    ) -> None:
         self.model = model
         self.vehicle = vehicle_from_model(model, Path("<compiled>"))
         model.opt.timestep = timestep_s
@@ -62,6 +72,10 @@ class MujocoPlant:
         if ideal:
             for i in self._rotor_ids:
                 model.actuator_ctrllimited[i] = 0
+        self.spin_rotors = spin_rotors
+        if not spin_rotors:  # velocity servo force = gain * ctrl + bias: keep only the brake
+            for i in self._spin_ids:
+                model.actuator_gainprm[i, 0] = 0.0
         joint = model.body(BASE_BODY).jntadr[0]
         if model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
             raise ValueError(f"the body {BASE_BODY!r} must have a free joint")
@@ -93,7 +107,7 @@ class MujocoPlant:
         d.qvel[v0 : v0 + 3] = (0.0, 0.0, initial.z_rate)
         d.qvel[v0 + 3 : v0 + 6] = pqr
         for i, (dof, sgn) in enumerate(zip(self._spin_dofs, self._spin_dir, strict=True)):
-            d.qvel[dof] = sgn * rotor_speeds[i]
+            d.qvel[dof] = sgn * rotor_speeds[i] if self.spin_rotors else 0.0
             d.ctrl[self._spin_ids[i]] = sgn * rotor_speeds[i]
         mujoco.mj_forward(m, d)
         self._psi = initial.psi
