@@ -20,6 +20,7 @@ from btsmc.mixer import Mixer
 from btsmc.plants import make_plant
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
+from btsmc.vehicle import Vehicle
 
 CHUNK_STEPS = 2000
 """physics steps between checks of the stop flag and progress updates"""
@@ -90,19 +91,34 @@ def simulate(
     recorders: Sequence[Recorder] = (),
     progress: Callable[[int], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    *,
+    model: Any = None,
+    controller_vehicle: Vehicle | None = None,
 ) -> RunResult:
     """Run `scenario` to its end (or to a numeric fault, or until `should_stop()`).
 
     `progress(n)` is told of every CHUNK_STEPS physics steps done. Recorders are started before
     the first step and always closed, whatever ends the run.
+
+    `model`: a compiled MjModel to fly instead of the scenario's model file (a sweep's edited
+    vehicle; both plants take it). `controller_vehicle`: the vehicle the controller's nominal
+    model is built from (default: the plant's own), so that a sweep can hold the controller to
+    the nominal vehicle while the plant varies.
     """
     wall0 = time.perf_counter()
     plant = make_plant(
-        scenario.plant, str(scenario.model_path), scenario.timestep_s, scenario.actuation == "ideal"
+        scenario.plant,
+        str(scenario.model_path),
+        scenario.timestep_s,
+        scenario.actuation == "ideal",
+        model=model,
     )
     vehicle = plant.vehicle
     controller = make_controller(
-        scenario.controller, scenario.controller_params, vehicle, scenario.control_period_s
+        scenario.controller,
+        scenario.controller_params,
+        controller_vehicle if controller_vehicle is not None else vehicle,
+        scenario.control_period_s,
     )
     mixer = Mixer(
         vehicle, scenario.controller_params.yaw_convention, limits=scenario.actuation == "rotors"

@@ -11,11 +11,17 @@ PLANTS = ("mujoco", "analytic")
 __all__ = ["PLANTS", "AnalyticPlant", "InitialState", "MujocoPlant", "Plant", "make_plant"]
 
 
-def make_plant(name: str, model_path: str, timestep_s: float, ideal: bool) -> Plant:
-    """A plant by name ('mujoco' or 'analytic') for the MJCF at `model_path`."""
+def make_plant(
+    name: str, model_path: str, timestep_s: float, ideal: bool, *, model: object | None = None
+) -> Plant:
+    """A plant by name ('mujoco' or 'analytic') for the MJCF at `model_path`.
+
+    `model`: an already compiled MjModel to use instead of loading `model_path` (a sweep's
+    edited vehicle); the plant takes it over (the MuJoCo plant sets its time step).
+    """
     from btsmc.vehicle import load_model, vehicle_from_model
 
-    model = load_model(model_path)
+    model = load_model(model_path) if model is None else model
     if name == "mujoco":
         return MujocoPlant(model, timestep_s, ideal=ideal)
     if name == "analytic":
