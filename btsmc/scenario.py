@@ -10,10 +10,11 @@ controller's own parameters, the model file) before any physics runs. Every prob
 from __future__ import annotations
 
 import math
+from enum import Enum
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from btsmc import CHANNELS
 from btsmc.controllers import CONTROLLER_NAMES, CONTROLLERS
@@ -117,13 +118,7 @@ class _Dist(BaseModel):
     channel: Channel
     start: NonNegative = 0.0
     end: Positive | None = None
-    """end of the disturbance [s]; none: to the end of the run"""
-
-    @model_validator(mode="after")
-    def _window(self) -> _Dist:
-        if self.end is not None and self.end <= self.start:
-            raise ValueError(f"end ({self.end}) must come after start ({self.start})")
-        return self
+    """end of the disturbance [s]; none: to the end of the run (end > start, checked at load)"""
 
 
 class StepDist(_Dist):
@@ -333,7 +328,7 @@ class Scenario:
             cls = CONTROLLERS[controller].Params
             kept = {k: v for k, v in self.spec.controller.params.items() if k in cls.model_fields}
             update["controller"] = ControllerSpec(type=controller, params=kept)  # type: ignore[arg-type]
-            params = cls.model_validate(kept)
+            params = validate_params(cls, kept, str(self.path) if self.path else self.name)
         spec = self.spec.model_copy(update=update)
         return Scenario(spec, self.path, self.text, params)
 
@@ -348,6 +343,8 @@ def _describe(err: dict[str, Any], data: Any) -> tuple[list[str | int], str]:
     for part in err["loc"]:
         if isinstance(node, dict) and part not in node and node.get("type") == part:
             continue  # the tag pydantic inserts for a discriminated union
+        if node is not None and not isinstance(node, dict | list):
+            break  # the file gave a plain value that the model expanded (`k: 5` to channels)
         path.append("from" if part == "from_" else part)
         node = (
             node.get(part)
@@ -377,6 +374,10 @@ def _describe(err: dict[str, Any], data: Any) -> tuple[list[str | int], str]:
         return path, f"{value!r} is not one of: {ctx.get('expected')}"
     if kind == "finite_number":
         return path, f"must be a finite number, not {value!r}"
+    if kind == "float_type" and isinstance(value, int) and not isinstance(value, bool):
+        return path, f"the whole number {_short(value)} is too large for a float"
+    if kind == "is_instance_of" and ctx.get("class"):
+        return path, f"{_short(value)} is not a valid {ctx['class']}"
     if kind in ("float_type", "int_type", "string_type", "bool_type"):
         want = {
             "float_type": "a number",
@@ -484,14 +485,43 @@ def scenario_from_document(doc: YamlDocument, file: str, path: Path | None, text
             doc.line_of(("controller", "type")),
             "controller.type",
         )
-    try:
-        params = params_cls.model_validate(spec.controller.params)
-    except ValidationError as exc:
-        _raise_validation(file, doc, exc, ("controller", "params"))
+    params = validate_params(params_cls, spec.controller.params, file, doc)
     _check_timing(file, doc, spec)
     scenario = Scenario(spec, path, text, params)
     _check_model(file, doc, scenario)
     return scenario
+
+
+def validate_params(
+    params_cls: type[ControllerParams],
+    raw: dict[str, Any],
+    file: str,
+    doc: YamlDocument | None = None,
+) -> ControllerParams:
+    """The controller's parameters from the file's `controller.params`, or a ScenarioError.
+
+    A field typed by an Enum takes the enum's value as written in YAML (strict validation alone
+    would accept only an Enum instance, which a file cannot hold)."""
+    doc = doc if doc is not None else YamlDocument({"controller": {"params": raw}})
+    data = dict(raw)
+    for name, info in params_cls.model_fields.items():
+        kind, value = info.annotation, data.get(name)
+        if isinstance(kind, type) and issubclass(kind, Enum) and isinstance(value, str):
+            choices = [str(m.value) for m in kind]
+            if value not in choices:
+                field = ("controller", "params", name)
+                raise ScenarioError(
+                    file,
+                    f"{value!r} is not one of: {', '.join(repr(c) for c in choices)}",
+                    doc.line_of(field),
+                    _dotted(list(field)),
+                )
+            data[name] = kind(value)
+    try:
+        return params_cls.model_validate(data)
+    except ValidationError as exc:
+        _raise_validation(file, doc, exc, ("controller", "params"))
+    raise AssertionError("unreachable")
 
 
 def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
@@ -531,6 +561,8 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
                 ("disturbances", i, "start"),
                 f"starts at {d.start} s, after the run ends ({spec.duration} s)",
             )
+        if d.end is not None and d.end <= d.start:
+            fail(("disturbances", i, "end"), f"end ({d.end}) must come after start ({d.start})")
 
 
 def _check_model(file: str, doc: YamlDocument, scenario: Scenario) -> None:
@@ -538,6 +570,8 @@ def _check_model(file: str, doc: YamlDocument, scenario: Scenario) -> None:
         return
     path = scenario.model_path
     line = doc.line_of(("model",))
+    if path.is_dir():
+        raise ScenarioError(file, f"model {str(path)!r} is a directory, not a file", line, "model")
     if not path.is_file():
         raise ScenarioError(file, f"model file {str(path)!r} does not exist", line, "model")
     from btsmc.vehicle import load_model, vehicle_from_model

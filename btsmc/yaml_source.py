@@ -1,12 +1,17 @@
 """Read a scenario's YAML safely, keeping the line of every field for error messages.
 
 Only plain YAML is accepted: mappings, sequences, strings, numbers, booleans and null. Python
-object tags and other tags, duplicate keys, non-UTF-8 text, files over 1 MiB and alias
-expansions past a node budget (the "billion laughs") are refused with a `SourceError`.
+object tags and other tags, merge keys, duplicate keys, non-UTF-8 text, files over 1 MiB, more than
+one document, nesting deeper than MAX_DEPTH and alias expansions past a node budget (the "billion
+laughs") are refused with a `SourceError`.
+
+Numbers follow YAML 1.2 as well as PyYAML's YAML 1.1: a plain (unquoted) `1e-4` or `1.0e6`, which
+YAML 1.1 reads as a string, is read as the number a reader expects. A quoted '1e-4' stays a string.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,6 +20,10 @@ import yaml
 
 MAX_FILE_BYTES = 1 << 20
 MAX_NODES = 20_000
+MAX_DEPTH = 64
+"""mappings and lists nested deeper than this are refused (a scenario needs 4 levels)"""
+
+_YAML12_NUMBER = re.compile(r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?")
 
 Path_ = tuple[str | int, ...]
 
@@ -70,6 +79,10 @@ class _Builder:
                 path,
             )
         self.lines.setdefault(path, node.start_mark.line + 1)
+        if len(path) > MAX_DEPTH:
+            raise SourceError(
+                f"nested more than {MAX_DEPTH} levels deep", node.start_mark.line + 1, path[:1]
+            )
         if isinstance(node, yaml.MappingNode):
             if node.tag != _MAP_TAG:
                 raise SourceError(
@@ -108,6 +121,12 @@ class _Builder:
             ):
                 return str(node.value)
             raise SourceError(f"unsupported YAML tag {node.tag!r}", node.start_mark.line + 1, path)
+        if (
+            node.tag == "tag:yaml.org,2002:str"
+            and node.style is None
+            and _YAML12_NUMBER.fullmatch(node.value)
+        ):
+            return float(node.value)  # YAML 1.2: 1e-4, 1.0e6 (YAML 1.1 leaves them strings)
         return self._constructor.construct_object(node, deep=True)
 
 
@@ -141,11 +160,14 @@ def parse_yaml(text: str) -> YamlDocument:
     """Parse YAML text (one document) into plain data with line numbers."""
     try:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except RecursionError:
+        raise SourceError(f"not valid YAML: nested more than {MAX_DEPTH} levels deep") from None
     except yaml.composer.ComposerError as exc:
         mark = exc.problem_mark or exc.context_mark
-        raise SourceError(
-            f"not valid YAML: {exc.problem}", mark.line + 1 if mark else None
-        ) from None
+        problem = exc.problem or ""
+        if "another document" in problem:
+            problem = "the file holds more than one document (expected a single document)"
+        raise SourceError(f"not valid YAML: {problem}", mark.line + 1 if mark else None) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
@@ -153,5 +175,8 @@ def parse_yaml(text: str) -> YamlDocument:
     if node is None:
         raise SourceError("the file is empty")
     builder = _Builder()
-    data = builder.build(node, ())
+    try:
+        data = builder.build(node, ())
+    except RecursionError:
+        raise SourceError(f"nested more than {MAX_DEPTH} levels deep") from None
     return YamlDocument(data, builder.lines)

@@ -1,0 +1,224 @@
+# The bad-input corpus: for each file, the field its error line must name (null: the file
+# itself is at fault, no field) and a piece of the message. Read by tests/test_bad_input.py.
+alias_bomb.yaml:
+  field: null
+  message: alias bomb
+bad_yaw_convention.yaml:
+  field: controller.params.yaw_convention
+  message: is not one of
+bool_for_number.yaml:
+  field: references.phi.value
+  message: must be a number
+complex_key.yaml:
+  field: null
+  message: plain string
+control_period_not_multiple.yaml:
+  field: control_period
+  message: whole multiple
+control_period_shorter.yaml:
+  field: control_period
+  message: whole multiple
+custom_tag.yaml:
+  field: duration
+  message: unsupported YAML tag
+deep_nesting.yaml:
+  field: description
+  message: nested
+directory.yaml:
+  field: null
+  message: directory
+disturbance_after_end.yaml:
+  field: disturbances[0].start
+  message: after the run ends
+disturbance_end_before_start.yaml:
+  field: disturbances[0].end
+  message: must come after start
+duplicate_key.yaml:
+  field: duration
+  message: duplicate key
+duplicate_nested_key.yaml:
+  field: references.phi.value
+  message: duplicate key
+empty.yaml:
+  field: null
+  message: empty
+float_seed.yaml:
+  field: seed
+  message: whole number
+huge_integer.yaml:
+  field: duration
+  message: duration
+inf_duration.yaml:
+  field: duration
+  message: finite
+latin1_bytes.yaml:
+  field: null
+  message: not UTF-8
+list_for_mapping.yaml:
+  field: controller
+  message: must be a mapping
+list_for_params.yaml:
+  field: controller.params
+  message: must be a mapping
+log_rate_too_fast.yaml:
+  field: log.rate
+  message: faster than the control rate
+mapping_for_list.yaml:
+  field: disturbances
+  message: must be a list
+merge_key.yaml:
+  field: references.phi
+  message: merge keys
+missing_controller_type.yaml:
+  field: controller.type
+  message: missing required key
+missing_duration.yaml:
+  field: duration
+  message: missing required key
+missing_reference.yaml:
+  field: references.z
+  message: missing required key
+missing_reference_type.yaml:
+  field: references.phi.type
+  message: missing required key 'type'
+missing_version.yaml:
+  field: version
+  message: missing required key
+model_is_directory.yaml:
+  field: model
+  message: not a file
+model_missing.yaml:
+  field: model
+  message: does not exist
+model_not_a_quadrotor.yaml:
+  field: model
+  message: model
+model_rejected.yaml:
+  field: model
+  message: MuJoCo rejects
+name_absolute_path.yaml:
+  field: name
+  message: letters, digits
+name_empty.yaml:
+  field: name
+  message: letters, digits
+name_path_escape.yaml:
+  field: name
+  message: letters, digits
+nan_value.yaml:
+  field: references.phi.value
+  message: finite
+negative_controller_gain.yaml:
+  field: controller.params.kp
+  message: '>= 0'
+negative_duration.yaml:
+  field: duration
+  message: must be > 0
+negative_noise_std.yaml:
+  field: disturbances[0].std
+  message: '>= 0'
+negative_seed.yaml:
+  field: seed
+  message: '>= 0'
+negative_start.yaml:
+  field: references.phi.start
+  message: '>= 0'
+not_mapping.yaml:
+  field: null
+  message: must be a mapping
+not_yaml.yaml:
+  field: null
+  message: not valid YAML
+nul_byte.yaml:
+  field: null
+  message: not valid YAML
+null_for_number.yaml:
+  field: duration
+  message: must be a number
+number_for_disturbance.yaml:
+  field: disturbances[0]
+  message: must be a mapping
+number_for_name.yaml:
+  field: name
+  message: must be a string
+overflow_duration.yaml:
+  field: duration
+  message: finite
+pulse_without_end.yaml:
+  field: disturbances[0].end
+  message: missing required key
+python_name_tag.yaml:
+  field: references.phi.value
+  message: unsupported YAML tag
+python_object_tag.yaml:
+  field: name
+  message: unsupported YAML tag
+quoted_number.yaml:
+  field: timestep
+  message: must be a number
+scalar_document.yaml:
+  field: null
+  message: must be a mapping
+string_controller_gain.yaml:
+  field: controller.params.ki.phi
+  message: must be a number
+string_for_mapping.yaml:
+  field: references.phi
+  message: must be a mapping
+string_for_number.yaml:
+  field: duration
+  message: must be a number
+tab_indent.yaml:
+  field: null
+  message: not valid YAML
+timestep_longer_than_run.yaml:
+  field: timestep
+  message: longer than the run
+too_many_steps.yaml:
+  field: timestep
+  message: over the limit
+two_documents.yaml:
+  field: null
+  message: single document
+unknown_controller.yaml:
+  field: controller.type
+  message: is not one of
+unknown_controller_param.yaml:
+  field: controller.params.kq
+  message: unknown key
+unknown_disturbance_channel.yaml:
+  field: disturbances[0].channel
+  message: is not one of
+unknown_nested_key.yaml:
+  field: references.phi.strat
+  message: unknown key
+unknown_param_channel.yaml:
+  field: controller.params.kd.roll
+  message: unknown key
+unknown_plant.yaml:
+  field: plant
+  message: is not one of
+unknown_reference_type.yaml:
+  field: references.phi.type
+  message: unknown reference type 'sin'
+unknown_top_key.yaml:
+  field: duraton
+  message: unknown key
+utf16.yaml:
+  field: null
+  message: not UTF-8
+very_deep_nesting.yaml:
+  field: null
+  message: nested
+very_large.yaml:
+  field: null
+  message: limit
+wrong_version.yaml:
+  field: version
+  message: is not one of
+yaml11_exponent_typo.yaml:
+  field: timestep
+  message: must be a number
+zero_timestep.yaml:
+  field: timestep
+  message: must be > 0

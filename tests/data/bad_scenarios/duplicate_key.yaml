@@ -1,0 +1,14 @@
+# case: a key given twice (the second must not silently win)
+version: 1
+name: bad-case
+duration: 1.0
+timestep: 0.001
+plant: analytic
+controller:
+  type: pid
+references:
+  phi:   {type: step, value: 0.1}
+  theta: {type: constant, value: 0.0}
+  psi:   {type: constant, value: 0.0}
+  z:     {type: constant, value: 0.0}
+duration: 2.0

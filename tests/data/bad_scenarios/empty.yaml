@@ -1,0 +1,1 @@
+# case: an empty file (only this comment)

@@ -1,0 +1,13 @@
+# case: an empty name
+version: 1
+name: ''
+duration: 1.0
+timestep: 0.001
+plant: analytic
+controller:
+  type: pid
+references:
+  phi:   {type: step, value: 0.1}
+  theta: {type: constant, value: 0.0}
+  psi:   {type: constant, value: 0.0}
+  z:     {type: constant, value: 0.0}

@@ -1,0 +1,3 @@
+# case: a list at the top instead of a mapping
+- version: 1
+- name: x

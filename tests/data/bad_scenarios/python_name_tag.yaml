@@ -1,0 +1,13 @@
+# case: a Python name tag on a nested value
+version: 1
+name: bad-case
+duration: 1.0
+timestep: 0.001
+plant: analytic
+controller:
+  type: pid
+references:
+  phi:   {type: step, value: !!python/name:os.getcwd ''}
+  theta: {type: constant, value: 0.0}
+  psi:   {type: constant, value: 0.0}
+  z:     {type: constant, value: 0.0}

@@ -1,0 +1,2 @@
+# case: a bare string as the whole document
+just some words

@@ -1,0 +1,13 @@
+# case: a zero time step
+version: 1
+name: bad-case
+duration: 1.0
+timestep: 0
+plant: analytic
+controller:
+  type: pid
+references:
+  phi:   {type: step, value: 0.1}
+  theta: {type: constant, value: 0.0}
+  psi:   {type: constant, value: 0.0}
+  z:     {type: constant, value: 0.0}
