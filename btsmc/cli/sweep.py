@@ -1,0 +1,118 @@
+"""`btsmc sweep SWEEP.yaml`: run a Monte Carlo sweep in parallel, write its table and box plots.
+
+The same sweep file runs on the local process pool (all cores by default, `--jobs N`) or on Dask
+distributed (`--engine dask` starts a LocalCluster; `--cluster ADDRESS` uses an existing
+scheduler), and gives the same table. Outputs go to `--out DIR` (default logs/sweeps/NAME/):
+NAME.csv, one row per case sorted by case id, and NAME_rmse.png; with --mcap, one MCAP log per
+case under --log-dir (default DIR/mcap).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from btsmc.cli import common
+from btsmc.scenario import ScenarioError
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("sweep", help="run a Monte Carlo sweep in parallel", description=__doc__)
+    p.add_argument("file", metavar="SWEEP", help="sweep YAML file (README: Sweep files)")
+    p.add_argument(
+        "--jobs", "-j", type=int, default=None, help="worker processes (default: all cores)"
+    )
+    p.add_argument(
+        "--engine",
+        choices=("pool", "dask"),
+        default="pool",
+        help="local process pool (default) or Dask distributed (a LocalCluster of --jobs workers)",
+    )
+    p.add_argument(
+        "--cluster",
+        metavar="ADDRESS",
+        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --engine dask)",
+    )
+    p.add_argument("--out", type=Path, help="output directory (default: logs/sweeps/NAME/)")
+    p.add_argument("--mcap", action="store_true", help="write one MCAP log per case")
+    p.add_argument("--log-dir", type=Path, help="where per-case MCAP logs go (default: OUT/mcap)")
+    p.add_argument("--no-plot", action="store_true", help="write the table only")
+    p.add_argument(
+        "--dry-run", action="store_true", help="validate the file and list its cases; run nothing"
+    )
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="one JSON object per case per line, then one summary object",
+    )
+    p.set_defaults(handler=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    from btsmc.sweep import default_out_dir, load_sweep, plot_rmse, run_sweep, write_table
+
+    if args.jobs is not None and args.jobs < 1:
+        raise common.BadInput([f"--jobs: must be >= 1, not {args.jobs}"])
+    try:
+        sweep = load_sweep(Path(args.file))
+    except ScenarioError as exc:
+        raise common.BadInput([str(exc)]) from None
+    if args.dry_run:
+        return _dry_run(sweep, args.json)
+    out = args.out if args.out is not None else default_out_dir(sweep)
+    mcap_dir = (args.log_dir or out / "mcap") if args.mcap else None
+    bar = None
+    if common.show_progress(args.json):
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(sweep.tasks), desc=sweep.name, unit="case", file=sys.stderr)
+
+    def on_row(row: dict) -> None:
+        if bar is not None:
+            bar.update(1)
+        if args.json:
+            common.emit_json(row["_json"])
+
+    engine = "dask" if args.cluster else args.engine
+    try:
+        result = run_sweep(sweep, args.jobs, engine, args.cluster, mcap_dir, on_row)
+    finally:
+        if bar is not None:
+            bar.close()
+    write_table(result, out / f"{sweep.name}.csv")
+    if not args.no_plot:
+        plot_rmse(result, out / f"{sweep.name}_rmse.png")
+    summary = result.summary()
+    if args.json:
+        common.emit_json(summary)
+    else:
+        print(
+            f"{sweep.name}: {summary['cases']} cases ({summary['failed']} failed) on "
+            f"{summary['engine']} with {summary['workers']} workers in {summary['wall_s']:.2f} s: "
+            f"{summary['cases_per_min']:.1f} cases/min, {summary['steps_per_s']:.0f} steps/s",
+            flush=True,
+        )
+        print(f"table: {summary['table']}")
+        if summary["plot"]:
+            print(f"plot: {summary['plot']}")
+    for row in result.rows:
+        if row["status"] != "ok":
+            common.error(f"{args.file}: case {row['case']} {row['status']}: {row['message']}")
+    return common.EXIT_RUN_FAILED if result.failed else common.EXIT_OK
+
+
+def _dry_run(sweep, json_mode: bool) -> int:  # type: ignore[no-untyped-def]
+    if json_mode:
+        for t in sweep.tasks:
+            common.emit_json({"case": t.case, "params": t.values})
+        common.emit_json(
+            {"sweep": sweep.name, "cases": len(sweep.tasks), "steps": sweep.total_steps}
+        )
+        return common.EXIT_OK
+    print(f"{sweep.name}: {len(sweep.tasks)} cases, {sweep.total_steps} physics steps in all")
+    for t in sweep.tasks[:20]:
+        print(f"  case {t.case}: " + ", ".join(f"{k}={v!r}" for k, v in t.values.items()))
+    if len(sweep.tasks) > 20:
+        print(f"  ... and {len(sweep.tasks) - 20} more")
+    return common.EXIT_OK
