@@ -3,25 +3,18 @@
 from __future__ import annotations
 
 from btsmc.controllers.base import Controller
+from btsmc.controllers.btsmc import BTSMCController
 from btsmc.controllers.params import ControllerParams
 from btsmc.controllers.pid import PIDController
+from btsmc.controllers.smc import SMCController
 from btsmc.dynamics import ModelCoefficients
 from btsmc.vehicle import Vehicle
 
-CONTROLLERS: dict[str, type[Controller]] = {"pid": PIDController}
-
-try:  # registered by their own modules once they exist
-    from btsmc.controllers.smc import SMCController
-
-    CONTROLLERS["smc"] = SMCController
-except ImportError:  # pragma: no cover - during development only
-    pass
-try:
-    from btsmc.controllers.btsmc import BTSMCController
-
-    CONTROLLERS["btsmc"] = BTSMCController
-except ImportError:  # pragma: no cover
-    pass
+CONTROLLERS: dict[str, type[Controller]] = {
+    "pid": PIDController,
+    "smc": SMCController,
+    "btsmc": BTSMCController,
+}
 
 CONTROLLER_NAMES = ("btsmc", "smc", "pid")
 

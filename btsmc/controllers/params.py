@@ -57,15 +57,16 @@ class ControllerParams(BaseModel):
             return data
         out = dict(data)
         for name, field in cls.model_fields.items():
-            if name not in out or not _is_channels(field.annotation):
+            key = field.alias or name  # e.g. BTSMC's `lambda`, a Python keyword
+            if key not in out or not _is_channels(field.annotation):
                 continue
-            raw = out[name]
+            raw = out[key]
             if isinstance(raw, bool):
                 continue  # let the field's own type reject it
             if isinstance(raw, int | float):
-                out[name] = {c: raw for c in CHANNELS}
+                out[key] = {c: raw for c in CHANNELS}
             elif isinstance(raw, dict) and isinstance(field.default, Channels):
-                out[name] = {**field.default.model_dump(), **raw}
+                out[key] = {**field.default.model_dump(), **raw}
         return out
 
     def resolved(self) -> dict[str, Any]:
