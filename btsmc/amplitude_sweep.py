@@ -1,0 +1,162 @@
+"""The attitude-amplitude sweep of `btsmc compare --amplitudes` (issue 5): where the models part.
+
+For each amplitude A [rad], every sine reference on an attitude channel (phi, theta, psi) of the
+scenario gets amplitude A (its omega, phase and offset kept; z and non-sine references are left
+alone), and the scenario is compared on both plants (btsmc.compare.compare: closed loop, and
+open-loop replay each way). The table holds, per amplitude and channel, the closed-loop RMSE of
+each plant, their relative difference |RMSE_mujoco - RMSE_analytic| / RMSE_analytic, and the
+largest open-loop difference. `first_divergent_amplitude` is the smallest amplitude at which the
+relative RMSE difference of some channel reaches the limit (10 % by default).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from btsmc import CHANNELS
+from btsmc.compare import DEFAULT_THRESHOLD, Comparison, compare
+from btsmc.scenario import Scenario, SineRef
+
+DEFAULT_AMPLITUDES = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
+"""attitude amplitudes [rad] of the sweep"""
+DEFAULT_LIMIT = 0.10
+"""relative closed-loop RMSE difference at which the models are said to part"""
+ATTITUDE = ("phi", "theta", "psi")
+
+
+class NoSineReference(ValueError):
+    """The scenario has no sine reference on an attitude channel: nothing to sweep."""
+
+
+def sine_channels(scenario: Scenario) -> list[str]:
+    """The attitude channels whose reference is a sine."""
+    refs = scenario.spec.references
+    return [c for c in ATTITUDE if isinstance(getattr(refs, c), SineRef)]
+
+
+def with_attitude_amplitude(scenario: Scenario, amplitude: float) -> Scenario:
+    """The scenario with every attitude sine reference at `amplitude` [rad]; its name gets
+    '-a<amplitude>' (0.05 -> 'a0p05') so that logs and figures of a sweep do not collide."""
+    channels = sine_channels(scenario)
+    if not channels:
+        raise NoSineReference(
+            f"{scenario.path}: references: no attitude channel has a sine reference to sweep"
+        )
+    refs = scenario.spec.references
+    update = {c: getattr(refs, c).model_copy(update={"amplitude": amplitude}) for c in channels}
+    tag = f"{amplitude:g}".replace(".", "p").replace("-", "m")
+    spec = scenario.spec.model_copy(
+        update={"references": refs.model_copy(update=update), "name": f"{scenario.name}-a{tag}"}
+    )
+    return Scenario(spec, scenario.path, scenario.text, scenario.controller_params)
+
+
+@dataclass
+class SweepRow:
+    amplitude: float
+    comparison: Comparison
+
+    @property
+    def rmse(self) -> dict[str, dict[str, float]]:
+        return {p: r.metrics["rmse"] for p, r in self.comparison.closed_loop.items()}
+
+    @property
+    def relative(self) -> dict[str, float]:
+        return self.comparison.rmse_relative_difference()
+
+    def open_loop_max(self, target: str = "analytic") -> dict[str, float]:
+        div = self.comparison.open_loop[target].divergence()
+        return {c: float(div[c]["max_abs"]) for c in CHANNELS}  # type: ignore[arg-type]
+
+
+@dataclass
+class Sweep:
+    scenario: Scenario
+    rows: list[SweepRow] = field(default_factory=list)
+    limit: float = DEFAULT_LIMIT
+
+    @property
+    def amplitudes(self) -> list[float]:
+        return [r.amplitude for r in self.rows]
+
+    def first_divergent_amplitude(self, channels: Sequence[str] = CHANNELS) -> float | None:
+        """The smallest amplitude at which |RMSE_m - RMSE_a| / RMSE_a >= limit on any of
+        `channels` (None if none does)."""
+        for r in sorted(self.rows, key=lambda r: r.amplitude):
+            rel = r.relative
+            if any(rel[c] >= self.limit for c in channels):
+                return r.amplitude
+        return None
+
+    def arrays(self) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
+        """(rmse[plant] (k, 4), relative (k, 4), open-loop max |diff| on analytic (k, 4))."""
+        rmse = {
+            p: np.array([[r.rmse[p][c] for c in CHANNELS] for r in self.rows])
+            for p in ("analytic", "mujoco")
+        }
+        rel = np.array([[r.relative[c] for c in CHANNELS] for r in self.rows])
+        ol = np.array([[r.open_loop_max()[c] for c in CHANNELS] for r in self.rows])
+        return rmse, rel, ol
+
+    def table(self) -> str:
+        """A Markdown table: amplitude, per channel RMSE analytic / mujoco / relative difference,
+        and the open-loop largest attitude difference."""
+        head = "| A [rad] | " + " | ".join(
+            f"{c} RMSE an. | {c} RMSE mj. | {c} Δrel" for c in CHANNELS
+        )
+        head += " | open-loop max Δ att. [rad] | status |"
+        sep = "|" + "---|" * (2 + 3 * len(CHANNELS) + 1)
+        lines = [head, sep]
+        for r in self.rows:
+            rm, rel, ol = r.rmse, r.relative, r.open_loop_max()
+            cells = [f"{r.amplitude:g}"]
+            for c in CHANNELS:
+                cells += [f"{rm['analytic'][c]:.4g}", f"{rm['mujoco'][c]:.4g}", _pct(rel[c])]
+            cells.append(f"{max(ol[c] for c in ATTITUDE):.3g}")
+            cells.append(r.comparison.status)
+            lines.append("| " + " | ".join(cells) + " |")
+        return "\n".join(lines)
+
+    def as_json(self) -> dict[str, Any]:
+        first = self.first_divergent_amplitude()
+        return {
+            "scenario": self.scenario.name,
+            "sweep": {
+                "amplitudes": self.amplitudes,
+                "limit": self.limit,
+                "rmse": {p: [r.rmse[p] for r in self.rows] for p in ("analytic", "mujoco")},
+                "rmse_relative_difference": [
+                    {c: (v if math.isfinite(v) else None) for c, v in r.relative.items()}
+                    for r in self.rows
+                ],
+            },
+            "first_divergent_amplitude": first,
+            "first_divergent_amplitude_attitude": self.first_divergent_amplitude(ATTITUDE),
+        }
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.1f} %" if math.isfinite(x) else "inf"
+
+
+def amplitude_sweep(
+    scenario: Scenario,
+    amplitudes: Sequence[float] = DEFAULT_AMPLITUDES,
+    threshold: float = DEFAULT_THRESHOLD,
+    limit: float = DEFAULT_LIMIT,
+    on_row: Callable[[SweepRow], None] | None = None,
+) -> Sweep:
+    """Compare the plants at each amplitude; `on_row` hears of each row as it completes."""
+    sweep = Sweep(scenario, limit=limit)
+    for a in amplitudes:
+        comp = compare(with_attitude_amplitude(scenario, a), threshold=threshold)
+        row = SweepRow(a, comp)
+        sweep.rows.append(row)
+        if on_row is not None:
+            on_row(row)
+    return sweep

@@ -1,0 +1,165 @@
+"""Figures of `btsmc compare`: open-loop differences, closed-loop overlays, effects, the sweep.
+
+Small PNGs (dpi 100) named compare-<scenario>-<what>.png, written with matplotlib's Agg backend.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from btsmc import CHANNELS
+from btsmc.compare import (
+    DIVERGENCE_CHANNELS,
+    Comparison,
+    EffectResult,
+    figure_path,
+)
+
+DPI = 100
+UNITS = {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m", "x": "m", "y": "m"}
+COLOURS = {"analytic": "tab:blue", "mujoco": "tab:orange"}
+
+
+def _save(fig: plt.Figure, path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def open_loop_figure(comp: Comparison, directory: Path) -> Path:
+    """|difference| over time per channel, both replay directions, log scale, threshold line."""
+    fig, axes = plt.subplots(3, 2, figsize=(9, 7), sharex=True)
+    for i, (ax, c) in enumerate(zip(axes.T.flat, DIVERGENCE_CHANNELS, strict=True)):
+        for target, o in comp.open_loop.items():
+            d = np.abs(o.difference[:, i])
+            ax.semilogy(
+                o.t,
+                np.maximum(d, 1e-12),
+                color=COLOURS[target],
+                lw=0.8,
+                label=f"{o.source} commands on {target}",
+            )
+            thr = o.threshold
+        ax.axhline(thr, color="k", ls=":", lw=0.8, label=f"threshold {thr:g}")
+        ax.set_ylabel(f"|Δ{c}| [{UNITS[c]}]")
+        ax.grid(True, which="major", alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(f"{comp.scenario.name}: open-loop replay, difference between the plants")
+    return _save(fig, figure_path(directory, comp.scenario, "open-loop"))
+
+
+def closed_loop_figure(comp: Comparison, directory: Path) -> Path:
+    """Each channel of both closed-loop runs over the reference, and their tracking errors."""
+    fig, axes = plt.subplots(4, 2, figsize=(10, 8), sharex=True)
+    for i, c in enumerate(CHANNELS):
+        ax, ae = axes[i, 0], axes[i, 1]
+        for name, rec in comp.recordings.items():
+            ax.plot(rec.t, rec.x[:, i], color=COLOURS[name], lw=0.9, label=name)
+            ae.plot(rec.t, rec.error[:, i], color=COLOURS[name], lw=0.8, label=name)
+        rec = next(iter(comp.recordings.values()))
+        ax.plot(rec.t, rec.ref[:, i], "k--", lw=0.7, label="reference")
+        ax.set_ylabel(f"{c} [{UNITS[c]}]")
+        ae.set_ylabel(f"e_{c} [{UNITS[c]}]")
+        ax.grid(True, alpha=0.3)
+        ae.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(
+        f"{comp.scenario.name}: closed loop, {comp.scenario.controller} on both plants "
+        f"({comp.scenario.actuation})"
+    )
+    return _save(fig, figure_path(directory, comp.scenario, "closed-loop"))
+
+
+def xy_figure(comp: Comparison, directory: Path) -> Path:
+    """Top view of the uncontrolled x-y drift, closed loop (both plants) and open loop."""
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4))
+    for name, rec in comp.recordings.items():
+        axes[0].plot(rec.position[:, 0], rec.position[:, 1], color=COLOURS[name], label=name)
+    axes[0].set_title("closed loop")
+    for target, o in comp.open_loop.items():
+        axes[1].plot(
+            o.source_outputs[:, 4],
+            o.source_outputs[:, 5],
+            color=COLOURS[o.source],
+            label=f"{o.source} (closed loop)",
+        )
+        axes[1].plot(
+            o.target_outputs[:, 4],
+            o.target_outputs[:, 5],
+            color=COLOURS[target],
+            ls="--",
+            label=f"{target} replaying {o.source}",
+        )
+    axes[1].set_title("open loop")
+    for ax in axes:
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.axis("equal")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"{comp.scenario.name}: x-y drift (not controlled)")
+    return _save(fig, figure_path(directory, comp.scenario, "xy"))
+
+
+def effect_figure(result: EffectResult, scenario_name: str, directory: Path) -> Path:
+    """|difference| over time per channel for one isolated effect."""
+    fig, axes = plt.subplots(1, 1, figsize=(7, 3.2))
+    n = len(result.difference)
+    for i, c in enumerate(DIVERGENCE_CHANNELS):
+        d = np.abs(result.difference[:, i])
+        axes.semilogy(result.t[:n], np.maximum(d, 1e-14), lw=0.8, label=f"{c} [{UNITS[c]}]")
+    axes.axhline(result.threshold, color="k", ls=":", lw=0.8)
+    axes.set_xlabel("t [s]")
+    axes.set_ylabel("|difference|")
+    axes.set_title(f"{scenario_name}: {result.effect.title}", fontsize=9)
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize=7, ncol=3)
+    path = directory / f"compare-{scenario_name}-effect-{result.effect.key}.png"
+    return _save(fig, path)
+
+
+def sweep_figure(
+    scenario_name: str,
+    amplitudes: Sequence[float],
+    rmse: dict[str, np.ndarray],
+    relative: np.ndarray,
+    open_loop_max: np.ndarray,
+    directory: Path,
+    limit: float,
+) -> Path:
+    """Closed-loop RMSE of both plants, their relative difference, and the open-loop largest
+    difference, against the attitude amplitude. rmse[plant] and relative are (k, 4) in CHANNELS
+    order; open_loop_max is (k, 4) for the replay of MuJoCo's commands on the analytic plant."""
+    a = np.asarray(amplitudes)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for i, c in enumerate(CHANNELS):
+        colour = f"C{i}"
+        for name, ls in (("analytic", "-"), ("mujoco", "--")):
+            axes[0].semilogy(a, rmse[name][:, i], ls, color=colour, marker=".", label=f"{c} {name}")
+        axes[1].semilogy(a, np.maximum(relative[:, i], 1e-6), color=colour, marker=".", label=c)
+        axes[2].semilogy(
+            a, np.maximum(open_loop_max[:, i], 1e-12), color=colour, marker=".", label=c
+        )
+    axes[1].axhline(limit, color="k", ls=":", lw=0.8, label=f"{limit:.0%}")
+    axes[0].set_title("closed-loop RMSE")
+    axes[1].set_title("|RMSE_mujoco − RMSE_analytic| / RMSE_analytic")
+    axes[2].set_title("open loop: max |Δ| (MuJoCo commands on Eq. 12)")
+    for ax in axes:
+        ax.set_xlabel("attitude amplitude [rad]")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+    fig.suptitle(f"{scenario_name}: where the two models part")
+    return _save(fig, directory / f"compare-{scenario_name}-amplitude-sweep.png")
