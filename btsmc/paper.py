@@ -1,0 +1,308 @@
+"""The paper's four experiments with the three controllers, and Tables 2-3 beside the paper's.
+
+`run_paper` runs paper-step, paper-step-disturbed, paper-sine and paper-sine-disturbed (the
+bundled scenarios, SPEC.md Part A.8) with PID, SMC and BTSMC: 12 runs, each logged to MCAP by
+`btsmc.runner.run_scenario`. `rmse_table` prints Table 2 (step) or Table 3 (sine) with the
+paper's value and our/paper ratio in every cell (SPEC.md B§6); `improvement_lines` gives the
+paper's "average improvement" (the mean of the per-channel percentages, SPEC.md B§6);
+`further_metrics_table` the rest of RunMetrics (max |e|, overshoot, settling, effort,
+chattering, saturation).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from btsmc import CHANNELS
+from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
+from btsmc.recorders.memory import MemoryRecorder
+from btsmc.runner import run_scenario
+from btsmc.scenario import Scenario, load_scenario
+from btsmc.sim import RunResult
+from btsmc.vehicle import PROJECT_ROOT
+
+SCENARIO_DIR = PROJECT_ROOT / "scenarios"
+EXPERIMENT_FILES = {
+    "paper-step": "paper_step.yaml",
+    "paper-step-disturbed": "paper_step_disturbed.yaml",
+    "paper-sine": "paper_sine.yaml",
+    "paper-sine-disturbed": "paper_sine_disturbed.yaml",
+}
+EXPERIMENTS = tuple(EXPERIMENT_FILES)
+CONTROLLER_ORDER = ("pid", "smc", "btsmc")
+CONTROLLER_LABELS = {"pid": "PID", "smc": "SMC", "btsmc": "BTSMC"}
+
+PAPER_TABLE_2 = {
+    "pid": {"phi": 0.01335, "theta": 0.00593, "psi": 0.00981, "z": 0.00132},
+    "smc": {"phi": 0.01050, "theta": 0.00592, "psi": 0.00926, "z": 0.00117},
+    "btsmc": {"phi": 0.01028, "theta": 0.00583, "psi": 0.00732, "z": 0.00115},
+}
+"""Table 2 of the paper: RMSE of the step response (SPEC.md B§6)"""
+PAPER_TABLE_3 = {
+    "pid": {"phi": 1.16690, "theta": 1.44250, "psi": 1.94510, "z": 0.22968},
+    "smc": {"phi": 0.12071, "theta": 0.12393, "psi": 0.11346, "z": 0.20343},
+    "btsmc": {"phi": 0.05263, "theta": 0.05235, "psi": 0.00685, "z": 0.19168},
+}
+"""Table 3 of the paper: RMSE of the sinusoidal response (SPEC.md B§6)"""
+PAPER_TABLES = {"paper-step": ("Table 2", PAPER_TABLE_2), "paper-sine": ("Table 3", PAPER_TABLE_3)}
+PAPER_IMPROVEMENT = {
+    ("paper-step", "pid"): 15.74,
+    ("paper-step", "smc"): 6.57,
+    ("paper-sine", "pid"): 77.01,
+    ("paper-sine", "smc"): 53.47,
+}
+"""the paper's average BTSMC improvement [%], the mean of the per-channel percentages"""
+
+FIGURE_RATE_HZ = 1000.0
+"""samples per second kept in memory for the figures (the MCAP log keeps every sample)"""
+
+
+class DecimatedRecorder:
+    """Forwards every `every`-th sample to `inner` (a MemoryRecorder for figures), so that a
+    20 s run at 1e-4 s keeps 20,000 samples in memory rather than 200,000."""
+
+    def __init__(self, inner: Recorder, every: int) -> None:
+        self.inner = inner
+        self.every = max(1, every)
+        self._count = 0
+
+    def start(self, info: RunInfo) -> None:
+        self._count = 0
+        n = math.ceil(info.n_samples / self.every)
+        self.inner.start(
+            replace(info, n_samples=n, sample_period_s=info.sample_period_s * self.every)
+        )
+
+    def record(self, sample: Sample) -> None:
+        if self._count % self.every == 0:
+            self.inner.record(sample)
+        self._count += 1
+
+    def close(self, summary: RunSummary) -> None:
+        self.inner.close(summary)
+
+
+@dataclass
+class PaperRun:
+    """One of the 12 runs: which experiment, which controller, and its result."""
+
+    experiment: str
+    controller: str
+    scenario: Scenario
+    result: RunResult
+
+
+def load_experiments(directory: Path = SCENARIO_DIR) -> dict[str, Scenario]:
+    """The four bundled scenarios, by name (raises ScenarioError on a bad file)."""
+    return {name: load_scenario(directory / f) for name, f in EXPERIMENT_FILES.items()}
+
+
+def shortened(scenario: Scenario, duration_s: float | None, timestep_s: float | None) -> Scenario:
+    """The scenario with another duration and/or time step (quick looks; the tables need the
+    defaults). Disturbances starting after the new end simply never act."""
+    update: dict[str, Any] = {}
+    if duration_s is not None:
+        update["duration"] = duration_s
+    if timestep_s is not None:
+        update["timestep"] = timestep_s
+        update["control_period"] = None
+    if not update:
+        return scenario
+    spec = scenario.spec.model_copy(update=update)
+    return Scenario(spec, scenario.path, scenario.text, scenario.controller_params)
+
+
+def run_paper(
+    plant: str | None = None,
+    actuation: str | None = None,
+    log_dir: Path | None = None,
+    log: bool = True,
+    figures_dir: Path | None = None,
+    duration_s: float | None = None,
+    timestep_s: float | None = None,
+    on_run: Callable[[PaperRun], None] | None = None,
+    progress: Callable[[Scenario], Any] | None = None,
+    experiments: Sequence[str] = EXPERIMENTS,
+    controllers: Sequence[str] = CONTROLLER_ORDER,
+) -> list[PaperRun]:
+    """Run every experiment with every controller; write the figures when `figures_dir` is set.
+
+    `plant`/`actuation` override the files' (the paper's own setting is analytic/ideal).
+    `on_run` is told of each finished run; `progress(scenario)` may return a context manager
+    yielding a step-progress callback (the CLI's progress bar), or None.
+    """
+    from contextlib import nullcontext
+
+    scenarios = load_experiments()
+    runs: list[PaperRun] = []
+    for name in experiments:
+        recordings: dict[str, MemoryRecorder] = {}
+        for controller in controllers:
+            scenario = scenarios[name].with_overrides(plant, actuation, controller)
+            scenario = shortened(scenario, duration_s, timestep_s)
+            extra: list[Recorder] = []
+            if figures_dir is not None:
+                memory = MemoryRecorder()
+                every = round(1.0 / (FIGURE_RATE_HZ * scenario.control_period_s))
+                extra.append(DecimatedRecorder(memory, every))
+                recordings[controller] = memory
+            ctx = progress(scenario) if progress is not None else None
+            with ctx if ctx is not None else nullcontext() as bar:
+                result = run_scenario(
+                    scenario, log_dir, log=log, extra_recorders=extra, progress=bar
+                )
+            run = PaperRun(name, controller, scenario, result)
+            runs.append(run)
+            if on_run is not None:
+                on_run(run)
+            if result.status == "interrupted":
+                return runs
+        if figures_dir is not None:
+            from btsmc.figures import experiment_figures
+
+            first = scenarios[name].with_overrides(plant, actuation)
+            experiment_figures(
+                recordings, name, figures_dir, setting=f"{first.plant}, {first.actuation}"
+            )
+    return runs
+
+
+# --- tables ------------------------------------------------------------------------------------
+
+
+def _by_controller(runs: Sequence[PaperRun], experiment: str) -> dict[str, PaperRun]:
+    return {r.controller: r for r in runs if r.experiment == experiment}
+
+
+def ratio(ours: float, paper: float) -> float:
+    """ours / paper (inf when the paper's value is 0)."""
+    return ours / paper if paper else math.inf
+
+
+def rmse_table(runs: Sequence[PaperRun], experiment: str) -> str:
+    """RMSE per channel and controller; for paper-step and paper-sine each cell also holds the
+    paper's value (Table 2 or 3) and the ratio ours/paper."""
+    by = _by_controller(runs, experiment)
+    controllers = [c for c in CONTROLLER_ORDER if c in by]
+    title, paper = PAPER_TABLES.get(experiment, ("", None))
+    head = f"RMSE, {experiment}" + (
+        f" (paper's {title}: ours [paper, ours/paper])" if title else ""
+    )
+    width = 30 if paper else 12
+    lines = [
+        head,
+        f"{'channel':<8}" + "".join(f"{CONTROLLER_LABELS[c]:>{width}}" for c in controllers),
+    ]
+    for ch in CHANNELS:
+        cells = []
+        for c in controllers:
+            ours = by[c].result.metrics["rmse"][ch]
+            if paper:
+                p = paper[c][ch]
+                cells.append(f"{ours:.5f} [{p:.5f}, x{ratio(ours, p):.2f}]".rjust(width))
+            else:
+                cells.append(f"{ours:.5f}".rjust(width))
+        lines.append(f"{ch:<8}" + "".join(cells))
+    return "\n".join(lines)
+
+
+def improvement(runs: Sequence[PaperRun], experiment: str, baseline: str) -> float | None:
+    """BTSMC's average improvement over `baseline` [%]: the mean over channels of
+    (RMSE_baseline - RMSE_BTSMC) / RMSE_baseline, as the paper computes it (SPEC.md B§6)."""
+    by = _by_controller(runs, experiment)
+    if "btsmc" not in by or baseline not in by:
+        return None
+    ours = by["btsmc"].result.metrics["rmse"]
+    ref = by[baseline].result.metrics["rmse"]
+    return 100.0 * sum((ref[c] - ours[c]) / ref[c] for c in CHANNELS if ref[c]) / len(CHANNELS)
+
+
+def improvement_lines(runs: Sequence[PaperRun], experiment: str) -> list[str]:
+    out = []
+    for baseline in ("pid", "smc"):
+        value = improvement(runs, experiment, baseline)
+        if value is None:
+            continue
+        paper = PAPER_IMPROVEMENT.get((experiment, baseline))
+        line = f"BTSMC vs {CONTROLLER_LABELS[baseline]}: mean per-channel RMSE improvement {value:+.2f} %"
+        if paper is not None:
+            line += f" (paper {paper:+.2f} %)"
+        out.append(line)
+    return out
+
+
+def _fmt(value: Any, spec: str) -> str:
+    if value is None:
+        return "-"
+    return format(value, spec)
+
+
+def further_metrics_table(runs: Sequence[PaperRun], experiment: str) -> str:
+    """max |e|, overshoot [%], 2 % settling time [s], effort, chattering, per controller and
+    channel, and the share of samples with a saturated rotor."""
+    by = _by_controller(runs, experiment)
+    head = (
+        f"{'':<14}{'max|e|':>11}{'overshoot%':>12}{'settle[s]':>11}{'effort':>13}{'chatter/s':>13}"
+    )
+    lines = [f"further metrics, {experiment}", head]
+    for c in CONTROLLER_ORDER:
+        if c not in by:
+            continue
+        m = by[c].result.metrics
+        for ch in CHANNELS:
+            lines.append(
+                f"{CONTROLLER_LABELS[c] + ' ' + ch:<14}"
+                f"{_fmt(m['max_abs_error'][ch], '.4g'):>11}"
+                f"{_fmt(m['overshoot'].get(ch), '.3g'):>12}"
+                f"{_fmt(m['settling_time'].get(ch), '.3g'):>11}"
+                f"{_fmt(m['control_effort'][ch], '.4g'):>13}"
+                f"{_fmt(m['chattering'][ch], '.4g'):>13}"
+            )
+        share = m["saturation_share"]["any_rotor"]
+        status = by[c].result.status
+        lines.append(
+            f"{CONTROLLER_LABELS[c] + ' rotors':<14} saturated {100.0 * share:.1f} % of the time"
+            + (f"; run {status}: {by[c].result.message}" if status != "ok" else "")
+        )
+    return "\n".join(lines)
+
+
+def report(runs: Sequence[PaperRun]) -> str:
+    """The whole text report: for each experiment its RMSE table (with the paper's Tables 2-3),
+    the improvement lines and the further metrics."""
+    blocks = []
+    experiments = [e for e in EXPERIMENTS if any(r.experiment == e for r in runs)]
+    if runs:
+        s = runs[0].scenario
+        blocks.append(
+            f"btsmc paper: plant={s.plant} actuation={s.actuation} duration={s.duration_s:g} s "
+            f"timestep={s.timestep_s:g} s"
+        )
+    for e in experiments:
+        blocks.append(rmse_table(runs, e))
+        lines = improvement_lines(runs, e)
+        if lines:
+            blocks.append("\n".join(lines))
+        blocks.append(further_metrics_table(runs, e))
+    return "\n\n".join(blocks)
+
+
+def ratios(runs: Sequence[PaperRun]) -> dict[str, dict[str, dict[str, float]]]:
+    """{experiment: {controller: {channel: ours/paper}}} for paper-step and paper-sine."""
+    out: dict[str, dict[str, dict[str, float]]] = {}
+    for e, (_, paper) in PAPER_TABLES.items():
+        by = _by_controller(runs, e)
+        out[e] = {
+            c: {ch: ratio(by[c].result.metrics["rmse"][ch], paper[c][ch]) for ch in CHANNELS}
+            for c in CONTROLLER_ORDER
+            if c in by
+        }
+    return out
+
+
+def results_by_run(runs: Sequence[PaperRun]) -> Mapping[tuple[str, str], RunResult]:
+    return {(r.experiment, r.controller): r.result for r in runs}
