@@ -758,3 +758,13 @@ def plot_rmse(result: SweepResult, path: Path) -> Path | None:
 def default_out_dir(sweep: Sweep) -> Path:
     """logs/sweeps/<name>/ of the project."""
     return PROJECT_ROOT / "logs" / "sweeps" / sweep.name
+
+
+def scenario_with(path: Path | str, changes: Mapping[str, Any]) -> Scenario:
+    """The scenario file at `path` with scenario fields changed by dotted path (validated)."""
+    path = Path(path).resolve()
+    data = read_yaml(path).data
+    for key, value in changes.items():
+        set_path(data, key, value)
+    text = yaml.safe_dump(data, sort_keys=False)
+    return scenario_from_document(YamlDocument(data), str(path), path, text)

@@ -1,0 +1,235 @@
+"""Per-step speed and memory of the testbed, as ratios of a bare `mujoco.mj_step` loop (issue 7).
+
+Measured in one process, on the scenario's model (default: the bundled quadrotor through
+scenarios/paper_step.yaml, BTSMC), at the scenario's time step, interleaved and best of
+--repeat (the machine is shared; the best run is the least disturbed one):
+
+  bare mj_step            mujoco.mj_step on the same model and time step, rotors at hover
+  MuJoCo, no log          closed loop (reference, controller, mixer, plant, metrics), no recorder
+  MuJoCo, MCAP log        the same with full MCAP logging (every control step) to a temp dir
+  analytic, no log        the closed loop on the analytic plant (Eq. 12, RK4)
+
+Targets (issue 7): MuJoCo + MCAP >= 0.33 of bare; MCAP on / off >= 0.8. Peak memory: the peak
+resident set of a fresh process flying a 10 s and a 600 s MuJoCo run with full MCAP logging, at
+--memory-timestep (default 1e-3 s, so that the 600 s run is 600,000 steps); target: the 600 s
+run's peak <= 1.2 x the 10 s run's.
+
+Usage: .venv/bin/python benchmarks/bench_step.py [--scenario FILE] [--seconds 2] [--repeat 3]
+       [--controller btsmc|smc|pid] [--no-memory] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import mujoco
+
+from btsmc.runner import run_scenario
+from btsmc.sim import simulate
+from btsmc.sweep import scenario_with
+from btsmc.vehicle import PROJECT_ROOT, load_model, vehicle_from_model
+
+DEFAULT_SCENARIO = PROJECT_ROOT / "scenarios" / "paper_step.yaml"
+TARGET_LOGGED_OVER_BARE = 0.33
+TARGET_LOG_ON_OVER_OFF = 0.8
+TARGET_MEMORY_RATIO = 1.2
+
+
+def bare_steps_per_s(model_path: Path, timestep_s: float, steps: int) -> float:
+    """mujoco.mj_step alone, rotors held at hover."""
+    model = load_model(model_path)
+    model.opt.timestep = timestep_s
+    data = mujoco.MjData(model)
+    vehicle = vehicle_from_model(model, model_path)
+    hover = vehicle.hover_speed_rad_s
+    data.ctrl[0:4] = hover * hover
+    data.ctrl[4:8] = [-s * hover for s in vehicle.yaw_signs]
+    mujoco.mj_forward(model, data)
+    step = mujoco.mj_step
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        step(model, data)
+    return steps / (time.perf_counter() - t0)
+
+
+def closed_loop_steps_per_s(scenario, log_dir: Path | None) -> float:  # type: ignore[no-untyped-def]
+    t0 = time.perf_counter()
+    if log_dir is None:
+        result = simulate(scenario)
+    else:
+        result = run_scenario(scenario, log_dir=log_dir, log=True)
+    wall = time.perf_counter() - t0
+    if result.status != "ok":
+        raise SystemExit(f"benchmark run {scenario.name} ended {result.status}: {result.message}")
+    return result.steps / wall
+
+
+def memory_child(args: argparse.Namespace) -> None:
+    """In a fresh process: one MuJoCo run with full MCAP logging; print peak RSS as JSON."""
+    changes = _changes(args, "mujoco", args.memory_child)
+    changes.update(timestep=args.memory_timestep, control_period=args.memory_timestep)
+    scenario = scenario_with(args.scenario, changes)
+    before = _rss_now_kib()
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        result = run_scenario(scenario, log_dir=Path(tmp), log=not args.no_log)
+        wall = time.perf_counter() - t0
+        size = sum(p.stat().st_size for p in Path(tmp).iterdir())
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux
+    print(
+        json.dumps(
+            {
+                "duration_s": args.memory_child,
+                "steps": result.steps,
+                "status": result.status,
+                "wall_s": wall,
+                "rss_before_run_kib": before,
+                "peak_rss_kib": peak,
+                "log_bytes": size,
+            }
+        )
+    )
+
+
+def _rss_now_kib() -> int:
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1])
+    return 0
+
+
+def _changes(args: argparse.Namespace, plant: str, duration: float) -> dict:
+    changes: dict = {"plant": plant, "duration": duration}
+    if args.controller:
+        changes["controller"] = {"type": args.controller}
+    if args.actuation:
+        changes["actuation"] = args.actuation
+    return changes
+
+
+def _scenario(args: argparse.Namespace, plant: str, duration: float):  # type: ignore[no-untyped-def]
+    return scenario_with(args.scenario, _changes(args, plant, duration))
+
+
+def measure_memory(args: argparse.Namespace, seconds: float) -> dict:
+    cmd = [
+        sys.executable,
+        __file__,
+        "--scenario",
+        str(args.scenario),
+        "--memory-child",
+        str(seconds),
+        "--memory-timestep",
+        str(args.memory_timestep),
+    ]
+    if args.controller:
+        cmd += ["--controller", args.controller]
+    if args.actuation:
+        cmd += ["--actuation", args.actuation]
+    if args.no_log:
+        cmd += ["--no-log"]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument("--scenario", type=Path, default=DEFAULT_SCENARIO)
+    p.add_argument("--controller", choices=("btsmc", "smc", "pid"), help="override the file's")
+    p.add_argument("--actuation", choices=("rotors", "ideal"), help="override the file's")
+    p.add_argument("--seconds", type=float, default=2.0, help="simulated time per timing run [s]")
+    p.add_argument("--repeat", type=int, default=3, help="timing runs per path (best is kept)")
+    p.add_argument("--no-memory", action="store_true", help="skip the peak-memory runs")
+    p.add_argument("--no-log", action="store_true", help="skip MCAP (timing row and memory runs)")
+    p.add_argument("--memory-timestep", type=float, default=1e-3, help="[s] for the memory runs")
+    p.add_argument("--memory-child", type=float, help=argparse.SUPPRESS)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    args = p.parse_args()
+    if args.memory_child is not None:
+        memory_child(args)
+        return
+
+    mujoco_run = _scenario(args, "mujoco", args.seconds)
+    analytic_run = _scenario(args, "analytic", args.seconds)
+    steps = mujoco_run.n_steps
+    rates: dict[str, float] = {"bare": 0.0, "mujoco": 0.0, "mujoco_mcap": 0.0, "analytic": 0.0}
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(args.repeat):
+            rates["bare"] = max(
+                rates["bare"],
+                bare_steps_per_s(mujoco_run.model_path, mujoco_run.timestep_s, steps),
+            )
+            rates["mujoco"] = max(rates["mujoco"], closed_loop_steps_per_s(mujoco_run, None))
+            if not args.no_log:
+                rates["mujoco_mcap"] = max(
+                    rates["mujoco_mcap"], closed_loop_steps_per_s(mujoco_run, Path(tmp))
+                )
+            rates["analytic"] = max(rates["analytic"], closed_loop_steps_per_s(analytic_run, None))
+    bare = rates["bare"]
+    report: dict = {
+        "scenario": mujoco_run.name,
+        "controller": mujoco_run.controller,
+        "actuation": mujoco_run.actuation,
+        "timestep_s": mujoco_run.timestep_s,
+        "steps_per_run": steps,
+        "repeat": args.repeat,
+        "steps_per_s": {k: round(v, 1) for k, v in rates.items()},
+        "ratio_to_bare": {k: round(v / bare, 4) for k, v in rates.items()},
+        "log_on_over_off": round(rates["mujoco_mcap"] / rates["mujoco"], 4),
+    }
+    if not args.no_memory:
+        short, long = measure_memory(args, 10.0), measure_memory(args, 600.0)
+        report["memory"] = {
+            "timestep_s": args.memory_timestep,
+            "run_10s": short,
+            "run_600s": long,
+            "peak_ratio": round(long["peak_rss_kib"] / short["peak_rss_kib"], 4),
+        }
+    if args.json:
+        print(json.dumps(report))
+        return
+    print(
+        f"scenario {report['scenario']}: controller {report['controller']}, actuation "
+        f"{report['actuation']}, dt {report['timestep_s']:g} s, {steps} steps per run, "
+        f"best of {args.repeat}"
+    )
+    names = {
+        "bare": "bare mujoco.mj_step",
+        "mujoco": "closed loop, MuJoCo, no log",
+        "mujoco_mcap": "closed loop, MuJoCo, MCAP log",
+        "analytic": "closed loop, analytic, no log",
+    }
+    print(f"{'path':<34}{'steps/s':>12}{'x bare':>10}")
+    for key, label in names.items():
+        print(f"{label:<34}{rates[key]:>12.0f}{rates[key] / bare:>10.3f}")
+    ok = "ok" if report["ratio_to_bare"]["mujoco_mcap"] >= TARGET_LOGGED_OVER_BARE else "MISSED"
+    print(
+        f"MuJoCo + MCAP / bare: {report['ratio_to_bare']['mujoco_mcap']:.3f} (target >= {TARGET_LOGGED_OVER_BARE}: {ok})"
+    )
+    ok = "ok" if report["log_on_over_off"] >= TARGET_LOG_ON_OVER_OFF else "MISSED"
+    print(
+        f"MCAP log on / off:    {report['log_on_over_off']:.3f} (target >= {TARGET_LOG_ON_OVER_OFF}: {ok})"
+    )
+    if "memory" in report:
+        mem = report["memory"]
+        for key in ("run_10s", "run_600s"):
+            m = mem[key]
+            print(
+                f"peak RSS, {m['duration_s']:g} s run ({m['steps']} steps, MCAP {m['log_bytes'] / 2**20:.1f} MiB): "
+                f"{m['peak_rss_kib'] / 1024:.1f} MiB (before the run {m['rss_before_run_kib'] / 1024:.1f} MiB)"
+            )
+        ok = "ok" if mem["peak_ratio"] <= TARGET_MEMORY_RATIO else "MISSED"
+        print(
+            f"peak memory 600 s / 10 s: {mem['peak_ratio']:.3f} (target <= {TARGET_MEMORY_RATIO}: {ok})"
+        )
+
+
+if __name__ == "__main__":
+    main()
