@@ -137,6 +137,9 @@ class Sweep:
             },
             "first_divergent_amplitude": first,
             "first_divergent_amplitude_attitude": self.first_divergent_amplitude(ATTITUDE),
+            "first_divergent_amplitude_by_channel": {
+                c: self.first_divergent_amplitude((c,)) for c in CHANNELS
+            },
         }
 
 

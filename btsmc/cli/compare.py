@@ -282,6 +282,11 @@ def _sweep(scenario: Any, amplitudes: list[float], args: argparse.Namespace) -> 
             f"first amplitude with a closed-loop RMSE difference >= {100 * args.limit:.0f} %: "
             + (f"{first:g} rad" if first is not None else "none in the sweep")
         )
+        by_channel = ", ".join(
+            f"{c} {a:g}" if a is not None else f"{c} none"
+            for c, a in sweep.as_json()["first_divergent_amplitude_by_channel"].items()
+        )
+        print(f"per channel [rad]: {by_channel}")
         for f in figures:
             print(f"figure: {f}")
     failed = [r for r in sweep.rows if r.comparison.status == "failed"]

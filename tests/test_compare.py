@@ -1,0 +1,202 @@
+"""`btsmc compare` (issue 5): the divergence numbers, the amplitude sweep, the CLI contract."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from btsmc.amplitude_sweep import NoSineReference, Sweep, SweepRow, with_attitude_amplitude
+from btsmc.compare import DIVERGENCE_CHANNELS, divergence, rmse_relative_difference
+from btsmc.scenario import SineRef, load_scenario
+from tests.conftest import run_cli, write_scenario
+
+SINE = """\
+version: 1
+name: cmp-sine
+duration: {duration}
+timestep: 0.001
+plant: analytic
+actuation: {actuation}
+controller:
+  type: pid
+references:
+  phi:   {{type: sine, amplitude: 1.0, omega: 0.5}}
+  theta: {{type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}}
+  psi:   {{type: sine, amplitude: 1.0, omega: 1.0}}
+  z:     {{type: ramp, slope: 0.2}}
+disturbances:
+  - {{channel: phi, type: step, start: 0.1, magnitude: 0.05}}
+"""
+
+
+def sine_file(tmp_path, duration=0.5, actuation="ideal"):
+    path = tmp_path / "cmp-sine.yaml"
+    path.write_text(SINE.format(duration=duration, actuation=actuation))
+    return path
+
+
+def test_divergence_numbers():
+    t = np.arange(5) * 0.1
+    a = np.zeros((5, 6))
+    b = np.zeros((5, 6))
+    b[:, 0] = [0.0, 0.005, 0.02, -0.03, 0.0]  # phi: crosses 0.01 at t = 0.2
+    b[:, 3] = 0.004  # z: never crosses
+    div = divergence(t, a, b, threshold=0.01)
+    assert set(div) == set(DIVERGENCE_CHANNELS)
+    assert div["phi"]["max_abs"] == pytest.approx(0.03)
+    assert div["phi"]["rms"] == pytest.approx(math.sqrt((0.005**2 + 0.02**2 + 0.03**2) / 5))
+    assert div["phi"]["t_exceed"] == pytest.approx(0.2)
+    assert div["z"]["t_exceed"] is None and div["z"]["rms"] == pytest.approx(0.004)
+    # a replay that stopped early is compared over the samples it has
+    short = divergence(t, a[:2], b, threshold=0.01)
+    assert short["phi"]["max_abs"] == pytest.approx(0.005)
+
+
+def test_relative_rmse_difference():
+    a = {"rmse": {"phi": 0.1, "theta": 0.2, "psi": 0.0, "z": 0.0}}
+    m = {"rmse": {"phi": 0.11, "theta": 0.1, "psi": 0.0, "z": 1.0}}
+    rel = rmse_relative_difference(a, m)
+    assert rel["phi"] == pytest.approx(0.1) and rel["theta"] == pytest.approx(0.5)
+    assert rel["psi"] == 0.0 and rel["z"] == math.inf
+
+
+def test_amplitude_is_set_on_attitude_sines_only(tmp_path):
+    s = load_scenario(sine_file(tmp_path))
+    t = with_attitude_amplitude(s, 0.05)
+    refs = t.spec.references
+    for c in ("phi", "theta", "psi"):
+        r = getattr(refs, c)
+        assert isinstance(r, SineRef) and r.amplitude == 0.05
+    assert refs.theta.phase == pytest.approx(math.pi / 2) and refs.psi.omega == 1.0
+    assert refs.z == s.spec.references.z
+    assert t.name == "cmp-sine-a0p05"
+    assert t.references()(0.0).value[1] == pytest.approx(0.05)  # theta = 0.05 cos(0)
+    step = load_scenario(write_scenario(tmp_path))
+    with pytest.raises(NoSineReference):
+        with_attitude_amplitude(step, 0.1)
+
+
+def test_first_divergent_amplitude_is_the_smallest_past_the_limit():
+    class Fake:
+        def __init__(self, rel):
+            self._rel = rel
+
+        def rmse_relative_difference(self):
+            return self._rel
+
+    rows = [
+        SweepRow(0.5, Fake({"phi": 0.2, "theta": 0.0, "psi": 0.0, "z": 0.0})),  # type: ignore[arg-type]
+        SweepRow(0.1, Fake({"phi": 0.01, "theta": 0.0, "psi": 0.0, "z": 0.0})),  # type: ignore[arg-type]
+        SweepRow(0.3, Fake({"phi": 0.09, "theta": 0.0, "psi": 0.12, "z": 0.0})),  # type: ignore[arg-type]
+    ]
+    sweep = Sweep(scenario=None, rows=rows, limit=0.1)  # type: ignore[arg-type]
+    assert sweep.first_divergent_amplitude() == 0.3
+    assert sweep.first_divergent_amplitude(("phi",)) == 0.5
+    assert sweep.first_divergent_amplitude(("theta",)) is None
+
+
+def test_cli_json_has_open_and_closed_loop_for_both_plants(tmp_path):
+    path = sine_file(tmp_path)
+    figs = tmp_path / "figs"
+    proc = run_cli("compare", str(path), "--json", "--no-log", "--figures", str(figs))
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert len(lines) == 1
+    out = json.loads(lines[0])
+    assert out["scenario"] == "cmp-sine" and out["controller"] == "pid"
+    assert out["actuation"] == "ideal" and out["status"] == "ok"
+    for part in ("open_loop", "closed_loop"):
+        assert {"analytic", "mujoco"} <= set(out[part])
+    for target, source in (("analytic", "mujoco"), ("mujoco", "analytic")):
+        o = out["open_loop"][target]
+        assert o["source"] == source and o["replayed"] == "u" and o["samples"] == 500
+        assert set(o["divergence"]) == set(DIVERGENCE_CHANNELS)
+        for d in o["divergence"].values():
+            assert d["max_abs"] >= d["rms"] >= 0.0
+    for plant in ("analytic", "mujoco"):
+        c = out["closed_loop"][plant]
+        assert c["status"] == "ok" and c["steps"] == 500
+        assert set(c["metrics"]["rmse"]) == {"phi", "theta", "psi", "z"}
+    assert set(out["rmse_relative_difference"]) == {"phi", "theta", "psi", "z"}
+    for name in ("open-loop", "closed-loop", "xy"):
+        png = figs / f"compare-cmp-sine-{name}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert proc.stderr == ""
+
+
+def test_cli_options_override_the_file(tmp_path):
+    path = sine_file(tmp_path, duration=0.2)
+    proc = run_cli(
+        "compare", str(path), "--json", "--no-log", "--actuation", "rotors", "--controller", "smc"
+    )
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["actuation"] == "rotors" and out["controller"] == "smc"
+    assert out["open_loop"]["analytic"]["replayed"] == "omega_sq"
+
+
+def test_cli_readable_report_names_both_directions(tmp_path):
+    proc = run_cli("compare", str(sine_file(tmp_path, duration=0.2)), "--no-log")
+    assert proc.returncode == 0, proc.stderr
+    assert "closed loop" in proc.stdout
+    assert "mujoco's u1..u4 replayed on analytic" in proc.stdout
+    assert "analytic's u1..u4 replayed on mujoco" in proc.stdout
+
+
+def test_cli_amplitude_sweep(tmp_path):
+    path = sine_file(tmp_path, duration=0.2)
+    figs = tmp_path / "figs"
+    proc = run_cli(
+        "compare",
+        str(path),
+        "--json",
+        "--no-log",
+        "--amplitudes",
+        "0.05,0.5",
+        "--figures",
+        str(figs),
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert len(lines) == 3
+    assert [r["amplitude"] for r in lines[:2]] == [0.05, 0.5]
+    for r in lines[:2]:
+        assert {"analytic", "mujoco"} <= set(r["open_loop"]) and "closed_loop" in r
+    summary = lines[2]
+    assert summary["sweep"]["amplitudes"] == [0.05, 0.5]
+    assert "first_divergent_amplitude" in summary
+    assert (figs / "compare-cmp-sine-amplitude-sweep.png").is_file()
+    table = (figs / "compare-cmp-sine-amplitude-sweep.md").read_text()
+    assert table.count("\n") == 4  # header, rule, two rows
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--amplitudes", "0.1,abc"], "--amplitudes: 'abc' is not a number"),
+        (["--amplitudes", "0.1,-1"], "must be a positive amplitude"),
+    ],
+)
+def test_cli_bad_amplitudes_exit_2(tmp_path, args, needle):
+    proc = run_cli("compare", str(sine_file(tmp_path)), "--no-log", *args)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [proc.stderr.strip()]
+    assert needle in proc.stderr and proc.stdout == ""
+
+
+def test_cli_sweep_of_a_scenario_without_sines_is_bad_input(tmp_path):
+    path = write_scenario(tmp_path, duration=0.2)
+    proc = run_cli("compare", str(path), "--no-log", "--amplitudes")
+    assert proc.returncode == 2
+    assert str(path) in proc.stderr and "no attitude channel has a sine" in proc.stderr
+
+
+def test_cli_bad_scenario_exit_2(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("version: 1\nname: x\n")
+    proc = run_cli("compare", str(bad), "--json")
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert str(bad) in proc.stderr
