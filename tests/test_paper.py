@@ -1,0 +1,150 @@
+"""`btsmc paper` and what it reports: the further metrics, the paper's improvement arithmetic,
+the command's JSON lines, tables and figures."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from btsmc import CHANNELS
+from btsmc.metrics import RunMetrics
+from btsmc.paper import (
+    PAPER_IMPROVEMENT,
+    PAPER_TABLE_2,
+    PAPER_TABLE_3,
+    PaperRun,
+    improvement,
+    load_experiments,
+    rmse_table,
+)
+from btsmc.scenario import load_scenario
+from btsmc.sim import RunResult
+from tests.conftest import run_cli
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+
+
+def test_further_metrics_on_a_known_response():
+    """A first-order step response, tau = 0.1 s: no overshoot, 2 % settling at tau ln 50; a
+    constant plus alternating input: known effort and total variation."""
+    scenario = load_scenario(SCENARIOS / "paper_step.yaml")
+    finals = (0.18, 0.10, 0.15, 0.02)
+    m = RunMetrics(scenario)
+    h, tau, n = 1e-3, 0.1, 2000
+    for k in range(n):
+        t = k * h
+        x = tuple(f * (1.0 - math.exp(-t / tau)) for f in finals)
+        u = (13.7, 1.0 if k % 2 else -1.0, 2.0, 0.0)  # u1 (z), u2 (phi), u3 (theta), u4 (psi)
+        m.add(t, x, finals, u, saturated=k < 500)  # type: ignore[arg-type]
+    r = m.result()
+    for c in CHANNELS:
+        assert r["overshoot"][c] == 0.0
+        assert r["settling_time"][c] == pytest.approx(tau * math.log(50.0), abs=2e-3)
+    assert r["control_effort"]["z"] == pytest.approx(13.7**2 * n * h, rel=1e-9)
+    assert r["control_effort"]["phi"] == pytest.approx(n * h, rel=1e-9)
+    assert r["control_effort"]["theta"] == pytest.approx(4.0 * n * h, rel=1e-9)
+    assert r["chattering"]["phi"] == pytest.approx(2.0 * (n - 1) / (n * h), rel=1e-9)
+    assert r["chattering"]["theta"] == 0.0
+    assert r["saturation_share"] == {"any_rotor": 0.25}
+    # an overshooting response, and one that never settles
+    m = RunMetrics(scenario)
+    for k in range(n):
+        t = k * h
+        x = (0.18 * (1.0 + 0.5 * math.sin(0.75 * math.pi * t)), 0.1, 0.15, 0.0)
+        m.add(t, x, finals, (0.0, 0.0, 0.0, 0.0), saturated=False)  # type: ignore[arg-type]
+    r = m.result()
+    assert r["overshoot"]["phi"] == pytest.approx(50.0, rel=1e-3)
+    assert r["settling_time"]["phi"] is None and r["settling_time"]["z"] is None
+    assert r["settling_time"]["theta"] == 0.0
+    # a run without step references has no step metrics
+    sine = RunMetrics(load_scenario(SCENARIOS / "paper_sine.yaml"))
+    sine.add(0.0, (0.0,) * 4, (0.0,) * 4, (0.0,) * 4, False)  # type: ignore[arg-type]
+    assert sine.result()["overshoot"] == {} and sine.result()["settling_time"] == {}
+
+
+def fake_runs(table: dict[str, dict[str, float]], experiment: str) -> list[PaperRun]:
+    scenario = load_experiments()[experiment]
+    return [
+        PaperRun(
+            experiment,
+            c,
+            scenario,
+            RunResult(experiment, "analytic", "ideal", c, "ok", 1, 0.0, {"rmse": table[c]}),
+        )
+        for c in table
+    ]
+
+
+@pytest.mark.parametrize(
+    ("experiment", "table"), [("paper-step", PAPER_TABLE_2), ("paper-sine", PAPER_TABLE_3)]
+)
+def test_improvement_reproduces_the_papers_averages(experiment, table):
+    """The paper's 'average' is the mean of the per-channel percentages (SPEC.md B§6)."""
+    runs = fake_runs(table, experiment)
+    for baseline in ("pid", "smc"):
+        got = improvement(runs, experiment, baseline)
+        assert got == pytest.approx(PAPER_IMPROVEMENT[(experiment, baseline)], abs=0.006)
+    text = rmse_table(runs, experiment)
+    assert text.count("x1.00]") == 12  # each cell: ours [paper, ratio 1]
+
+
+def test_cli_paper_json_and_figures(tmp_path):
+    figures = tmp_path / "figs"
+    proc = run_cli(
+        "paper",
+        "--no-log",
+        "--json",
+        "--duration",
+        "0.2",
+        "--timestep",
+        "0.001",
+        "--figures",
+        str(figures),
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert len(lines) == 12
+    seen = {(o["scenario"], o["controller"]) for o in lines}
+    assert seen == {
+        (e, c)
+        for e in ("paper-step", "paper-step-disturbed", "paper-sine", "paper-sine-disturbed")
+        for c in ("pid", "smc", "btsmc")
+    }
+    for o in lines:
+        assert set(o) >= {"scenario", "plant", "actuation", "controller", "status", "log"}
+        assert (o["plant"], o["actuation"], o["status"], o["steps"]) == (
+            "analytic",
+            "ideal",
+            "ok",
+            200,
+        )
+        m = o["metrics"]
+        assert set(m) >= {"rmse", "max_abs_error", "control_effort", "chattering"}
+        assert set(m["saturation_share"]) == {"any_rotor"}
+        steps = o["scenario"].startswith("paper-step")
+        assert set(m["overshoot"]) == (set(CHANNELS) if steps else set())
+    pngs = sorted(p.name for p in figures.glob("*.png"))
+    assert len(pngs) == 12 and "paper-step_tracking.png" in pngs
+    assert all((figures / p).stat().st_size > 10_000 for p in pngs)
+
+
+def test_cli_paper_tables_and_bad_input(tmp_path):
+    proc = run_cli(
+        "paper", "--no-log", "--plant", "mujoco", "--actuation", "rotors", "--duration", "0.1",
+        "--timestep", "0.001",
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    out = proc.stdout
+    assert "plant=mujoco actuation=rotors" in out
+    assert "RMSE, paper-step (paper's Table 2" in out
+    assert "RMSE, paper-sine (paper's Table 3" in out
+    assert "[0.01028, x" in out and "[0.19168, x" in out  # the paper's BTSMC cells
+    assert "saturated" in out and "further metrics, paper-sine-disturbed" in out
+    bad = run_cli("paper", "--no-log", "--duration", "-1")
+    assert bad.returncode == 2
+    assert bad.stderr.strip().splitlines() == [
+        "btsmc paper: --duration: must be a positive number, not -1.0"
+    ]
