@@ -23,14 +23,14 @@ def run_scenario(
 ) -> RunResult:
     """Run `scenario`, logging it to MCAP under `log_dir` (default: the scenario's log dir)."""
     recorders: list[Recorder] = list(extra_recorders)
-    log_path: Path | None = None
+    mcap = None
     if log:
         from btsmc.recorders.mcap import McapRecorder, log_file_name
 
         directory = log_dir if log_dir is not None else scenario.log_dir
-        log_path = directory / log_file_name(scenario)
-        recorders.insert(0, McapRecorder(log_path))
+        mcap = McapRecorder(directory / log_file_name(scenario))
+        recorders.insert(0, mcap)
     result = simulate(scenario, recorders, progress=progress, should_stop=should_stop)
-    if log_path is not None:
-        result.log = str(log_path)
+    if mcap is not None and mcap.log.closed:
+        result.log = str(mcap.path)
     return result
