@@ -57,6 +57,7 @@ DIAGNOSTICS_PER_CHANNEL = (
     "u_eq",  # Eq. 22
     "u_sw",  # Eq. 23
 )
+N_DIAGNOSTICS = len(DIAGNOSTICS_PER_CHANNEL)
 
 
 class BTSMCParams(ControllerParams):
@@ -154,7 +155,6 @@ class BTSMCController(Controller):
         self._a = p.a.as_tuple()
         self._b = p.b.as_tuple()
         self._p = tuple(1.0 - 2.0 * beta for beta in p.beta.as_tuple())  # exponent 1 - 2 beta
-        self._half = tuple(beta == 0.5 for beta in p.beta.as_tuple())
         self._core = tuple(p.core_value(c) for c in CHANNELS)
         self._k = p.k.as_tuple()
         self._kappa = p.kappa.as_tuple()
@@ -176,6 +176,27 @@ class BTSMCController(Controller):
                 getattr(p.sigma, c),
             )
             for c in CHANNELS
+        )
+        # everything a channel's law needs, unpacked once per call (the loop's fast path)
+        self._constants = tuple(
+            (
+                self._a[i],
+                self._b[i],
+                self._lam[i],
+                self._p[i],
+                self._core[i],
+                self._p[i] == 0.0 and self._core[i] == 0.0,
+                self._k[i],
+                self._inv_layer[i],
+                self._kappa[i],
+                self._rho[i],
+                self._mu[i],
+                self._half_mu[i],
+                self._eta[i],
+                self._known_f[i],
+                self.networks[i],
+            )
+            for i in range(4)
         )
         self.reset()
 
@@ -203,62 +224,65 @@ class BTSMCController(Controller):
         integral = self.integral
         switch_time = self.switch_time
         kind = self._switch_kind
+        guard = self._guard
         u = [0.0, 0.0, 0.0, 0.0]
-        n = len(DIAGNOSTICS_PER_CHANNEL)
-        for i in range(4):
+        j = 0
+        for i, consts in enumerate(self._constants):
+            a, b, lam, p, core, exact, k, inv_layer, kappa, rho, mu, half_mu, eta, f_known, net = (
+                consts
+            )
             e = x[i] - xd[i]
             de = dx[i] - dxd[i]
-            a, b, lam = self._a[i], self._b[i], self._lam[i]
             # Eq. 18 and Eq. 20
             decay = b * math.exp(-lam * t) if b != 0.0 else 0.0
-            sg, slope = sig_power(e, self._p[i], self._core[i])
+            if exact:  # beta = 1/2, no core: sig^0 = sign(e), slope 0
+                sg = 1.0 if e > 0.0 else (-1.0 if e < 0.0 else 0.0)
+                slope = 0.0
+            else:
+                sg, slope = sig_power(e, p, core)
             s = a * e + decay * sg + de
             zeta = decay * (slope * de - lam * sg)
-            # the RBF estimate of f_i (Eq. 27 network)
-            net = self.networks[i]
-            f_hat = net.estimate(e, de) + self._known_f[i]
+            # the RBF estimate with the weights before this step, then Eq. 27 (corrected sign)
+            f_net, w_norm = net.estimate_and_adapt(e, de, s, dt)
+            f_hat = f_net + f_known
             # Eq. 22
-            u_eq = (
-                -a * de
-                - zeta
-                + ddxd[i]
-                - f_hat
-                - self._k[i] * switching(kind, s, self._inv_layer[i])
-            ) / gains[i]
+            if kind == 0:
+                sw = 1.0 if s > 0.0 else (-1.0 if s < 0.0 else 0.0)
+            else:
+                sw = switching(kind, s, inv_layer)
+            u_eq = (-a * de - zeta + ddxd[i] - f_hat - k * sw) / gains[i]
             # Eq. 24-25 with the t_a rule of SPEC.md B§3.4
             abs_s = abs(s)
-            mu = self._mu[i]
             ta = switch_time[i]
             if (
                 ta is None
-                and abs_s <= self._half_mu[i]
-                and (not self._half[i] or 2.0 * decay <= self._half_mu[i])
+                and abs_s <= half_mu
+                and (p != 0.0 or 2.0 * decay <= half_mu)  # the beta = 1/2 jump condition
             ):
                 ta = switch_time[i] = t
             if ta is not None and t >= ta:
-                varpi = barrier_gain(s, mu, self._eta[i], self._guard)
+                varpi = barrier_gain(s, mu, eta, guard)
                 if abs_s >= mu:
                     self.barrier_exits[i] += 1
             else:
-                varpi = self._kappa[i] * t + self._rho[i]
+                varpi = kappa * t + rho
             # Eq. 23: super-twisting with the integral state v
             sgn_s = 1.0 if s > 0.0 else (-1.0 if s < 0.0 else 0.0)
             v = integral[i]
             u_sw = -varpi * math.sqrt(abs_s) * sgn_s + v
             integral[i] = v - dt * varpi * varpi * sgn_s
-            # Eq. 26, then Eq. 27 (corrected sign)
+            # Eq. 26
             u[i] = u_eq + u_sw
-            net.adapt(s, dt)
-            j = i * n
             diag[j] = s
             diag[j + 1] = zeta
             diag[j + 2] = varpi
             diag[j + 3] = v
             diag[j + 4] = ta if ta is not None else -1.0
-            diag[j + 5] = net.weights_norm()
+            diag[j + 5] = w_norm
             diag[j + 6] = f_hat
             diag[j + 7] = mu - abs_s
             diag[j + 8] = float(self.barrier_exits[i])
             diag[j + 9] = u_eq
             diag[j + 10] = u_sw
+            j += N_DIAGNOSTICS
         return (u[3], u[0], u[1], u[2])

@@ -66,6 +66,27 @@ class RBFNetwork:
         for j in range(self.nodes):
             w[j] += g * (s * basis[j] - leak * w[j])
 
+    def estimate_and_adapt(self, x1: float, x2: float, s: float, dt: float) -> tuple[float, float]:
+        """`estimate` then `adapt` in one pass (s does not depend on f_hat): returns f_hat with
+        the weights before the step, and ||W_hat|| after it. The control loop's fast path."""
+        k = self._inv_two_b2
+        g = self.gamma * dt
+        leak = self.sigma
+        w, basis = self.weights, self.basis
+        f = 0.0
+        norm_sq = 0.0
+        for j, c in enumerate(self.centres):
+            d1 = x1 - c
+            d2 = x2 - c
+            sj = math.exp(-(d1 * d1 + d2 * d2) * k)
+            basis[j] = sj
+            wj = w[j]
+            f += wj * sj
+            wj += g * (s * sj - leak * wj)
+            w[j] = wj
+            norm_sq += wj * wj
+        return f, math.sqrt(norm_sq)
+
     def weights_norm(self) -> float:
         """||W_hat||_2."""
         return math.sqrt(sum(x * x for x in self.weights))
