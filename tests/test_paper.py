@@ -91,11 +91,12 @@ def test_improvement_reproduces_the_papers_averages(experiment, table):
     assert text.count("x1.00]") == 12  # each cell: ours [paper, ratio 1]
 
 
-def test_cli_paper_json_and_figures(tmp_path):
-    figures = tmp_path / "figs"
+def test_cli_paper_json_logs_and_figures(tmp_path):
+    figures, logs = tmp_path / "figs", tmp_path / "logs"
     proc = run_cli(
         "paper",
-        "--no-log",
+        "--log-dir",
+        str(logs),
         "--json",
         "--duration",
         "0.2",
@@ -126,6 +127,9 @@ def test_cli_paper_json_and_figures(tmp_path):
         assert set(m["saturation_share"]) == {"any_rotor"}
         steps = o["scenario"].startswith("paper-step")
         assert set(m["overshoot"]) == (set(CHANNELS) if steps else set())
+    written = sorted(logs.glob("*.mcap"))
+    assert len(written) == 12
+    assert sorted(o["log"] for o in lines) == [str(p) for p in written]
     pngs = sorted(p.name for p in figures.glob("*.png"))
     assert len(pngs) == 12 and "paper-step_tracking.png" in pngs
     assert all((figures / p).stat().st_size > 10_000 for p in pngs)
