@@ -1,15 +1,47 @@
 """Numeric health of the run, checked once per physics step (ARCHITECTURE.md, errors at the edge).
 
-A state that is not finite, or that runs away past these bounds, ends the run with exit 3:
+A fault ends the run within the step it shows up in: status 'failed', exit 3, the log written up
+to that point and closed, and one line naming the simulated time and the channel:
 
-  |phi|, |theta| (any value is finite; angles are not bounded), |psi| <= 1e4 rad
-  angular rates |phi'|, |theta'|, |psi'| <= 1e3 rad/s   (about 160 turns per second)
-  |x|, |y|, |z| <= 1e4 m;  |x'|, |y'|, |z'| <= 1e3 m/s
+    t=0.412000 s: phi_rate ran away: |1013.2| rad/s >= 1000
+
+The runaway bounds. A run that crosses one has left any meaning (the vehicle is tumbling or
+falling away) long before the floats overflow; the bounds sit far outside every flight the
+paper's scenarios fly (|angle| < 1.5 rad, |rate| < 30 rad/s, |z| < 10 m), so a healthy run never
+meets them, and close enough that the run ends in milliseconds of simulated time once the state
+diverges, before a non-finite value can reach the log or the controller:
+
+  every channel and rate                  finite (not NaN, not +-inf)
+  |phi'|, |theta'|, |psi'|  < MAX_RATE_RAD_S   = 1e3 rad/s  (about 160 turns per second)
+  |psi|                     < MAX_YAW_RAD      = 1e4 rad    (1600 turns: a yaw spin-up)
+  |z|                       < MAX_POSITION_M   = 1e4 m
+  |z'|                      < MAX_SPEED_M_S    = 1e3 m/s    (three times the speed of sound)
+  phi, theta                finite only: the Euler angles are wrapped, so they cannot run away
+                            (their rates can, and are bounded)
+
+x and y are neither controlled nor bounded (the paper's loop has no x-y channel); they are logged.
+
+MuJoCo's own warnings. MuJoCo checks its state in every step: a NaN, infinite or huge (> 1e10)
+position (mjWARN_BADQPOS), velocity (BADQVEL) or acceleration (BADQACC) makes it reset the data
+to the model's initial state, and a bad control (BADCTRL) is set to zero, both silently apart
+from a printed warning. Either would let the run go on from a state it never reached, so any of
+the four ends the run like a runaway, naming the quantity (qpos, qvel, qacc, ctrl) and the
+degree of freedom or actuator. `install_mujoco_warning_handler()` routes MuJoCo's warning text
+here (instead of stdout and a MUJOCO_LOG.TXT file in the working directory); the MuJoCo plant
+makes one cheap test per step, `MUJOCO_WARNINGS.count != self._warnings_seen`, and calls
+`mujoco_fault()` only when a warning came. Other warnings (inertia, contact or constraint
+buffers full) do not end the run: each becomes one line on stderr.
+
+The analytic plant's RK4 cannot reset itself: a stage that overflows (math.cos(inf) raises) is
+turned into the same kind of HealthError by `overflow_fault()`.
 """
 
 from __future__ import annotations
 
 import math
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any
 
 from btsmc.state import State
 
@@ -56,3 +88,126 @@ def _explain(s: State) -> None:
         if abs(value) >= bound:
             raise HealthError(f"t={s.t:.6f} s: {name} ran away: |{value:.6g}| {unit} >= {bound:g}")
     raise HealthError(f"t={s.t:.6f} s: the state is not finite")
+
+
+# --- MuJoCo's warnings -------------------------------------------------------------------------
+
+
+class _MujocoWarnings:
+    """Every warning MuJoCo raised in this process: `count` of them and the latest texts."""
+
+    __slots__ = ("count", "installed", "texts")
+
+    def __init__(self) -> None:
+        self.count = 0
+        self.texts: list[str] = []
+        self.installed = False
+
+
+MUJOCO_WARNINGS = _MujocoWarnings()
+_KEEP_TEXTS = 100
+
+# the warnings that end a run, and the quantity each names
+_FATAL = {"mjWARN_BADQPOS": "qpos", "mjWARN_BADQVEL": "qvel", "mjWARN_BADQACC": "qacc"}
+
+
+def _on_mujoco_warning(text: str) -> None:
+    w = MUJOCO_WARNINGS
+    w.count += 1
+    w.texts.append(" ".join(text.split()))
+    del w.texts[:-_KEEP_TEXTS]
+
+
+def install_mujoco_warning_handler() -> int:
+    """Route MuJoCo's warnings to `MUJOCO_WARNINGS` (process-wide; idempotent) instead of
+    stdout and MUJOCO_LOG.TXT; return the warning count so far, a plant's starting point."""
+    if not MUJOCO_WARNINGS.installed:
+        import mujoco
+
+        mujoco.set_mju_user_warning(_on_mujoco_warning)
+        MUJOCO_WARNINGS.installed = True
+    return MUJOCO_WARNINGS.count
+
+
+def mujoco_fault(model: Any, data: Any, t: float, seen: int) -> int:
+    """Called by the MuJoCo plant after a step in which MuJoCo warned (the count moved past
+    `seen`): raise HealthError if `data` shows a numeric fault (bad qpos, qvel, qacc or ctrl) at
+    simulated time `t` [s]; otherwise print each new warning as one line on stderr and return
+    the new count, for the run to go on."""
+    import mujoco
+
+    warn = data.warning
+    for enum_name, quantity in _FATAL.items():
+        stat = warn[int(getattr(mujoco.mjtWarning, enum_name))]
+        if stat.number:
+            where = _dof_name(model, int(stat.lastinfo))
+            raise HealthError(
+                f"t={t:.6f} s: {quantity}: MuJoCo found a NaN, infinite or huge (> 1e10) value "
+                f"at {where} and reset its data ({enum_name})"
+            )
+    stat = warn[int(mujoco.mjtWarning.mjWARN_BADCTRL)]
+    if stat.number:
+        actuator = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, int(stat.lastinfo))
+        raise HealthError(
+            f"t={t:.6f} s: ctrl: the command of actuator {actuator or int(stat.lastinfo)} is NaN, "
+            "infinite or huge (> 1e10); MuJoCo zeroed it (mjWARN_BADCTRL)"
+        )
+    w = MUJOCO_WARNINGS
+    for text in w.texts[max(0, len(w.texts) - (w.count - seen)) :]:
+        print(f"btsmc: MuJoCo warning at t={t:.6f} s: {text}", file=sys.stderr, flush=True)
+    return w.count
+
+
+def _dof_name(model: Any, dof: int) -> str:
+    """'dof 3 (joint base_link_free, rotation x: channel phi)' and the like."""
+    import mujoco
+
+    if not 0 <= dof < model.nv:
+        return f"dof {dof}"
+    joint = int(model.dof_jntid[dof])
+    name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, joint) or f"#{joint}"
+    offset = dof - int(model.jnt_dofadr[joint])
+    if model.jnt_type[joint] == mujoco.mjtJoint.mjJNT_FREE:
+        axis = ("x", "y", "z", "rotation x", "rotation y", "rotation z")[offset]
+        channel = ("x", "y", "z", "phi", "theta", "psi")[offset]
+        return f"dof {dof} (joint {name}, {axis}: channel {channel})"
+    return f"dof {dof} (joint {name})"
+
+
+# --- the analytic plant ------------------------------------------------------------------------
+
+ANALYTIC_STATE_NAMES = (
+    "x",
+    "y",
+    "z",
+    "x_rate",
+    "y_rate",
+    "z_rate",
+    "phi",
+    "theta",
+    "psi",
+    "phi_rate",
+    "theta_rate",
+    "psi_rate",
+)
+
+
+def overflow_fault(
+    t: float,
+    x: Sequence[float],
+    rate: Callable[[Sequence[float]], Sequence[float]],
+    exc: Exception,
+) -> HealthError:
+    """The HealthError for an RK4 step of the analytic model that overflowed at time `t` [s]:
+    `x` is the 12-state the step started from (finite: it passed `check_state`), `rate(x)` its
+    time derivative; the component that changes fastest names the channel."""
+    try:
+        k = list(rate(x))
+    except (ValueError, OverflowError):
+        k = [math.inf if not math.isfinite(v) else 0.0 for v in x]
+    size = [abs(v) if math.isfinite(v) else math.inf for v in k]
+    i = max(range(len(size)), key=size.__getitem__)
+    return HealthError(
+        f"t={t:.6f} s: {ANALYTIC_STATE_NAMES[i]}: the analytic model overflowed within one "
+        f"step (its rate of change was {k[i]:.3g}; {exc})"
+    )

@@ -326,7 +326,8 @@ class Scenario:
         params = self.controller_params
         if controller is not None and controller != self.controller:
             cls = CONTROLLERS[controller].Params
-            kept = {k: v for k, v in self.spec.controller.params.items() if k in cls.model_fields}
+            names = {f.alias or n for n, f in cls.model_fields.items()}  # `lambda` for `lam`
+            kept = {k: v for k, v in self.spec.controller.params.items() if k in names}
             update["controller"] = ControllerSpec(type=controller, params=kept)  # type: ignore[arg-type]
             params = validate_params(cls, kept, str(self.path) if self.path else self.name)
         spec = self.spec.model_copy(update=update)
@@ -505,6 +506,7 @@ def validate_params(
     doc = doc if doc is not None else YamlDocument({"controller": {"params": raw}})
     data = dict(raw)
     for name, info in params_cls.model_fields.items():
+        name = info.alias or name
         kind, value = info.annotation, data.get(name)
         if isinstance(kind, type) and issubclass(kind, Enum) and isinstance(value, str):
             choices = [str(m.value) for m in kind]
@@ -549,6 +551,11 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
                     f" ({ratio:.6g} steps)"
                 ),
             )
+    if spec.log.dir is not None:
+        base = Path(file).parent
+        log_dir = base / spec.log.dir
+        if log_dir.exists() and not log_dir.is_dir():
+            fail(("log", "dir"), f"{str(log_dir)!r} exists and is not a directory")
     control_rate = 1.0 / (period or spec.timestep)
     if spec.log.rate is not None and spec.log.rate > control_rate * (1 + TIME_TOLERANCE):
         fail(

@@ -173,7 +173,8 @@ def simulate(
     except HealthError as exc:
         status, message, exit_code = "failed", str(exc), 3
     except RunStopped:
-        status, message, exit_code = "interrupted", "stopped by a signal", 130
+        status, exit_code = "interrupted", getattr(should_stop, "exit_code", 130)  # cli/signals
+        message = getattr(should_stop, "reason", "") or "stopped by a signal"
     finally:
         wall = time.perf_counter() - wall0
         summary = RunSummary(status, steps, wall, metrics.result(), message, exit_code)

@@ -52,6 +52,12 @@ def load_all(files: Iterable[str]) -> list[Scenario]:
     return scenarios
 
 
+def check_log_dir(log_dir: Path | None) -> None:
+    """--log-dir must be a directory or not exist yet (it is then created): else bad input."""
+    if log_dir is not None and log_dir.exists() and not log_dir.is_dir():
+        raise BadInput([f"{log_dir}: --log-dir: exists and is not a directory"])
+
+
 def show_progress(json_mode: bool) -> bool:
     """A progress bar only for a person at a terminal: not under --json, not into a pipe."""
     return not json_mode and sys.stderr.isatty()

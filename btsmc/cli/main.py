@@ -9,10 +9,11 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
 
 from btsmc import __version__
-from btsmc.cli import common
+from btsmc.cli import signals  # light: installed before the heavy imports of the commands
 
 COMMANDS = ("run", "validate", "paper", "compare", "report", "recover", "sweep")
 
@@ -37,6 +38,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line `argv`; return the exit status. A signal before or between runs
+    ends the program with 130 (SIGINT) or 143 (SIGTERM) and one line, never a traceback."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("btsmc: interrupted by SIGINT (exit 130)", file=sys.stderr, flush=True)
+        return signals.exit_code_for(signal.SIGINT)
+    except signals.Terminated:
+        print("btsmc: terminated by SIGTERM (exit 143)", file=sys.stderr, flush=True)
+        return signals.exit_code_for(signal.SIGTERM)
+
+
+def _main(argv: list[str] | None) -> int:
+    from btsmc.cli import common
+
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -45,9 +61,6 @@ def main(argv: list[str] | None = None) -> int:
         for line in exc.lines:
             common.error(line)
         return common.EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        common.error("btsmc: interrupted")
-        return common.EXIT_SIGINT
     except BrokenPipeError:
         return common.EXIT_OK
     except Exception as exc:  # a bug: one line, the traceback only on request
@@ -60,6 +73,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def entry() -> None:
+    signals.install_process_defaults()
     sys.exit(main())
 
 

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from btsmc.cli import common
+from btsmc.cli import common, signals
 from btsmc.runner import run_scenario
+from btsmc.scenario import ScenarioError
 from btsmc.sim import RunResult
 
 
@@ -33,22 +34,48 @@ def describe(result: RunResult) -> str:
     return "\n".join(lines)
 
 
+def stopped_where(result: RunResult | None) -> str:
+    """Where a signal stopped a multi-run command, for its one line on stderr."""
+    if result is None:
+        return "before the first run"
+    if result.status == "interrupted":
+        log = f"; its log is closed: {result.log}" if result.log else ""
+        return f"{result.scenario} stopped after {result.steps} steps{log}"
+    return f"after {result.scenario}; no further run started"
+
+
 def main(args: argparse.Namespace) -> int:
     scenarios = common.load_all(args.files)
+    try:  # an override the file's parameters do not suit is bad input too, found before any run
+        scenarios = [
+            s.with_overrides(args.plant, args.actuation, args.controller) for s in scenarios
+        ]
+    except ScenarioError as exc:
+        raise common.BadInput([str(exc)]) from None
+    common.check_log_dir(args.log_dir)
     status = common.EXIT_OK
-    for scenario in scenarios:
-        scenario = scenario.with_overrides(args.plant, args.actuation, args.controller)
-        label = f"{scenario.name} [{scenario.plant}/{scenario.controller}]"
-        with common.progress_bar(scenario.n_steps, label, common.show_progress(args.json)) as bar:
-            result = run_scenario(scenario, args.log_dir, log=not args.no_log, progress=bar)
-        if args.json:
-            common.emit_json(result.as_json())
-        else:
-            print(describe(result), flush=True)
-            print(flush=True)
-        if result.status == "failed":
-            common.error(f"{scenario.path}: run failed: {result.message}")
-            status = max(status, common.EXIT_RUN_FAILED)
-        elif result.status == "interrupted":
-            return result.exit_code
+    result: RunResult | None = None
+    with signals.handled() as stop:
+        for scenario in scenarios:
+            if stop.requested():
+                break  # a signal between runs: start no other run
+            label = f"{scenario.name} [{scenario.plant}/{scenario.controller}]"
+            show = common.show_progress(args.json)
+            with common.progress_bar(scenario.n_steps, label, show) as bar:
+                result = run_scenario(
+                    scenario, args.log_dir, log=not args.no_log, progress=bar, should_stop=stop
+                )
+            if args.json:
+                common.emit_json(result.as_json())
+            else:
+                print(describe(result), flush=True)
+                print(flush=True)
+            if result.status == "failed":
+                common.error(f"{scenario.path}: run failed: {result.message}")
+                status = max(status, common.EXIT_RUN_FAILED)
+            elif result.status == "interrupted":
+                break
+    if stop.requested():
+        signals.report(stop, stopped_where(result))
+        return stop.exit_code
     return status

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 
+from btsmc.health import overflow_fault
 from btsmc.plants.base import InitialState
 from btsmc.rotations import body_from_euler_rates, euler_rates_from_body, quat_from_euler
 from btsmc.state import Disturbance, State, Vec4
@@ -153,10 +154,14 @@ class AnalyticPlant:
         h = self.timestep_s
         x = self._x
         f = self.derivative
-        k1 = f(x, u1, tau, xi, disturbance)
-        k2 = f(tuple(a + 0.5 * h * b for a, b in zip(x, k1, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
-        k3 = f(tuple(a + 0.5 * h * b for a, b in zip(x, k2, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
-        k4 = f(tuple(a + h * b for a, b in zip(x, k3, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
+        try:  # a stage that overflows (cos(inf) raises) ends the run: btsmc/health.py
+            k1 = f(x, u1, tau, xi, disturbance)
+            k2 = f(tuple(a + 0.5 * h * b for a, b in zip(x, k1, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
+            k3 = f(tuple(a + 0.5 * h * b for a, b in zip(x, k2, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
+            k4 = f(tuple(a + h * b for a, b in zip(x, k3, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
+        except (ValueError, OverflowError) as exc:
+            rate = lambda y: f(y, u1, tau, xi, disturbance)  # noqa: E731
+            raise overflow_fault(self._t + h, x, rate, exc) from None
         h6 = h / 6.0
         self._x = tuple(
             a + h6 * (b + 2.0 * c + 2.0 * e + g)

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import mujoco
 
+from btsmc.health import MUJOCO_WARNINGS, install_mujoco_warning_handler, mujoco_fault
 from btsmc.plants.base import InitialState
 from btsmc.rotations import (
     body_from_euler_rates,
@@ -87,6 +88,13 @@ class MujocoPlant:
         self._kfd = self.vehicle.translational_drag
         self._kfa = self.vehicle.rotational_drag
         self.data = mujoco.MjData(model)
+        # views into MjData's buffers, made once (they stay valid: MjData never reallocates)
+        d = self.data
+        self._ctrl8 = d.ctrl[0:8]
+        self._qfrc6 = d.qfrc_applied[self._dof0 : self._dof0 + 6]
+        self._qpos7 = d.qpos[self._qpos0 : self._qpos0 + 7]
+        self._qvel = d.qvel
+        self._warnings_seen = install_mujoco_warning_handler()
         self._psi = 0.0
         self._state: State | None = None
 
@@ -116,21 +124,27 @@ class MujocoPlant:
 
     def step(self, omega_sq: Vec4, disturbance: Disturbance) -> State:
         d = self.data
-        ctrl = d.ctrl
-        ctrl[0:4] = omega_sq
+        w1, w2, w3, w4 = omega_sq
         s = self._spin_dir
-        ctrl[4] = s[0] * math.sqrt(omega_sq[0]) if omega_sq[0] > 0.0 else 0.0
-        ctrl[5] = s[1] * math.sqrt(omega_sq[1]) if omega_sq[1] > 0.0 else 0.0
-        ctrl[6] = s[2] * math.sqrt(omega_sq[2]) if omega_sq[2] > 0.0 else 0.0
-        ctrl[7] = s[3] * math.sqrt(omega_sq[3]) if omega_sq[3] > 0.0 else 0.0
+        sqrt = math.sqrt
+        # rotor thrust commands w_i^2, then the spin servos' signed rate targets, in one write
+        self._ctrl8[:] = (
+            w1,
+            w2,
+            w3,
+            w4,
+            s[0] * sqrt(w1) if w1 > 0.0 else 0.0,
+            s[1] * sqrt(w2) if w2 > 0.0 else 0.0,
+            s[2] * sqrt(w3) if w3 > 0.0 else 0.0,
+            s[3] * sqrt(w4) if w4 > 0.0 else 0.0,
+        )
         st = self._state
         assert st is not None
         vx, vy, vz = st.velocity
         p, q, r = st.body_rates
         kfd, kfa = self._kfd, self._kfa
         tx, ty, tz = disturbance.torque_body
-        v0 = self._dof0
-        d.qfrc_applied[v0 : v0 + 6] = (
+        self._qfrc6[:] = (
             -kfd[0] * vx,
             -kfd[1] * vy,
             -kfd[2] * vz + disturbance.force_z,
@@ -139,6 +153,10 @@ class MujocoPlant:
             -kfa[2] * r * abs(r) + tz,
         )
         mujoco.mj_step(self.model, d)
+        if MUJOCO_WARNINGS.count != self._warnings_seen:  # MuJoCo warned: btsmc/health.py
+            self._warnings_seen = mujoco_fault(
+                self.model, d, st.t + self.timestep_s, self._warnings_seen
+            )
         self._state = self._read()
         return self._state
 
@@ -148,29 +166,30 @@ class MujocoPlant:
         return self._state
 
     def _read(self) -> State:
-        d = self.data
-        q0, v0 = self._qpos0, self._dof0
-        px, py, pz, qw, qx, qy, qz = d.qpos[q0 : q0 + 7].tolist()
-        vx, vy, vz, p, q, r = d.qvel[v0 : v0 + 6].tolist()
+        px, py, pz, qw, qx, qy, qz = self._qpos7.tolist()
+        qv = self._qvel.tolist()
+        v0 = self._dof0
+        vx, vy, vz, p, q, r = qv[v0 : v0 + 6]
         phi, theta, psi = euler_from_quat(qx, qy, qz, qw)
         psi = unwrap(psi, self._psi)
         self._psi = psi
         dphi, dtheta, dpsi = euler_rates_from_body(phi, theta, p, q, r)
-        qv = d.qvel
         sd = self._spin_dofs
+        # positional, in State's field order (t, phi, theta, psi, their rates, z, z_rate,
+        # position, velocity, quat_xyzw, body_rates, rotor_speeds): faster than keywords
         return State(
-            t=d.time,
-            phi=phi,
-            theta=theta,
-            psi=psi,
-            phi_rate=dphi,
-            theta_rate=dtheta,
-            psi_rate=dpsi,
-            z=pz,
-            z_rate=vz,
-            position=(px, py, pz),
-            velocity=(vx, vy, vz),
-            quat_xyzw=(qx, qy, qz, qw),
-            body_rates=(p, q, r),
-            rotor_speeds=(abs(qv[sd[0]]), abs(qv[sd[1]]), abs(qv[sd[2]]), abs(qv[sd[3]])),
+            self.data.time,
+            phi,
+            theta,
+            psi,
+            dphi,
+            dtheta,
+            dpsi,
+            pz,
+            vz,
+            (px, py, pz),
+            (vx, vy, vz),
+            (qx, qy, qz, qw),
+            (p, q, r),
+            (abs(qv[sd[0]]), abs(qv[sd[1]]), abs(qv[sd[2]]), abs(qv[sd[3]])),
         )

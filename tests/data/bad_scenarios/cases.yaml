@@ -60,6 +60,9 @@ list_for_mapping.yaml:
 list_for_params.yaml:
   field: controller.params
   message: must be a mapping
+log_dir_is_file.yaml:
+  field: log.dir
+  message: not a directory
 log_rate_too_fast.yaml:
   field: log.rate
   message: faster than the control rate
