@@ -13,7 +13,7 @@ limits off (`ideal` actuation, SPEC.md Part A.2) w_i^2 may be negative: the plan
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -22,8 +22,7 @@ from btsmc.state import Vec4
 from btsmc.vehicle import Vehicle
 
 
-@dataclass(frozen=True, slots=True)
-class MixerOutput:
+class MixerOutput(NamedTuple):
     """What the mixer hands the plant, and what it had to give up.
 
     omega_sq: w_i^2 [rad^2/s^2] to apply (negative only with limits off).
@@ -41,7 +40,8 @@ class MixerOutput:
 
     @property
     def any_saturated(self) -> bool:
-        return any(self.saturated)
+        s = self.saturated
+        return s[0] or s[1] or s[2] or s[3]
 
 
 class Mixer:
@@ -75,6 +75,8 @@ class Mixer:
         self._kp = kp
         self._cd = cd
         self._signs = s
+        self._unsaturated = (False, False, False, False)
+        self._nothing_lost = (0.0, 0.0, 0.0, 0.0)
 
     def to_omega_sq(self, u: Vec4) -> Vec4:
         """Eq. 11 in closed form, unclamped: w_i^2 [rad^2/s^2] for (u1..u4)."""
@@ -100,22 +102,47 @@ class Mixer:
         )
 
     def __call__(self, u: Vec4) -> MixerOutput:
-        """Map a command to rotor speeds, within the rotors' limits when they are on."""
-        requested = self.to_omega_sq(u)
+        """Map a command to rotor speeds, within the rotors' limits when they are on.
+
+        Scalar and unrolled (it runs every control step): the same arithmetic as `to_omega_sq`,
+        clamping to [0, w_max^2] (NaN passes through, as min(max(w, 0), hi) lets it) and `to_u`.
+        """
+        u1, u2, u3, u4 = u
+        a, b, c = u1 * self._a, self._b, u4 * self._c
+        s = self._signs
+        r1 = a - u2 * b + c * s[0]
+        r2 = a - u3 * b + c * s[1]
+        r3 = a + u2 * b + c * s[2]
+        r4 = a + u3 * b + c * s[3]
         if not self.limits:
-            applied = requested
-            saturated = (False, False, False, False)
-            lost = (0.0, 0.0, 0.0, 0.0)
+            w1, w2, w3, w4 = r1, r2, r3, r4
+            saturated = self._unsaturated
+            lost = self._nothing_lost
         else:
             hi = self.omega_sq_max
-            applied = tuple(min(max(w, 0.0), hi) for w in requested)  # type: ignore[assignment]
-            lost = tuple(r - a for r, a in zip(requested, applied, strict=True))  # type: ignore[assignment]
-            saturated = tuple(x != 0.0 for x in lost)  # type: ignore[assignment]
-        speeds = tuple(math.sqrt(w) if w > 0.0 else 0.0 for w in applied)
+            w1 = hi if r1 > hi else (0.0 if r1 < 0.0 else r1)
+            w2 = hi if r2 > hi else (0.0 if r2 < 0.0 else r2)
+            w3 = hi if r3 > hi else (0.0 if r3 < 0.0 else r3)
+            w4 = hi if r4 > hi else (0.0 if r4 < 0.0 else r4)
+            l1, l2, l3, l4 = r1 - w1, r2 - w2, r3 - w3, r4 - w4
+            lost = (l1, l2, l3, l4)
+            saturated = (l1 != 0.0, l2 != 0.0, l3 != 0.0, l4 != 0.0)
+        sqrt = math.sqrt
+        kp, cd = self._kp, self._cd
         return MixerOutput(
-            omega_sq=applied,
-            rotor_speeds=speeds,  # type: ignore[arg-type]
-            realised_u=self.to_u(applied),
-            saturated=saturated,
-            saturation=lost,
+            (w1, w2, w3, w4),
+            (
+                sqrt(w1) if w1 > 0.0 else 0.0,
+                sqrt(w2) if w2 > 0.0 else 0.0,
+                sqrt(w3) if w3 > 0.0 else 0.0,
+                sqrt(w4) if w4 > 0.0 else 0.0,
+            ),
+            (
+                kp * (w1 + w2 + w3 + w4),
+                kp * (w3 - w1),
+                kp * (w4 - w2),
+                cd * (s[0] * w1 + s[1] * w2 + s[2] * w3 + s[3] * w4),
+            ),
+            saturated,
+            lost,
         )

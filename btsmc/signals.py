@@ -80,13 +80,13 @@ class ReferenceSet:
 
     def __init__(self, signals: dict[str, Signal]) -> None:
         self.signals = tuple(signals[c] for c in CHANNELS)
+        self._at = tuple(s.at for s in self.signals)
 
     def __call__(self, t: float) -> Reference:
-        a, b, c, d = (s.at(t) for s in self.signals)
+        at_phi, at_theta, at_psi, at_z = self._at
+        a, b, c, d = at_phi(t), at_theta(t), at_psi(t), at_z(t)
         return Reference(
-            value=(a[0], b[0], c[0], d[0]),
-            rate=(a[1], b[1], c[1], d[1]),
-            accel=(a[2], b[2], c[2], d[2]),
+            (a[0], b[0], c[0], d[0]), (a[1], b[1], c[1], d[1]), (a[2], b[2], c[2], d[2])
         )
 
 
@@ -121,6 +121,8 @@ class DisturbanceSet:
         self.seed = seed
         self._index = {c: i for i, c in enumerate(CHANNELS)}
         self._noisy = tuple(p for p in self.pushes if p.kind == "noise")
+        # per push, once: (channel index, kind, start, end, the push)
+        self._plan = tuple((self._index[p.channel], p.kind, p.start, p.end, p) for p in self.pushes)
         self.reset()
 
     def reset(self) -> None:
@@ -144,21 +146,25 @@ class DisturbanceSet:
         if not self.pushes:
             return _ZERO
         total = [0.0, 0.0, 0.0, 0.0]
-        draws = self._draw() if self._noisy else None
+        draws = self._draw().tolist() if self._noisy else None
         k = 0
-        for p in self.pushes:
-            if p.kind == "noise":
-                value = p.std * float(draws[k]) if draws is not None else 0.0
+        active = False
+        for index, kind, start, end, p in self._plan:
+            if kind == "noise":
+                value = p.std * draws[k] if draws is not None else 0.0
                 k += 1
-                if not p.start <= t < p.end:
+                if not start <= t < end:
                     continue
-            elif not p.start <= t < p.end:
+            elif not start <= t < end:
                 continue
-            elif p.kind == "sine":
-                value = p.amplitude * math.sin(p.omega * (t - p.start) + p.phase)
+            elif kind == "sine":
+                value = p.amplitude * math.sin(p.omega * (t - start) + p.phase)
             else:
                 value = p.magnitude
-            total[self._index[p.channel]] += value
+            total[index] += value
+            active = True
+        if not active:  # nothing acts yet: the same zeros, without a new value
+            return _ZERO
         return Disturbance((total[0], total[1], total[2]), total[3])
 
 

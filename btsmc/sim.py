@@ -143,17 +143,25 @@ def simulate(
         diagnostics = controller.diagnostics
         record = [r.record for r in started]
         control_count = 0
-        mix = None
+        omega_sq = (0.0, 0.0, 0.0, 0.0)
+        # the per-step path: bound methods looked up once (benchmarks/bench_step.py, issue 7)
+        plant_step = plant.step
+        add_metrics = metrics.add
+        check = check_state
         for chunk0 in range(0, n_steps, CHUNK_STEPS):
             if should_stop is not None and should_stop():
                 raise RunStopped
             for n in range(chunk0, min(chunk0 + CHUNK_STEPS, n_steps)):
                 t = n * dt
+                # one disturbance value per step: the one the plant gets is the one logged
+                # (noise draws one value per step, logging on or off)
+                dist = disturbances(t)
                 if n % sub == 0:
                     ref = references(t)
                     u = controller(t, state, ref)
                     mix = mixer(u)
-                    metrics.add(
+                    omega_sq = mix.omega_sq
+                    add_metrics(
                         t,
                         (state.phi, state.theta, state.psi, state.z),
                         ref.value,
@@ -161,13 +169,13 @@ def simulate(
                         mix.any_saturated,
                     )
                     if record and control_count % log_sub == 0:
-                        sample = Sample(t, state, ref, u, mix, disturbances(t), diagnostics)
+                        sample = Sample(t, state, ref, u, mix, dist, diagnostics)
                         for rec_fn in record:
                             rec_fn(sample)
                     control_count += 1
-                state = plant.step(mix.omega_sq, disturbances(t))  # type: ignore[union-attr]
+                state = plant_step(omega_sq, dist)
                 steps = n + 1
-                check_state(state)
+                check(state)
             if progress is not None:
                 progress(steps)
     except HealthError as exc:

@@ -2,18 +2,20 @@
 
 State is a value (ARCHITECTURE.md): the plant returns it, the controller reads it, the recorder
 logs it. The controller never reads MuJoCo's MjData.
+
+The three are immutable NamedTuples rather than frozen dataclasses: the loop makes a State every
+physics step, and a NamedTuple is built several times faster (benchmarks/bench_step.py, issue 7).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 
 
-@dataclass(frozen=True, slots=True)
-class State:
+class State(NamedTuple):
     """Vehicle state at time `t` (SPEC.md Part A.4).
 
     The controlled channels are ZYX Euler angles (phi roll about x, theta pitch about y, psi yaw
@@ -52,8 +54,7 @@ class State:
         return (self.phi_rate, self.theta_rate, self.psi_rate, self.z_rate)
 
 
-@dataclass(frozen=True, slots=True)
-class Reference:
+class Reference(NamedTuple):
     """The reference of every channel at one instant, in CHANNELS order (phi, theta, psi, z).
 
     Angles in rad, z in m; `rate` and `accel` are the first and second time derivatives.
@@ -64,8 +65,7 @@ class Reference:
     accel: Vec4
 
 
-@dataclass(frozen=True, slots=True)
-class Disturbance:
+class Disturbance(NamedTuple):
     """A physical push in SI units (SCENARIOS.md): body-frame torques and a world-frame z force.
 
     torque_body: (tau_x, tau_y, tau_z) [N m] about the body axes (channels phi, theta, psi).

@@ -149,24 +149,101 @@ class AnalyticPlant:
             d * kp * (w4 - w2),
             cd * (sg[0] * w1 + sg[1] * w2 + sg[2] * w3 + sg[3] * w4),
         )
-        speeds = tuple(math.sqrt(w) if w > 0.0 else 0.0 for w in omega_sq)
+        sqrt = math.sqrt
+        speeds = (
+            sqrt(w1) if w1 > 0.0 else 0.0,
+            sqrt(w2) if w2 > 0.0 else 0.0,
+            sqrt(w3) if w3 > 0.0 else 0.0,
+            sqrt(w4) if w4 > 0.0 else 0.0,
+        )
         xi = self._gyro_sign * (speeds[0] - speeds[1] + speeds[2] - speeds[3])  # Xi-bar, Eq. 9
         h = self.timestep_s
+        hh = 0.5 * h
         x = self._x
         f = self.derivative
+        # classic RK4, unrolled over the 12 states (the same arithmetic as a + 0.5 h k, and
+        # x + h/6 (k1 + 2 k2 + 2 k3 + k4), term by term): no per-stage generators
+        x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
         try:  # a stage that overflows (cos(inf) raises) ends the run: btsmc/health.py
-            k1 = f(x, u1, tau, xi, disturbance)
-            k2 = f(tuple(a + 0.5 * h * b for a, b in zip(x, k1, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
-            k3 = f(tuple(a + 0.5 * h * b for a, b in zip(x, k2, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
-            k4 = f(tuple(a + h * b for a, b in zip(x, k3, strict=True)), u1, tau, xi, disturbance)  # type: ignore[arg-type]
+            a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = f(x, u1, tau, xi, disturbance)
+            b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = f(
+                (
+                    x0 + hh * a0,
+                    x1 + hh * a1,
+                    x2 + hh * a2,
+                    x3 + hh * a3,
+                    x4 + hh * a4,
+                    x5 + hh * a5,
+                    x6 + hh * a6,
+                    x7 + hh * a7,
+                    x8 + hh * a8,
+                    x9 + hh * a9,
+                    x10 + hh * a10,
+                    x11 + hh * a11,
+                ),
+                u1,
+                tau,
+                xi,
+                disturbance,
+            )
+            c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = f(
+                (
+                    x0 + hh * b0,
+                    x1 + hh * b1,
+                    x2 + hh * b2,
+                    x3 + hh * b3,
+                    x4 + hh * b4,
+                    x5 + hh * b5,
+                    x6 + hh * b6,
+                    x7 + hh * b7,
+                    x8 + hh * b8,
+                    x9 + hh * b9,
+                    x10 + hh * b10,
+                    x11 + hh * b11,
+                ),
+                u1,
+                tau,
+                xi,
+                disturbance,
+            )
+            d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = f(
+                (
+                    x0 + h * c0,
+                    x1 + h * c1,
+                    x2 + h * c2,
+                    x3 + h * c3,
+                    x4 + h * c4,
+                    x5 + h * c5,
+                    x6 + h * c6,
+                    x7 + h * c7,
+                    x8 + h * c8,
+                    x9 + h * c9,
+                    x10 + h * c10,
+                    x11 + h * c11,
+                ),
+                u1,
+                tau,
+                xi,
+                disturbance,
+            )
         except (ValueError, OverflowError) as exc:
             rate = lambda y: f(y, u1, tau, xi, disturbance)  # noqa: E731
             raise overflow_fault(self._t + h, x, rate, exc) from None
         h6 = h / 6.0
-        self._x = tuple(
-            a + h6 * (b + 2.0 * c + 2.0 * e + g)
-            for a, b, c, e, g in zip(x, k1, k2, k3, k4, strict=True)
-        )  # type: ignore[assignment]
+        self._x = (
+            x0 + h6 * (a0 + 2.0 * b0 + 2.0 * c0 + d0),
+            x1 + h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1),
+            x2 + h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2),
+            x3 + h6 * (a3 + 2.0 * b3 + 2.0 * c3 + d3),
+            x4 + h6 * (a4 + 2.0 * b4 + 2.0 * c4 + d4),
+            x5 + h6 * (a5 + 2.0 * b5 + 2.0 * c5 + d5),
+            x6 + h6 * (a6 + 2.0 * b6 + 2.0 * c6 + d6),
+            x7 + h6 * (a7 + 2.0 * b7 + 2.0 * c7 + d7),
+            x8 + h6 * (a8 + 2.0 * b8 + 2.0 * c8 + d8),
+            x9 + h6 * (a9 + 2.0 * b9 + 2.0 * c9 + d9),
+            x10 + h6 * (a10 + 2.0 * b10 + 2.0 * c10 + d10),
+            x11 + h6 * (a11 + 2.0 * b11 + 2.0 * c11 + d11),
+        )
         self._t += h
         self._speeds = speeds  # type: ignore[assignment]
         self._state = self._read()
@@ -182,19 +259,20 @@ class AnalyticPlant:
         if not self.euler_as_body_rates:
             pqr = (dphi, dtheta, dpsi)
             dphi, dtheta, dpsi = euler_rates_from_body(phi, theta, *pqr)
+        # positional, in State's field order: faster than keywords (it runs every step)
         return State(
-            t=self._t,
-            phi=phi,
-            theta=theta,
-            psi=psi,
-            phi_rate=dphi,
-            theta_rate=dtheta,
-            psi_rate=dpsi,
-            z=pz,
-            z_rate=vz,
-            position=(px, py, pz),
-            velocity=(vx, vy, vz),
-            quat_xyzw=quat_from_euler(phi, theta, psi),
-            body_rates=body_from_euler_rates(phi, theta, dphi, dtheta, dpsi),
-            rotor_speeds=self._speeds,
+            self._t,
+            phi,
+            theta,
+            psi,
+            dphi,
+            dtheta,
+            dpsi,
+            pz,
+            vz,
+            (px, py, pz),
+            (vx, vy, vz),
+            quat_from_euler(phi, theta, psi),
+            body_from_euler_rates(phi, theta, dphi, dtheta, dpsi),
+            self._speeds,
         )
