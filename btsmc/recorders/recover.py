@@ -19,7 +19,7 @@ from mcap.records import Attachment, Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
-from btsmc.recorders.mcap import PARTIAL_SUFFIX, partial_path
+from btsmc.recorders.mcap import PARTIAL_SUFFIX
 
 RECOVERED_METADATA = "btsmc.recovered"
 
@@ -50,7 +50,7 @@ def recover(source: Path, output: Path | None = None, overwrite: bool = False) -
     output = output if output is not None else default_output(source)
     if output.exists() and not overwrite:
         raise FileExistsError(f"{output} exists (pass overwrite to replace it)")
-    temp = partial_path(output)
+    temp = output.with_name(output.name + ".recovering")  # never the source's own name
     schema_ids: dict[int, int] = {}
     channel_ids: dict[int, int] = {}
     messages = metadata = 0

@@ -1,0 +1,98 @@
+"""foxglove/layout.json: a classic exported layout whose every plot path resolves on a real log."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+from mcap_ros1.decoder import DecoderFactory
+
+from btsmc import CHANNELS
+from btsmc.runner import run_scenario
+from btsmc.scenario import load_scenario
+from tests.conftest import ROOT
+from tests.test_mcap_log import btsmc_scenario
+
+LAYOUT = ROOT / "foxglove" / "layout.json"
+
+
+@pytest.fixture(scope="module")
+def layout() -> dict:
+    return json.loads(LAYOUT.read_text(encoding="utf-8"))
+
+
+def _panel_ids(node: object) -> list[str]:
+    """Every panel id in a mosaic tree (a panel id, or {first, second, direction})."""
+    if isinstance(node, str):
+        return [node]
+    assert isinstance(node, dict) and node["direction"] in ("row", "column")
+    return _panel_ids(node["first"]) + _panel_ids(node["second"])
+
+
+def _all_panels(layout: dict) -> list[str]:
+    ids = _panel_ids(layout["layout"])
+    for pid in list(ids):
+        if pid.startswith("Tab!"):
+            for tab in layout["configById"][pid]["tabs"]:
+                ids += _panel_ids(tab["layout"])
+    return ids
+
+
+def _plot_paths(layout: dict) -> list[str]:
+    return [
+        p["value"]
+        for pid, cfg in layout["configById"].items()
+        if pid.startswith("Plot!")
+        for p in cfg["paths"]
+    ]
+
+
+def test_classic_layout_format(layout: dict) -> None:
+    assert set(layout) >= {"configById", "layout", "globalVariables", "userNodes"}
+    panels = _all_panels(layout)
+    assert sorted(panels) == sorted(layout["configById"])  # every panel placed, none dangling
+    assert all(re.fullmatch(r"[A-Za-z0-9 ]+![A-Za-z0-9]+", p) for p in panels)
+    three_d = [cfg for pid, cfg in layout["configById"].items() if pid.startswith("3D!")]
+    assert len(three_d) == 1 and three_d[0]["followTf"] == "base_link"
+    assert three_d[0]["topics"]["/quad/scene"]["visible"] is True
+
+
+def test_layout_plots_what_the_issue_asks(layout: dict) -> None:
+    paths = set(_plot_paths(layout))
+    for c in CHANNELS:
+        assert {f"/quad/tracking.{c}.reference", f"/quad/tracking.{c}.state"} <= paths
+        assert f"/quad/tracking.{c}.error" in paths
+        assert f"/quad/diagnostics.{c}.surface" in paths
+        assert f"/quad/diagnostics.{c}.switching_gain" in paths
+    for i in range(1, 5):
+        assert {f"/quad/inputs.u_cmd.u{i}", f"/quad/inputs.u_real.u{i}"} <= paths
+        assert f"/quad/inputs.rotor_speed.w{i}" in paths
+    for cfg in layout["configById"].values():  # reference against state share a plot
+        values = [p["value"] for p in cfg.get("paths", [])]
+        if any(v.endswith(".reference") for v in values):
+            assert any(v.endswith(".state") for v in values)
+
+
+def test_every_plot_path_resolves_against_a_real_log(layout: dict, tmp_path: Path) -> None:
+    """Write a BTSMC log on MuJoCo, decode each topic's first message with the mcap library's
+    ROS 1 decoder, and follow every plot path of the layout down to a number."""
+    result = run_scenario(load_scenario(btsmc_scenario(tmp_path, duration=0.15)), tmp_path)
+    first: dict[str, object] = {}
+    decoder = DecoderFactory()
+    with open(result.log, "rb") as f:
+        for schema, channel, message in make_reader(f).iter_messages():
+            if channel.topic not in first and channel.message_encoding == "ros1":
+                first[channel.topic] = decoder.decoder_for("ros1", schema)(message.data)
+    paths = _plot_paths(layout)
+    assert len(paths) == 36
+    for path in paths:
+        topic = max((t for t in first if path.startswith(t + ".")), key=len, default=None)
+        assert topic is not None, f"{path}: no such topic in the log"
+        value = first[topic]
+        for part in path[len(topic) + 1 :].split("."):
+            assert hasattr(value, part), f"{path}: no field {part!r}"
+            value = getattr(value, part)
+        assert isinstance(value, float | bool), f"{path}: not a number ({type(value).__name__})"

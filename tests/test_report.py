@@ -1,0 +1,79 @@
+"""`btsmc report`: metrics and figures from logs alone equal what the run printed (issue 4)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from btsmc.cli.report import describe as describe_report
+from btsmc.cli.run import describe
+from btsmc.logread import read_log
+from btsmc.report import report_run
+from btsmc.runner import run_scenario
+from btsmc.scenario import load_scenario
+from tests.conftest import run_cli, write_scenario
+from tests.test_mcap_log import btsmc_scenario
+
+
+def test_report_from_log_equals_the_run_cli(tmp_path: Path) -> None:
+    """The real CLI twice: `run --json`, then `report --json` on its log; the numbers agree."""
+    scenario = write_scenario(tmp_path, name="rep", duration=1.5, timestep=0.001)
+    run = run_cli("run", str(scenario), "--log-dir", str(tmp_path / "logs"), "--json")
+    assert run.returncode == 0, run.stderr
+    ran = json.loads(run.stdout)
+    rep = run_cli("report", ran["log"], "--json", "--out", str(tmp_path / "fig"))
+    assert rep.returncode == 0, rep.stderr
+    (line,) = rep.stdout.splitlines()
+    got = json.loads(line)
+    assert got["metrics"] == ran["metrics"]  # every metric, bit for bit through JSON
+    assert got["matches_run"] is True and got["samples"] == ran["steps"] == 1500
+    assert got["metrics"]["settling_time"]  # the step metrics came through the rebuilt scenario
+    assert len(got["figures"]) >= 3
+    assert all(Path(f).is_file() and Path(f).stat().st_size > 10_000 for f in got["figures"])
+    text = run_cli("report", ran["log"], "--no-figures")
+    table = text.stdout.splitlines()[1:6]
+    printed = run_cli("run", str(scenario), "--no-log").stdout.splitlines()[1:6]
+    assert table == printed  # the same table, the same digits
+
+
+def test_report_equals_btsmc_on_mujoco(tmp_path: Path) -> None:
+    scenario = load_scenario(btsmc_scenario(tmp_path, duration=0.3))
+    result = run_scenario(scenario, tmp_path / "logs")
+    report = report_run(read_log(result.log), figures=True, out_dir=tmp_path / "fig")
+    assert report.metrics == result.metrics and report.matches_run is True
+    assert report.controller == "btsmc" and report.samples == 3000
+    assert any(f.endswith("_surface.png") for f in report.figures)
+    assert describe(result).splitlines()[1:6] == describe_report(report).splitlines()[1:6]
+
+
+def test_report_keeps_the_runs_overrides(tmp_path: Path) -> None:
+    """A run with --plant analytic --controller smc over a mujoco/pid file reports as it ran."""
+    scenario = load_scenario(write_scenario(tmp_path, name="over", duration=0.5))
+    scenario = scenario.with_overrides(plant="analytic", controller="smc")
+    result = run_scenario(scenario, tmp_path / "logs")
+    report = report_run(read_log(result.log), figures=False)
+    assert (report.plant, report.controller) == ("analytic", "smc")
+    assert report.metrics == result.metrics
+
+
+def test_report_of_a_lower_log_rate_says_so(tmp_path: Path) -> None:
+    path = write_scenario(tmp_path, name="slow", duration=0.5, timestep=0.001)
+    path.write_text(path.read_text() + "log:\n  rate: 200\n")
+    result = run_scenario(load_scenario(path), tmp_path / "logs")
+    report = report_run(read_log(result.log), figures=False)
+    assert report.samples == 100 and not report.every_control_step
+    assert "every 5 control steps" in report.note
+
+
+def test_report_refuses_bad_input(tmp_path: Path) -> None:
+    partial = tmp_path / "x.mcap.partial"
+    partial.write_bytes(b"\x89MCAP0\r\n")
+    done = run_cli("report", str(partial))
+    assert done.returncode == 2
+    assert done.stderr.strip() == (
+        f"{partial}: LOG: an unfinished log; rebuild it first with `btsmc recover {partial}`"
+    )
+    text = tmp_path / "notes.mcap"
+    text.write_text("hello")
+    bad = run_cli("report", str(text))
+    assert bad.returncode == 2 and "not an MCAP file" in bad.stderr
