@@ -183,6 +183,12 @@ def simulate(
     except RunStopped:
         status, exit_code = "interrupted", getattr(should_stop, "exit_code", 130)  # cli/signals
         message = getattr(should_stop, "reason", "") or "stopped by a signal"
+    except BaseException as exc:  # Ctrl-C, SIGTERM's exception (cli/signals.py) or a bug:
+        interrupted = not isinstance(exc, Exception)  # the log's summary says it did not finish
+        status = "interrupted" if interrupted else "failed"
+        exit_code = getattr(exc, "exit_code", 130 if isinstance(exc, KeyboardInterrupt) else 1)
+        message = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+        raise
     finally:
         wall = time.perf_counter() - wall0
         summary = RunSummary(status, steps, wall, metrics.result(), message, exit_code)

@@ -44,6 +44,11 @@ HANDLED = (signal.SIGINT, signal.SIGTERM)
 class Terminated(BaseException):
     """SIGTERM outside a handled section (a BaseException, like KeyboardInterrupt)."""
 
+    exit_code = 143
+
+    def __str__(self) -> str:
+        return "SIGTERM"
+
 
 def exit_code_for(signum: int) -> int:
     """The shell's convention: 128 + the signal number (SIGINT 130, SIGTERM 143)."""
