@@ -469,5 +469,35 @@ def rotor_limits(comp: Comparison) -> dict[str, dict[str, Any]]:
             "rmse_ideal": runs["ideal"][0].metrics["rmse"],
             "status_rotors": runs["rotors"][0].status,
             "status_ideal": runs["ideal"][0].status,
+            **{
+                f"message_{a}": runs[a][0].message
+                for a in ("rotors", "ideal")
+                if runs[a][0].message
+            },
         }
     return out
+
+
+def rotor_spin_closed_loop(comp: Comparison) -> dict[str, Any]:
+    """The closed loop on MuJoCo with its rotors held at rest (spin servos' gain zeroed: no
+    gyroscopic, no spin-up torque), beside the spinning-rotor run and the analytic run: how much
+    of the closed-loop difference the spinning rotors make. The rotors start at hover speed and
+    are braked within a few ms; opposite pairs cancel, so the braking leaves no net torque."""
+    from btsmc.vehicle import SPIN_ACTUATORS
+
+    scenario = comp.scenario
+    model = load_model(scenario.model_path)
+    for name in SPIN_ACTUATORS:
+        model.actuator_gainprm[model.actuator(name).id, 0] = 0.0
+    run = simulate(scenario.with_overrides(plant="mujoco"), model=model)
+    at_rest = run.metrics["rmse"]
+    analytic = comp.closed_loop["analytic"].metrics
+    return {
+        "status": run.status,
+        "rmse_mujoco_rotors_at_rest": at_rest,
+        "rmse_mujoco_spinning": comp.closed_loop["mujoco"].metrics["rmse"],
+        "rmse_analytic": analytic["rmse"],
+        "rmse_relative_difference_at_rest": _finite(
+            rmse_relative_difference(analytic, run.metrics)
+        ),
+    }

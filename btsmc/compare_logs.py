@@ -1,24 +1,74 @@
 """The MCAP log of `btsmc compare`: both closed-loop runs in one file, topics prefixed by plant.
 
-(Filled in against btsmc/recorders/mcap.py once it lands.)
+One `McapLog` (btsmc/recorders/mcap.py) holds the MuJoCo run under `/mujoco/...` and the
+analytic run under `/analytic/...` (frames 'mujoco/base_link', 'analytic/base_link'), each with
+its own `btsmc.run` and `btsmc.summary` metadata. The file is named
+`<scenario>_<controller>_compare[_ideal]_<UTC yyyymmddThhmmss>.mcap`.
+
+The comparison records every control step (the open-loop replay needs each applied command);
+the log keeps the scenario's own `log.rate` by passing on every k-th sample only.
 """
 
 from __future__ import annotations
 
+import dataclasses
+from datetime import UTC, datetime
 from pathlib import Path
 
-from btsmc.recorders.base import Recorder
+from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
 
 
+def compare_log_name(scenario: Scenario, when: datetime | None = None) -> str:
+    stamp = (when or datetime.now(UTC)).strftime("%Y%m%dT%H%M%S")
+    actuation = "_ideal" if scenario.actuation == "ideal" else ""
+    return f"{scenario.name}_{scenario.controller}_compare{actuation}_{stamp}.mcap"
+
+
+class EveryKth:
+    """Passes every k-th sample on to `inner` (and a RunInfo that says so)."""
+
+    def __init__(self, inner: Recorder, k: int) -> None:
+        self.inner = inner
+        self.k = max(1, k)
+        self._n = 0
+
+    def start(self, info: RunInfo) -> None:
+        k = self.k
+        self.inner.start(
+            dataclasses.replace(
+                info,
+                sample_period_s=info.sample_period_s * k,
+                n_samples=-(-info.n_samples // k),
+            )
+        )
+
+    def record(self, sample: Sample) -> None:
+        if self._n % self.k == 0:
+            self.inner.record(sample)
+        self._n += 1
+
+    def close(self, summary: RunSummary) -> None:
+        self.inner.close(summary)
+
+
 class CompareLog:
+    """The one MCAP file of a comparison; `recorders(plant)` gives that plant's run its writer.
+
+    Call `close()` when both runs are done (the file is renamed from .partial then)."""
+
     def __init__(self, scenario: Scenario, log_dir: Path | None) -> None:
-        self.scenario = scenario
-        self.directory = log_dir if log_dir is not None else scenario.log_dir
-        self._paths: list[str] = []
+        from btsmc.recorders.mcap import McapLog
+
+        directory = log_dir if log_dir is not None else scenario.log_dir
+        self.log = McapLog(directory / compare_log_name(scenario))
+        self.every = scenario.log_substeps
 
     def recorders(self, plant: str) -> list[Recorder]:
-        return []
+        return [EveryKth(self.log.recorder(f"/{plant}"), self.every)]
+
+    def close(self) -> None:
+        self.log.close()
 
     def paths(self) -> list[str]:
-        return self._paths
+        return [str(self.log.path)] if self.log.closed and self.log.path.exists() else []

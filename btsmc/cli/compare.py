@@ -155,6 +155,17 @@ def describe(comp: Any) -> str:
                 f"  {name}: saturated {100 * r['saturation_share_rotors']:.1f} % of samples; "
                 f"RMSE rotors [{rr}] ideal [{ri}]"
             )
+    spin = comp.extra.get("rotor_spin_closed_loop")
+    if spin:
+        rel = spin["rmse_relative_difference_at_rest"]
+        lines += [
+            "",
+            "closed loop on mujoco with the rotors at rest (no gyroscopic, no spin-up torque): "
+            "relative RMSE difference to analytic "
+            + ", ".join(
+                f"{c} {100 * rel[c]:.1f} %" if rel[c] is not None else f"{c} inf" for c in CHANNELS
+            ),
+        ]
     if comp.logs:
         lines += ["", *(f"log: {p}" for p in comp.logs)]
     else:
@@ -183,19 +194,24 @@ def main(args: argparse.Namespace) -> int:
 
 
 def _compare_one(scenario: Any, args: argparse.Namespace) -> int:
-    from btsmc.compare import compare, measure_effects, rotor_limits
+    from btsmc.compare import compare, measure_effects, rotor_limits, rotor_spin_closed_loop
     from btsmc.compare_logs import CompareLog
 
     log = None if args.no_log else CompareLog(scenario, args.log_dir)
     label = f"{scenario.name} [compare]"
-    with common.progress_bar(2 * scenario.n_steps, label, common.show_progress(args.json)) as bar:
-        progress = _two_runs(bar, scenario.n_steps) if bar is not None else None
-        comp = compare(
-            scenario,
-            log_recorders=log.recorders if log is not None else None,
-            threshold=args.threshold,
-            progress=progress,
-        )
+    try:
+        show = common.show_progress(args.json)
+        with common.progress_bar(2 * scenario.n_steps, label, show) as bar:
+            progress = _two_runs(bar, scenario.n_steps) if bar is not None else None
+            comp = compare(
+                scenario,
+                log_recorders=log.recorders if log is not None else None,
+                threshold=args.threshold,
+                progress=progress,
+            )
+    finally:
+        if log is not None:
+            log.close()
     if log is not None:
         comp.logs = log.paths()
         comp.log = comp.logs[0] if comp.logs else None
@@ -203,6 +219,7 @@ def _compare_one(scenario: Any, args: argparse.Namespace) -> int:
         results = measure_effects(scenario, comp.recordings["mujoco"].omega_sq, args.threshold)
         comp.extra["effects"] = {r.effect.key: r.as_json() for r in results}
         comp.extra["rotor_limits"] = rotor_limits(comp)
+        comp.extra["rotor_spin_closed_loop"] = rotor_spin_closed_loop(comp)
     else:
         results = []
     if args.figures is not None:
