@@ -285,6 +285,14 @@ def case_values(spec: SweepSpec) -> Iterator[dict[str, Any]]:
             yield {**dict(zip(grid_keys, copy.deepcopy(point), strict=True)), **drawn}
 
 
+class CaseKeyError(ValueError):
+    """A sweep key that cannot be applied to the base scenario."""
+
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(message)
+        self.key = key
+
+
 def build_case(
     base_data: Mapping[str, Any], spec: SweepSpec, values: Mapping[str, Any]
 ) -> tuple[dict[str, Any], dict[str, float]]:
@@ -298,7 +306,10 @@ def build_case(
         elif key == DISTURBANCE_SCALE:
             scale = scale * value
         else:
-            set_path(data, key, value)
+            try:
+                set_path(data, key, value)
+            except ValueError as exc:
+                raise CaseKeyError(key, str(exc)) from None
     if scale != 1.0:
         scale_disturbances(data, scale)
     # a controller keeps only the parameters it has (as `btsmc run --controller` does)
@@ -413,8 +424,13 @@ def load_sweep(path: Path | str) -> Sweep:
         label = f"{file} case {case}"
         try:
             data, vehicle = build_case(base_data, spec, values)
-        except ValueError as exc:
-            raise ScenarioError(file, f"case {case}: {exc}", doc.line_of(("grid",))) from None
+        except CaseKeyError as exc:
+            section = next(
+                s for s in ("grid", "random", "overrides") if exc.key in getattr(spec, s)
+            )
+            raise ScenarioError(
+                file, f"case {case}: {exc}", doc.line_of((section, exc.key)), f"{section}.{exc.key}"
+            ) from None
         data["name"] = f"{spec.name}-{case:05d}"
         text = yaml.safe_dump(data, sort_keys=False)
         try:

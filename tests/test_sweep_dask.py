@@ -1,0 +1,73 @@
+"""The same sweep file on Dask distributed: a local cluster of two worker processes.
+
+`btsmc sweep --cluster ADDRESS` connects to a scheduler that already runs (here, a LocalCluster
+this test starts) and must give the very table the local process pool gives.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from btsmc.sweep import load_sweep, run_sweep, write_table
+from tests.conftest import ROOT, run_cli
+
+distributed = pytest.importorskip("dask.distributed")
+
+SWEEP = f"""\
+version: 1
+name: d
+base: {ROOT / "scenarios" / "pid_step.yaml"}
+overrides:
+  duration: 1.0
+  timestep: 0.001
+grid:
+  plant: [mujoco, analytic]
+random:
+  vehicle.inertia_scale: {{distribution: uniform, low: 0.9, high: 1.1}}
+  disturbance_scale: {{distribution: uniform, low: 0.5, high: 2.0}}
+  seed: {{distribution: integers, low: 0, high: 100}}
+samples: 2
+seed: 3
+"""
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as c:
+        yield c
+
+
+def test_cluster_address_gives_the_pool_table(tmp_path, cluster):
+    sweep = tmp_path / "d.yaml"
+    sweep.write_text(
+        SWEEP.replace(
+            "overrides:\n", "overrides:\n  disturbances: [{channel: z, type: noise, std: 0.5}]\n"
+        )
+    )
+    pool = run_cli("sweep", str(sweep), "--jobs", "2", "--out", str(tmp_path / "pool"))
+    assert pool.returncode == 0, pool.stderr
+    dask = run_cli(
+        "sweep", str(sweep), "--cluster", cluster.scheduler_address, "--out", str(tmp_path / "dask")
+    )
+    assert dask.returncode == 0, dask.stderr
+    assert "on dask" in dask.stdout
+    table = (tmp_path / "pool" / "d.csv").read_text()
+    assert table == (tmp_path / "dask" / "d.csv").read_text()
+    assert len(table.splitlines()) == 1 + 4
+    # the cluster had its two workers
+    assert len(cluster.scheduler_info["workers"]) == 2
+
+
+def test_engine_dask_starts_its_own_local_cluster(tmp_path):
+    sweep = tmp_path / "d.yaml"
+    sweep.write_text(SWEEP)
+    loaded = load_sweep(sweep)
+    on_dask = run_sweep(loaded, jobs=2, engine="dask")
+    in_process = run_sweep(loaded, jobs=1)
+    assert on_dask.engine == "dask" and on_dask.workers == 2
+    write_table(on_dask, tmp_path / "a.csv")
+    write_table(in_process, tmp_path / "b.csv")
+    assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
+    assert [r["status"] for r in on_dask.rows] == ["ok"] * 4
