@@ -50,6 +50,18 @@ KINDS = ("tracking", "error", "input")
 DPI = 100
 
 
+class _Window:
+    """The samples of a recording up to t_max [s] (all of them when t_max is None)."""
+
+    def __init__(self, rec: Any, t_max: float | None) -> None:
+        n = len(rec.t) if t_max is None else int(np.searchsorted(rec.t, t_max, side="right"))
+        self.t = rec.t[:n]
+        self.x = rec.x[:n]
+        self.ref = rec.ref[:n]
+        self.u_cmd = rec.u_cmd[:n]
+        self.u_real = rec.u_real[:n]
+
+
 def _style(name: str) -> dict[str, Any]:
     return CONTROLLER_STYLE.get(name, {"label": name})
 
@@ -60,8 +72,10 @@ def _grid(title: str) -> tuple[Any, np.ndarray]:
     return fig, axes
 
 
-def tracking_figure(recordings: Mapping[str, Any], title: str) -> Any:
-    """Each channel's output against its reference, one panel per channel (Figs 2, 5, 7, 10)."""
+def tracking_figure(recordings: Mapping[str, Any], title: str, t_max: float | None = None) -> Any:
+    """Each channel's output against its reference, one panel per channel (Figs 2, 5, 7, 10);
+    up to `t_max` [s] when given (a zoom on the transient)."""
+    recordings = {k: _Window(r, t_max) for k, r in recordings.items()}
     fig, axes = _grid(title)
     first = next(iter(recordings.values()))
     for k, c in enumerate(CHANNELS):
@@ -76,8 +90,9 @@ def tracking_figure(recordings: Mapping[str, Any], title: str) -> Any:
     return fig
 
 
-def error_figure(recordings: Mapping[str, Any], title: str) -> Any:
+def error_figure(recordings: Mapping[str, Any], title: str, t_max: float | None = None) -> Any:
     """The tracking error e = x - x_d per channel (Figs 3, 6, 8, 11)."""
+    recordings = {k: _Window(r, t_max) for k, r in recordings.items()}
     fig, axes = _grid(title)
     for k, c in enumerate(CHANNELS):
         ax = axes[k]
@@ -90,9 +105,12 @@ def error_figure(recordings: Mapping[str, Any], title: str) -> Any:
     return fig
 
 
-def input_figure(recordings: Mapping[str, Any], title: str, realised: bool = False) -> Any:
+def input_figure(
+    recordings: Mapping[str, Any], title: str, realised: bool = False, t_max: float | None = None
+) -> Any:
     """Each channel's own input (phi u2, theta u3, psi u4, z u1), commanded or realised by the
     rotors (Figs 4, 9; the paper shows BTSMC alone, we overlay the three)."""
+    recordings = {k: _Window(r, t_max) for k, r in recordings.items()}
     fig, axes = _grid(title)
     for k, c in enumerate(CHANNELS):
         ax = axes[k]
@@ -116,10 +134,15 @@ def save(fig: Any, path: Path) -> Path:
 
 
 def experiment_figures(
-    recordings: Mapping[str, Any], experiment: str, directory: Path, setting: str = ""
+    recordings: Mapping[str, Any],
+    experiment: str,
+    directory: Path,
+    setting: str = "",
+    zoom_s: float | None = 3.0,
 ) -> list[Path]:
     """The tracking, error and input figures of one experiment, as
-    `<directory>/<experiment>_<kind>.png`; returns the paths written."""
+    `<directory>/<experiment>_<kind>.png`, and the tracking figure's first `zoom_s` seconds as
+    `<experiment>_tracking_zoom.png`; returns the paths written."""
     suffix = f" ({setting})" if setting else ""
     makers = {
         "tracking": (tracking_figure, "tracking"),
@@ -131,4 +154,9 @@ def experiment_figures(
         make, what = makers[kind]
         fig = make(recordings, f"{experiment}: {what}{suffix}")
         out.append(save(fig, directory / f"{experiment}_{kind}.png"))
+    if zoom_s is not None:
+        fig = tracking_figure(
+            recordings, f"{experiment}: tracking, first {zoom_s:g} s{suffix}", t_max=zoom_s
+        )
+        out.append(save(fig, directory / f"{experiment}_tracking_zoom.png"))
     return out

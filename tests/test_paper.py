@@ -131,7 +131,8 @@ def test_cli_paper_json_logs_and_figures(tmp_path):
     assert len(written) == 12
     assert sorted(o["log"] for o in lines) == [str(p) for p in written]
     pngs = sorted(p.name for p in figures.glob("*.png"))
-    assert len(pngs) == 12 and "paper-step_tracking.png" in pngs
+    assert len(pngs) == 16 and "paper-step_tracking.png" in pngs
+    assert "paper-sine_tracking_zoom.png" in pngs
     assert all((figures / p).stat().st_size > 10_000 for p in pngs)
 
 
