@@ -11,8 +11,9 @@ Gains (ours, Part A.7): c = 50 /s and k = 100 are the SPEC.md B§5.3 defaults, i
 a = 50 and k = 100. We keep them rather than tuning: with the same linear surface slope and the
 same reaching gain the baseline differs from BTSMC only in what the paper adds (the terminal
 term, the RBF network and the barrier super-twisting law), which is the comparison the paper
-claims to make. On paper-step (analytic, ideal) they give RMSEs within a few per cent of the
-paper's SMC column (Table 2). Held fixed for every scenario.
+claims to make. On paper-step (analytic, ideal) they give RMSEs of 0.83, 0.67, 0.73 and 0.47
+times the paper's SMC column (Table 2): this SMC, with the exact nominal model and a constant-
+rate reaching phase, is faster than the paper's unidentified one. Held fixed for every scenario.
 """
 
 from __future__ import annotations
