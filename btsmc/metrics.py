@@ -98,27 +98,64 @@ class RunMetrics:
         self._excess = dict.fromkeys(steps, 0.0)
         self._last_outside: dict[int, float | None] = dict.fromkeys(steps)
         self._outside_now = dict.fromkeys(steps, False)
+        # (channel, final, direction, band, start) per step channel, for the per-sample loop
+        plan = []
+        for i, (_, final, _) in self._steps:
+            direction, _, band, start = self._step_geometry[i]
+            plan.append((i, final, direction, band, start))
+        self._step_plan = tuple(plan)
 
     def add(self, t: float, x: Vec4, r: Vec4, u_cmd: Vec4, saturated: bool) -> None:
-        sum_sq, mx, last = self._sum_sq, self._max, self._last
-        for i in range(4):
-            e = abs(x[i] - r[i])
-            sum_sq[i] += e * e
-            if e > mx[i]:
-                mx[i] = e
-            last[i] = e
+        # unrolled over the four channels: it runs every control step (issue 7)
+        e0, e1, e2, e3 = abs(x[0] - r[0]), abs(x[1] - r[1]), abs(x[2] - r[2]), abs(x[3] - r[3])
+        sum_sq, mx = self._sum_sq, self._max
+        sum_sq[0] += e0 * e0
+        sum_sq[1] += e1 * e1
+        sum_sq[2] += e2 * e2
+        sum_sq[3] += e3 * e3
+        if e0 > mx[0]:
+            mx[0] = e0
+        if e1 > mx[1]:
+            mx[1] = e1
+        if e2 > mx[2]:
+            mx[2] = e2
+        if e3 > mx[3]:
+            mx[3] = e3
+        self._last[:] = (e0, e1, e2, e3)
         prev = self._u_prev
         if prev is None:
             self._t_first = t
         else:
             h = t - self._t_prev
             effort, variation = self._effort, self._variation
-            for i in range(4):
-                j = INPUT_OF_CHANNEL[i]
-                effort[i] += prev[j] * prev[j] * h
-                variation[i] += abs(u_cmd[j] - prev[j])
-        if self._steps:
-            self._add_step(t, x, r)
+            p1, p2, p3, p4 = prev
+            c1, c2, c3, c4 = u_cmd
+            # INPUT_OF_CHANNEL: phi u2, theta u3, psi u4, z u1
+            effort[0] += p2 * p2 * h
+            effort[1] += p3 * p3 * h
+            effort[2] += p4 * p4 * h
+            effort[3] += p1 * p1 * h
+            variation[0] += abs(c2 - p2)
+            variation[1] += abs(c3 - p3)
+            variation[2] += abs(c4 - p4)
+            variation[3] += abs(c1 - p1)
+        if self._step_plan:
+            excess_of, last_outside, outside_now = (
+                self._excess,
+                self._last_outside,
+                self._outside_now,
+            )
+            for i, final, direction, band, start in self._step_plan:  # as _add_step
+                if t < start:
+                    continue
+                xi = x[i]
+                excess = (xi - final) * direction
+                if excess > excess_of[i]:
+                    excess_of[i] = excess
+                outside = abs(xi - final) > band
+                if outside:
+                    last_outside[i] = t
+                outside_now[i] = outside
         if saturated:
             self._saturated += 1
         self._u_prev = u_cmd
