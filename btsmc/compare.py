@@ -244,6 +244,12 @@ class Comparison:
             self.closed_loop["analytic"].metrics, self.closed_loop["mujoco"].metrics
         )
 
+    def closed_loop_divergence(self) -> dict[str, dict[str, float | None]]:
+        """The two closed-loop trajectories' difference per channel (mujoco minus analytic)."""
+        a, m = self.recordings["analytic"], self.recordings["mujoco"]
+        threshold = next(iter(self.open_loop.values())).threshold if self.open_loop else 0.01
+        return divergence(a.t, m.outputs(), a.outputs(), threshold)
+
     def as_json(self) -> dict[str, Any]:
         closed = {}
         for name, r in self.closed_loop.items():
@@ -265,6 +271,7 @@ class Comparison:
             "open_loop": {name: o.as_json() for name, o in self.open_loop.items()},
             "closed_loop": closed,
             "rmse_relative_difference": _finite(self.rmse_relative_difference()),
+            "closed_loop_divergence": self.closed_loop_divergence(),
             **({"logs": self.logs} if len(self.logs) > 1 else {}),
             **self.extra,
         }

@@ -84,27 +84,47 @@ def closed_loop_figure(comp: Comparison, directory: Path) -> Path:
 
 
 def xy_figure(comp: Comparison, directory: Path) -> Path:
-    """Top view of the uncontrolled x-y drift, closed loop (both plants) and open loop."""
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4))
+    """The uncontrolled x-y drift: closed-loop top view, the closed-loop |difference| of x and y
+    over time, and the open-loop top view."""
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     for name, rec in comp.recordings.items():
-        axes[0].plot(rec.position[:, 0], rec.position[:, 1], color=COLOURS[name], label=name)
+        axes[0].plot(
+            rec.position[:, 0],
+            rec.position[:, 1],
+            color=COLOURS[name],
+            label=name,
+            ls="-" if name == "mujoco" else "--",
+        )
     axes[0].set_title("closed loop")
+    a, m = comp.recordings["analytic"], comp.recordings["mujoco"]
+    n = min(len(a.t), len(m.t))
+    for i, label in ((0, "x"), (1, "y")):
+        d = np.abs(m.position[:n, i] - a.position[:n, i])
+        axes[1].semilogy(a.t[:n], np.maximum(d, 1e-12), lw=0.9, label=f"|Δ{label}| [m]")
+    d_att = np.abs(m.x[:n, :3] - a.x[:n, :3]).max(axis=1)
+    axes[1].semilogy(
+        a.t[:n], np.maximum(d_att, 1e-12), lw=0.8, color="0.5", label="max |Δ angle| [rad]"
+    )
+    axes[1].set_title("closed loop: mujoco − analytic")
+    axes[1].set_xlabel("t [s]")
+    axes[1].grid(True, which="major", alpha=0.3)
+    axes[1].legend(fontsize=7)
     for target, o in comp.open_loop.items():
-        axes[1].plot(
+        axes[2].plot(
             o.source_outputs[:, 4],
             o.source_outputs[:, 5],
             color=COLOURS[o.source],
             label=f"{o.source} (closed loop)",
         )
-        axes[1].plot(
+        axes[2].plot(
             o.target_outputs[:, 4],
             o.target_outputs[:, 5],
             color=COLOURS[target],
             ls="--",
             label=f"{target} replaying {o.source}",
         )
-    axes[1].set_title("open loop")
-    for ax in axes:
+    axes[2].set_title("open loop")
+    for ax in (axes[0], axes[2]):
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.axis("equal")

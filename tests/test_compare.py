@@ -200,3 +200,25 @@ def test_cli_bad_scenario_exit_2(tmp_path):
     proc = run_cli("compare", str(bad), "--json")
     assert proc.returncode == 2 and proc.stdout == ""
     assert str(bad) in proc.stderr
+
+
+def test_one_mcap_holds_both_runs_under_plant_prefixes(tmp_path):
+    from btsmc.logread import read_logs, run_prefixes
+
+    path = sine_file(tmp_path, duration=0.3)
+    path.write_text(path.read_text() + "log: {rate: 100}\n")  # every 10th control step
+    logs = tmp_path / "logs"
+    proc = run_cli("compare", str(path), "--json", "--log-dir", str(logs))
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    files = sorted(logs.glob("*.mcap"))
+    assert [str(f) for f in files] == [out["log"]]
+    assert files[0].name.startswith("cmp-sine_pid_compare_ideal_")
+    assert run_prefixes(files[0]) == ["/mujoco", "/analytic"]  # PLANTS order
+    for run in read_logs(files[0]):
+        plant = run.prefix[1:]
+        assert len(run.data.t) == 30  # 300 control steps, logged at 100 Hz
+        assert run.data.t[1] == pytest.approx(0.01)
+        logged = run.summary_metrics["rmse"]
+        for c, v in out["closed_loop"][plant]["metrics"]["rmse"].items():
+            assert logged[c] == pytest.approx(v, rel=1e-12)
