@@ -20,17 +20,34 @@ def run_scenario(
     extra_recorders: Sequence[Recorder] = (),
     progress: Callable[[int], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    *,
+    live: bool = False,
+    live_port: int | None = None,
 ) -> RunResult:
-    """Run `scenario`, logging it to MCAP under `log_dir` (default: the scenario's log dir)."""
+    """Run `scenario`, logging it to MCAP under `log_dir` (default: the scenario's log dir).
+
+    The log is `<log_dir>/<scenario>_<controller>_<plant>[_ideal]_<UTC time>[-k].mcap`
+    (btsmc/recorders/mcap.py). `live` also serves the run to Foxglove over the SDK's WebSocket
+    server on 127.0.0.1 (`live_port`, default 8765), paced to real time; with `log=False` it
+    serves without writing a file.
+    """
     recorders: list[Recorder] = list(extra_recorders)
-    mcap = None
-    if log:
-        from btsmc.recorders.mcap import McapRecorder, log_file_name
+    mcap_log = None
+    if log or live:
+        from btsmc.recorders.mcap import LIVE_PORT, McapLog, McapRecorder, log_file_name
 
         directory = log_dir if log_dir is not None else scenario.log_dir
-        mcap = McapRecorder(directory / log_file_name(scenario))
-        recorders.insert(0, mcap)
-    result = simulate(scenario, recorders, progress=progress, should_stop=should_stop)
-    if mcap is not None and mcap.log.closed:
-        result.log = str(mcap.path)
+        mcap_log = McapLog(
+            directory / log_file_name(scenario) if log else None,
+            live=live,
+            live_port=live_port or LIVE_PORT,
+        )
+        recorders.insert(0, McapRecorder(mcap_log))
+    try:
+        result = simulate(scenario, recorders, progress=progress, should_stop=should_stop)
+    finally:
+        if mcap_log is not None:
+            mcap_log.close()
+    if mcap_log is not None and mcap_log.finished_path is not None:
+        result.log = str(mcap_log.finished_path)
     return result

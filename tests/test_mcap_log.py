@@ -105,7 +105,7 @@ def test_summary_index_and_metadata_present(btsmc_run) -> None:
         summary = reader.get_summary()
         assert summary is not None and summary.statistics.message_count > 6000
         assert len(summary.chunk_indexes) >= 1
-        assert all(ci.compression == "zstd" for ci in summary.chunk_indexes)
+        assert all(ci.compression == "lz4" for ci in summary.chunk_indexes)
         meta = {m.name: m.metadata for m in reader.iter_metadata()}
     run = meta["btsmc.run"]
     assert run["scenario_text"] == scenario.text
@@ -298,3 +298,60 @@ def test_every_channel_named_in_the_docs_is_a_channel_name() -> None:
 
     assert [g for g, _ in TRACKING.groups] == list(CHANNELS)
     assert TRACKING.field_paths[:3] == ("phi.reference", "phi.reference_rate", "phi.state")
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_live_serves_the_run_over_the_sdk_websocket(tmp_path: Path) -> None:
+    """`btsmc run --live` advertises the log's topics to a Foxglove WebSocket client on
+    loopback while it runs, and still writes the same log."""
+    import asyncio
+
+    from tornado.websocket import websocket_connect
+
+    scenario = write_scenario(tmp_path, name="live", duration=1.0, timestep=0.001)
+    port = _free_port()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "btsmc", "run", str(scenario), "--live", "--live-port", str(port),
+         "--log-dir", str(tmp_path / "logs"), "--json"],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+
+    async def advertised() -> set[str]:
+        for _ in range(600):
+            try:
+                ws = await websocket_connect(
+                    f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"]
+                )
+                break
+            except OSError:
+                assert proc.poll() is None
+                await asyncio.sleep(0.05)
+        topics: set[str] = set()
+        while len(topics) < 6:
+            message = await asyncio.wait_for(ws.read_message(), 30)
+            assert message is not None
+            if isinstance(message, str) and json.loads(message)["op"] == "advertise":
+                topics |= {c["topic"] for c in json.loads(message)["channels"]}
+        ws.close()
+        return topics
+
+    try:
+        topics = asyncio.run(advertised())
+        out, _ = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 0
+    assert topics == {"/tf", "/quad/scene", "/quad/body", "/quad/tracking", "/quad/inputs",
+                      "/quad/diagnostics"}  # fmt: skip
+    result = json.loads(out.splitlines()[-1])
+    assert result["wall_s"] >= 0.9  # paced to real time: 1 s of simulated time
+    assert _counts(Path(result["log"]))["/quad/tracking"] == 1000

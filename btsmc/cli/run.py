@@ -14,6 +14,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("run", help="run scenario files headless", description=__doc__)
     p.add_argument("files", nargs="+", metavar="FILE", help="scenario YAML files")
     common.add_run_options(p)
+    p.add_argument(
+        "--live",
+        action="store_true",
+        help="also serve the run to Foxglove (ws://localhost:8765), paced to real time",
+    )
+    p.add_argument(
+        "--live-port", type=int, default=8765, metavar="PORT", help="the --live port on 127.0.0.1"
+    )
     p.set_defaults(handler=main)
 
 
@@ -63,7 +71,13 @@ def main(args: argparse.Namespace) -> int:
             show = common.show_progress(args.json)
             with common.progress_bar(scenario.n_steps, label, show) as bar:
                 result = run_scenario(
-                    scenario, args.log_dir, log=not args.no_log, progress=bar, should_stop=stop
+                    scenario,
+                    args.log_dir,
+                    log=not args.no_log,
+                    progress=bar,
+                    should_stop=stop,
+                    live=getattr(args, "live", False),
+                    live_port=getattr(args, "live_port", None),
                 )
             if args.json:
                 common.emit_json(result.as_json())

@@ -1,7 +1,9 @@
 """The MCAP recorder: every run as one file that replays in Foxglove / Lichtblick with no set-up.
 
-Writing goes through the Foxglove SDK (`foxglove.open_mcap`, chunked, zstd) on a private
-`foxglove.Context`, so runs in one process never mix. Topics of a run (with `topic_prefix` '' ):
+Writing goes through the Foxglove SDK (`foxglove.open_mcap`, chunked, lz4) on a private
+`foxglove.Context`, so runs in one process never mix. lz4 rather than zstd: the logged floats
+hardly compress (zstd saves about 8 % of the size) and zstd costs about 9 us per sample more,
+which is most of the logging budget (issue 7: logging on >= 0.8 of logging off). Topics of a run (with `topic_prefix` '' ):
 
     /tf                  foxglove.FrameTransforms  world->base_link, base_link->rotor1..4 (the
                          rotors are bodies spinning at w_i), world->reference (the ghost pose:
@@ -46,6 +48,11 @@ each with its own topic prefix; frames are prefixed too ('analytic/base_link'):
     # log.path is the finished file; btsmc.logread.read_log(path, prefix="/analytic") reads one
 
 `McapRecorder(path)` alone is the one-run case: it opens its own `McapLog` and closes it.
+
+Live (`btsmc run --live`): `McapLog(path, live=True)` also serves the same channels over the
+SDK's WebSocket server on 127.0.0.1:8765 while the run goes, paced to real time (the recorder
+sleeps whenever simulated time runs ahead of the wall clock); open Foxglove's "Foxglove
+WebSocket" connection to ws://localhost:8765. `McapLog(None, live=True)` serves without a file.
 """
 
 from __future__ import annotations
@@ -93,6 +100,8 @@ RUN_METADATA = "btsmc.run"
 SUMMARY_METADATA = "btsmc.summary"
 SCENE_RATE_HZ = 60.0
 """the 3-D topics (/tf, /quad/scene) at no more than this rate of simulated time [Hz]"""
+LIVE_PORT = 8765
+"""the WebSocket port of `btsmc run --live` (Foxglove's default), on 127.0.0.1 only"""
 FLUSH_INTERVAL_S = 0.5
 """wall time between flushes of the current chunk to disk [s] (the issue asks <= 1 s)"""
 _FLUSH_CHECK_SAMPLES = 64
@@ -198,7 +207,7 @@ def reserve_path(path: Path) -> Path:
 
 @functools.cache
 def git_commit() -> str:
-    """The project's git commit (with '-dirty' unknown: not checked), or '' when not a checkout."""
+    """The project's git commit (HEAD), or '' when it is not a checkout; local edits not noted."""
     try:
         out = subprocess.run(
             ["git", "-C", str(PROJECT_ROOT), "rev-parse", "HEAD"],
@@ -269,39 +278,57 @@ class McapLog:
 
     def __init__(
         self,
-        path: Path | str,
+        path: Path | str | None,
         *,
         flush_interval_s: float = FLUSH_INTERVAL_S,
-        compression: str | None = "zstd",
+        compression: str | None = "lz4",
+        live: bool = False,
+        live_port: int = LIVE_PORT,
     ) -> None:
-        self.requested = Path(path)
-        self.path: Path = self.requested
+        self.requested = Path(path) if path is not None else None
+        self.path: Path | None = self.requested
         self.flush_interval_s = flush_interval_s
         self.compression = compression
+        self.live = live
+        self.live_port = live_port
         self.context: foxglove.Context | None = None
         self.writer: Any = None
+        self.server: Any = None
+        self.opened = False
         self.closed = False
         self._last_flush = 0.0
 
+    @property
+    def finished_path(self) -> Path | None:
+        """The closed, indexed file; None before close or when only serving live."""
+        return self.path if self.closed and self.opened and self.requested is not None else None
+
     def open(self) -> None:
-        if self.writer is not None:
+        """Create the file (and, live, the WebSocket server on loopback) on first use."""
+        if self.opened:
             return
         if self.closed:
             raise RuntimeError(f"{self.path} is already closed")
-        self.path = reserve_path(self.requested)
-        codec = {"zstd": MCAPCompression.Zstd, "lz4": MCAPCompression.Lz4, None: None}
-        options = MCAPWriteOptions(
-            compression=codec[self.compression],
-            profile="",
-            compression_threads=0,
-        )
+        self.opened = True
         self.context = foxglove.Context()
-        self.writer = foxglove.open_mcap(
-            partial_path(self.path),
-            allow_overwrite=True,
-            context=self.context,
-            writer_options=options,
-        )
+        if self.requested is not None:
+            self.path = reserve_path(self.requested)
+            codec = {"zstd": MCAPCompression.Zstd, "lz4": MCAPCompression.Lz4, None: None}
+            options = MCAPWriteOptions(
+                compression=codec[self.compression],
+                profile="",
+                compression_threads=0,
+            )
+            self.writer = foxglove.open_mcap(
+                partial_path(self.path),
+                allow_overwrite=True,
+                context=self.context,
+                writer_options=options,
+            )
+        if self.live:
+            self.server = foxglove.start_server(
+                name="btsmc", host="127.0.0.1", port=self.live_port, context=self.context
+            )
         self._last_flush = time.monotonic()
 
     def recorder(self, topic_prefix: str = "") -> McapRecorder:
@@ -310,7 +337,8 @@ class McapLog:
 
     def write_metadata(self, name: str, values: dict[str, str]) -> None:
         self.open()
-        self.writer.write_metadata(name, values)
+        if self.writer is not None:
+            self.writer.write_metadata(name, values)
 
     def flush(self) -> None:
         """End the current chunk and push it to the file."""
@@ -327,11 +355,14 @@ class McapLog:
         if self.closed:
             return
         self.closed = True
+        if self.server is not None:
+            self.server.stop()
+            self.server = None
         if self.writer is None:
             return
         self.writer.close()
         self.writer = None
-        os.replace(partial_path(self.path), self.path)
+        os.replace(partial_path(self.path), self.path)  # type: ignore[arg-type]
 
     def __enter__(self) -> McapLog:
         return self
@@ -363,8 +394,8 @@ class McapRecorder:
         self._closed = False
 
     @property
-    def path(self) -> Path:
-        """The finished file (its name is settled once the run starts)."""
+    def path(self) -> Path | None:
+        """The file (its name is settled once the run starts); None when only serving live."""
         return self.log.path
 
     def topic(self, name: str) -> str:
@@ -422,6 +453,8 @@ class McapRecorder:
                            (0.0, arm, _HUB_HEIGHT_M), (-arm, 0.0, _HUB_HEIGHT_M))  # fmt: skip
         self._rotor_angle = [0.0, 0.0, 0.0, 0.0]
         flush_if_due = log.flush_if_due
+        pace = self._pace if log.live else None
+        self._wall_zero: float | None = None
         publish_3d = self._publish_3d
         check_every = _FLUSH_CHECK_SAMPLES
         recorder = self
@@ -498,13 +531,22 @@ class McapRecorder:
                 log_diag(pack_diag(seq, sec, nsec, 0, *diag), ns, None)  # type: ignore[misc]
             if seq % every_3d == 0:
                 publish_3d(sample, seq, ns)
-                if seq % check_every == 0:
-                    flush_if_due()
-            elif seq % check_every == 0:
+            if seq % check_every == 0:
                 flush_if_due()
+                if pace is not None:
+                    pace(sample.t)
 
         self.record = record  # type: ignore[method-assign]
         log.flush()
+
+    def _pace(self, t: float) -> None:
+        """Live: hold the run to real time, sleeping while simulated time runs ahead."""
+        now = time.monotonic()
+        if self._wall_zero is None:
+            self._wall_zero = now - t
+        ahead = self._wall_zero + t - now
+        if ahead > 0.0:
+            time.sleep(ahead)
 
     def record(self, sample: Sample) -> None:
         """Replaced by a closure at start (fast path); see `start`."""
@@ -515,7 +557,7 @@ class McapRecorder:
             return
         self._closed = True
         log = self.log
-        if log.writer is not None:
+        if log.opened:
             log.write_metadata(SUMMARY_METADATA, self._summary_metadata(summary))
         for channel in self._channels:
             channel.close()
