@@ -513,7 +513,7 @@ def run_case(task: CaseTask) -> dict[str, Any]:
         recorders.append(McapRecorder(log_path))
         log = str(log_path)
     result = simulate(scenario, recorders, model=variant.model, controller_vehicle=nominal)
-    result.log = log
+    result.log = str(recorders[0].path) if recorders else log  # the name taken (maybe '-1')
     v = variant.vehicle
     row: dict[str, Any] = {"case": task.case}
     row.update(task.values)
