@@ -153,11 +153,19 @@ def amplitude_sweep(
     threshold: float = DEFAULT_THRESHOLD,
     limit: float = DEFAULT_LIMIT,
     on_row: Callable[[SweepRow], None] | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> Sweep:
-    """Compare the plants at each amplitude; `on_row` hears of each row as it completes."""
+    """Compare the plants at each amplitude; `on_row` hears of each completed row. After
+    `should_stop()` no further amplitude starts and an interrupted one is not kept."""
     sweep = Sweep(scenario, limit=limit)
     for a in amplitudes:
-        comp = compare(with_attitude_amplitude(scenario, a), threshold=threshold)
+        if should_stop is not None and should_stop():
+            break
+        comp = compare(
+            with_attitude_amplitude(scenario, a), threshold=threshold, should_stop=should_stop
+        )
+        if comp.status == "interrupted":
+            break
         row = SweepRow(a, comp)
         sweep.rows.append(row)
         if on_row is not None:

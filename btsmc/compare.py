@@ -36,7 +36,7 @@ from btsmc.plants import PLANTS, AnalyticPlant, MujocoPlant, Plant
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.recorders.memory import MemoryRecorder
 from btsmc.scenario import LogSpec, Scenario
-from btsmc.sim import RunResult, simulate
+from btsmc.sim import CHUNK_STEPS, RunResult, simulate
 from btsmc.vehicle import load_model, vehicle_from_model
 
 DIVERGENCE_CHANNELS = ("phi", "theta", "psi", "z", "x", "y")
@@ -107,11 +107,17 @@ class Replay:
     message: str = ""
 
 
-def replay(scenario: Scenario, plant: Plant, omega_sq: np.ndarray) -> Replay:
+def replay(
+    scenario: Scenario,
+    plant: Plant,
+    omega_sq: np.ndarray,
+    should_stop: Callable[[], bool] | None = None,
+) -> Replay:
     """Step `plant` through the recorded w_i^2 (one row per control step) open loop.
 
     A runaway (non-finite or past health.py's bounds) ends the replay early with status
-    'failed'; what was replayed up to then is kept."""
+    'failed', `should_stop()` (checked every CHUNK_STEPS steps) with 'interrupted'; what was
+    replayed up to then is kept."""
     disturbances = scenario.disturbances()
     hover = plant.vehicle.hover_speed_rad_s
     state = plant.reset(scenario.initial_state(), (hover, hover, hover, hover))
@@ -135,6 +141,9 @@ def replay(scenario: Scenario, plant: Plant, omega_sq: np.ndarray) -> Replay:
                 k += 1
             state = plant.step(w, disturbances(t))  # type: ignore[arg-type]
             check_state(state)
+            if should_stop is not None and n % CHUNK_STEPS == 0 and should_stop():
+                status, message = "interrupted", "stopped by a signal"
+                break
     except HealthError as exc:
         status, message = "failed", str(exc)
     return Replay(t_out[:k], out[:k], status, message)
@@ -231,6 +240,9 @@ class Comparison:
     @property
     def status(self) -> str:
         states = {r.status for r in self.closed_loop.values()}
+        states |= {o.status for o in self.open_loop.values() if o.status == "interrupted"}
+        if len(self.closed_loop) < len(PLANTS):
+            states.add("interrupted")
         return (
             "ok" if states == {"ok"} else ("interrupted" if "interrupted" in states else "failed")
         )
@@ -290,12 +302,14 @@ def compare(
     log_recorders: Callable[[str], Sequence[Recorder]] | None = None,
     threshold: float = DEFAULT_THRESHOLD,
     progress: Callable[[int], None] | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> Comparison:
     """Run `scenario` in closed loop on both plants (with its own controller and actuation; apply
     `Scenario.with_overrides` first to change them), then replay each run's commands open loop on
     the other plant.
 
     `log_recorders(plant)` gives the extra recorders (an MCAP writer) for that plant's run.
+    `should_stop()` ends the comparison early (status 'interrupted', parts missing).
     """
     import time
 
@@ -307,14 +321,16 @@ def compare(
         s = base.with_overrides(plant=name)
         rec = ReplayRecorder()
         extra = list(log_recorders(name)) if log_recorders is not None else []
-        closed[name] = simulate(s, [rec, *extra], progress=progress)
+        closed[name] = simulate(s, [rec, *extra], progress=progress, should_stop=should_stop)
         recordings[name] = rec
+        if closed[name].status == "interrupted":
+            break
     open_loop = {}
-    for target in PLANTS:
+    for target in PLANTS if len(closed) == len(PLANTS) else ():
         source = other_plant(target)
         rec = recordings[source]
         plant = build_plant(target, base)
-        r = replay(base, plant, rec.omega_sq)
+        r = replay(base, plant, rec.omega_sq, should_stop)
         open_loop[target] = OpenLoop(
             source=source,
             target=target,
@@ -422,6 +438,7 @@ def measure_effects(
     omega_sq: np.ndarray,
     threshold: float = DEFAULT_THRESHOLD,
     effects: Sequence[Effect] = EFFECTS,
+    should_stop: Callable[[], bool] | None = None,
 ) -> list[EffectResult]:
     """Replay `omega_sq` on each variant the effects need (each variant once) and difference the
     pairs."""
@@ -431,14 +448,19 @@ def measure_effects(
     def run(variant: tuple[str, tuple[tuple[str, Any], ...]]) -> Replay:
         if variant not in cache:
             name, options = variant
-            cache[variant] = replay(base, build_plant(name, base, **dict(options)), omega_sq)
+            plant = build_plant(name, base, **dict(options))
+            cache[variant] = replay(base, plant, omega_sq, should_stop)
         return cache[variant]
 
     results = []
     for e in effects:
+        if should_stop is not None and should_stop():
+            break
         ra, rb = run(e.a), run(e.b)
         n = min(len(ra.outputs), len(rb.outputs))
         status = "ok" if ra.status == rb.status == "ok" else "failed"
+        if "interrupted" in (ra.status, rb.status):
+            status = "interrupted"
         results.append(
             EffectResult(e, ra.t[:n], rb.outputs[:n] - ra.outputs[:n], threshold, status)
         )
@@ -455,7 +477,9 @@ def figure_path(directory: Path, scenario: Scenario, what: str) -> Path:
     return directory / f"compare-{scenario.name}-{what}.png"
 
 
-def rotor_limits(comp: Comparison) -> dict[str, dict[str, Any]]:
+def rotor_limits(
+    comp: Comparison, should_stop: Callable[[], bool] | None = None
+) -> dict[str, dict[str, Any]]:
     """The rotor limits (w_i^2 in [0, w_max^2], SPEC.md Part A.2), which Eq. 12-13 does not have:
     the scenario is flown in closed loop under the other actuation as well, on both plants, and
     per plant the RMSE under `rotors` and `ideal` and the share of samples with a saturated rotor
@@ -465,7 +489,9 @@ def rotor_limits(comp: Comparison) -> dict[str, dict[str, Any]]:
     out: dict[str, dict[str, Any]] = {}
     for name in PLANTS:
         rec = ReplayRecorder()
-        run = simulate(scenario.with_overrides(plant=name, actuation=other), [rec])
+        run = simulate(
+            scenario.with_overrides(plant=name, actuation=other), [rec], should_stop=should_stop
+        )
         runs = {
             scenario.actuation: (comp.closed_loop[name], comp.recordings[name]),
             other: (run, rec),
@@ -485,7 +511,9 @@ def rotor_limits(comp: Comparison) -> dict[str, dict[str, Any]]:
     return out
 
 
-def rotor_spin_closed_loop(comp: Comparison) -> dict[str, Any]:
+def rotor_spin_closed_loop(
+    comp: Comparison, should_stop: Callable[[], bool] | None = None
+) -> dict[str, Any]:
     """The closed loop on MuJoCo with its rotors held at rest (spin servos' gain zeroed: no
     gyroscopic, no spin-up torque), beside the spinning-rotor run and the analytic run: how much
     of the closed-loop difference the spinning rotors make. The rotors start at hover speed and
@@ -496,7 +524,7 @@ def rotor_spin_closed_loop(comp: Comparison) -> dict[str, Any]:
     model = load_model(scenario.model_path)
     for name in SPIN_ACTUATORS:
         model.actuator_gainprm[model.actuator(name).id, 0] = 0.0
-    run = simulate(scenario.with_overrides(plant="mujoco"), model=model)
+    run = simulate(scenario.with_overrides(plant="mujoco"), should_stop=should_stop, model=model)
     at_rest = run.metrics["rmse"]
     analytic = comp.closed_loop["analytic"].metrics
     return {

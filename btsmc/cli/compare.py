@@ -180,20 +180,29 @@ def describe(comp: Any) -> str:
 
 
 def main(args: argparse.Namespace) -> int:
-    from btsmc.amplitude_sweep import NoSineReference
+    from btsmc.amplitude_sweep import NoSineReference, with_attitude_amplitude
+    from btsmc.cli import signals
 
     (scenario,) = common.load_all(args.files)
     scenario = scenario.with_overrides(None, args.actuation, args.controller)
-    if args.amplitudes is not None:
-        amplitudes = parse_amplitudes(args.amplitudes)
+    amplitudes = parse_amplitudes(args.amplitudes) if args.amplitudes is not None else None
+    if amplitudes is not None:
         try:
-            return _sweep(scenario, amplitudes, args)
+            with_attitude_amplitude(scenario, amplitudes[0])  # bad input before any physics
         except NoSineReference as exc:
             raise common.BadInput([str(exc)]) from None
-    return _compare_one(scenario, args)
+    with signals.handled() as stop:
+        if amplitudes is not None:
+            status = _sweep(scenario, amplitudes, args, stop)
+        else:
+            status = _compare_one(scenario, args, stop)
+    if stop.requested():
+        signals.report(stop)
+        return stop.exit_code
+    return status
 
 
-def _compare_one(scenario: Any, args: argparse.Namespace) -> int:
+def _compare_one(scenario: Any, args: argparse.Namespace, stop: Any) -> int:
     from btsmc.compare import compare, measure_effects, rotor_limits, rotor_spin_closed_loop
     from btsmc.compare_logs import CompareLog
 
@@ -208,6 +217,7 @@ def _compare_one(scenario: Any, args: argparse.Namespace) -> int:
                 log_recorders=log.recorders if log is not None else None,
                 threshold=args.threshold,
                 progress=progress,
+                should_stop=stop,
             )
     finally:
         if log is not None:
@@ -215,11 +225,18 @@ def _compare_one(scenario: Any, args: argparse.Namespace) -> int:
     if log is not None:
         comp.logs = log.paths()
         comp.log = comp.logs[0] if comp.logs else None
+    if stop.requested() or comp.status == "interrupted":
+        for p in comp.logs:
+            common.error(f"btsmc: the interrupted comparison's log: {p}")
+        return common.EXIT_SIGINT
     if args.effects:
-        results = measure_effects(scenario, comp.recordings["mujoco"].omega_sq, args.threshold)
+        omega_sq = comp.recordings["mujoco"].omega_sq
+        results = measure_effects(scenario, omega_sq, args.threshold, should_stop=stop)
         comp.extra["effects"] = {r.effect.key: r.as_json() for r in results}
-        comp.extra["rotor_limits"] = rotor_limits(comp)
-        comp.extra["rotor_spin_closed_loop"] = rotor_spin_closed_loop(comp)
+        comp.extra["rotor_limits"] = rotor_limits(comp, stop)
+        comp.extra["rotor_spin_closed_loop"] = rotor_spin_closed_loop(comp, stop)
+        if stop.requested():
+            return common.EXIT_SIGINT
     else:
         results = []
     if args.figures is not None:
@@ -259,10 +276,8 @@ def _two_runs(bar: Any, n_steps: int) -> Any:
     return update
 
 
-def _sweep(scenario: Any, amplitudes: list[float], args: argparse.Namespace) -> int:
-    from btsmc.amplitude_sweep import amplitude_sweep, with_attitude_amplitude
-
-    with_attitude_amplitude(scenario, amplitudes[0])  # bad input before any physics
+def _sweep(scenario: Any, amplitudes: list[float], args: argparse.Namespace, stop: Any) -> int:
+    from btsmc.amplitude_sweep import amplitude_sweep
 
     def on_row(row: Any) -> None:
         comp = row.comparison
@@ -276,7 +291,11 @@ def _sweep(scenario: Any, amplitudes: list[float], args: argparse.Namespace) -> 
                 flush=True,
             )
 
-    sweep = amplitude_sweep(scenario, amplitudes, args.threshold, args.limit, on_row=on_row)
+    sweep = amplitude_sweep(
+        scenario, amplitudes, args.threshold, args.limit, on_row=on_row, should_stop=stop
+    )
+    if stop.requested():
+        return common.EXIT_SIGINT
     figures = []
     if args.figures is not None:
         from btsmc import compare_figures as cf
