@@ -21,13 +21,7 @@ import mujoco
 
 from btsmc.health import MUJOCO_WARNINGS, install_mujoco_warning_handler, mujoco_fault
 from btsmc.plants.base import InitialState
-from btsmc.rotations import (
-    body_from_euler_rates,
-    euler_from_quat,
-    euler_rates_from_body,
-    quat_from_euler,
-    unwrap,
-)
+from btsmc.rotations import body_from_euler_rates, quat_from_euler
 from btsmc.state import Disturbance, State, Vec4
 from btsmc.vehicle import (
     BASE_BODY,
@@ -36,6 +30,8 @@ from btsmc.vehicle import (
     load_model,
     vehicle_from_model,
 )
+
+_TWO_PI = 2.0 * math.pi
 
 
 class MujocoPlant:
@@ -90,8 +86,8 @@ class MujocoPlant:
         self.data = mujoco.MjData(model)
         # views into MjData's buffers, made once (they stay valid: MjData never reallocates)
         d = self.data
-        self._ctrl8 = d.ctrl[0:8]
-        self._qfrc6 = d.qfrc_applied[self._dof0 : self._dof0 + 6]
+        self._ctrl = memoryview(d.ctrl)  # item writes through a memoryview: the cheapest
+        self._qfrc = memoryview(d.qfrc_applied)
         self._qpos7 = d.qpos[self._qpos0 : self._qpos0 + 7]
         self._qvel = d.qvel
         self._warnings_seen = install_mujoco_warning_handler()
@@ -127,31 +123,29 @@ class MujocoPlant:
         w1, w2, w3, w4 = omega_sq
         s = self._spin_dir
         sqrt = math.sqrt
-        # rotor thrust commands w_i^2, then the spin servos' signed rate targets, in one write
-        self._ctrl8[:] = (
-            w1,
-            w2,
-            w3,
-            w4,
-            s[0] * sqrt(w1) if w1 > 0.0 else 0.0,
-            s[1] * sqrt(w2) if w2 > 0.0 else 0.0,
-            s[2] * sqrt(w3) if w3 > 0.0 else 0.0,
-            s[3] * sqrt(w4) if w4 > 0.0 else 0.0,
-        )
+        # rotor thrust commands w_i^2, then the spin servos' signed rate targets
+        ctrl = self._ctrl
+        ctrl[0] = w1
+        ctrl[1] = w2
+        ctrl[2] = w3
+        ctrl[3] = w4
+        ctrl[4] = s[0] * sqrt(w1) if w1 > 0.0 else 0.0
+        ctrl[5] = s[1] * sqrt(w2) if w2 > 0.0 else 0.0
+        ctrl[6] = s[2] * sqrt(w3) if w3 > 0.0 else 0.0
+        ctrl[7] = s[3] * sqrt(w4) if w4 > 0.0 else 0.0
         st = self._state
         assert st is not None
         vx, vy, vz = st.velocity
         p, q, r = st.body_rates
         kfd, kfa = self._kfd, self._kfa
         tx, ty, tz = disturbance.torque_body
-        self._qfrc6[:] = (
-            -kfd[0] * vx,
-            -kfd[1] * vy,
-            -kfd[2] * vz + disturbance.force_z,
-            -kfa[0] * p * abs(p) + tx,
-            -kfa[1] * q * abs(q) + ty,
-            -kfa[2] * r * abs(r) + tz,
-        )
+        frc, v0 = self._qfrc, self._dof0
+        frc[v0] = -kfd[0] * vx
+        frc[v0 + 1] = -kfd[1] * vy
+        frc[v0 + 2] = -kfd[2] * vz + disturbance.force_z
+        frc[v0 + 3] = -kfa[0] * p * abs(p) + tx
+        frc[v0 + 4] = -kfa[1] * q * abs(q) + ty
+        frc[v0 + 5] = -kfa[2] * r * abs(r) + tz
         mujoco.mj_step(self.model, d)
         if MUJOCO_WARNINGS.count != self._warnings_seen:  # MuJoCo warned: btsmc/health.py
             self._warnings_seen = mujoco_fault(
@@ -170,10 +164,20 @@ class MujocoPlant:
         qv = self._qvel.tolist()
         v0 = self._dof0
         vx, vy, vz, p, q, r = qv[v0 : v0 + 6]
-        phi, theta, psi = euler_from_quat(qx, qy, qz, qw)
-        psi = unwrap(psi, self._psi)
+        # euler_from_quat, unwrap and euler_rates_from_body (btsmc/rotations.py) inlined, with
+        # the same arithmetic: this runs every physics step
+        atan2, sin, cos = math.atan2, math.sin, math.cos
+        phi = atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
+        sin_theta = 2.0 * (qw * qy - qz * qx)
+        theta = math.asin(1.0 if sin_theta > 1.0 else -1.0 if sin_theta < -1.0 else sin_theta)
+        psi = atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+        psi = psi + _TWO_PI * round((self._psi - psi) / _TWO_PI)  # unwrap: within pi of the last
         self._psi = psi
-        dphi, dtheta, dpsi = euler_rates_from_body(phi, theta, p, q, r)
+        sphi, cphi = sin(phi), cos(phi)
+        ctheta = cos(theta)
+        ctheta = ctheta if abs(ctheta) > 1e-9 else math.copysign(1e-9, ctheta)
+        a = q * sphi + r * cphi
+        dphi, dtheta, dpsi = p + a * sin(theta) / ctheta, q * cphi - r * sphi, a / ctheta
         sd = self._spin_dofs
         # positional, in State's field order (t, phi, theta, psi, their rates, z, z_rate,
         # position, velocity, quat_xyzw, body_rates, rotor_speeds): faster than keywords
