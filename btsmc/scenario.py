@@ -41,7 +41,16 @@ class ScenarioError(ValueError):
         self.field = field
         self.message = message
         where = f"{file}:{line}" if line is not None else file
-        super().__init__(f"{where}: {field}: {message}" if field else f"{where}: {message}")
+        text = f"{where}: {field}: {message}" if field else f"{where}: {message}"
+        super().__init__(one_line(text))
+
+
+def one_line(text: str) -> str:
+    """`text` with every unprintable character (a newline in a quoted key, say) escaped, so
+    that the error stays one line on any terminal."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 # --- references --------------------------------------------------------------------------------
@@ -387,6 +396,11 @@ def _describe(err: dict[str, Any], data: Any) -> tuple[list[str | int], str]:
             "bool_type": "true or false",
         }[kind]
         return path, f"must be {want}, not {_type_name(value)} {_short(value)}"
+    if kind == "model_type" and str(ctx.get("class_name", "")).startswith("Channels"):
+        return path, (
+            "must be a number (all channels) or a mapping of channels (phi, theta, psi, z), "
+            f"not {_type_name(value)} {_short(value)}"
+        )
     if kind in ("model_type", "model_attributes_type", "dict_type"):
         return path, f"must be a mapping, not {_type_name(value)} {_short(value)}"
     if kind == "list_type":

@@ -9,6 +9,30 @@ bad_yaw_convention.yaml:
 bool_for_number.yaml:
   field: references.phi.value
   message: must be a number
+btsmc_beta_out_of_range.yaml:
+  field: controller.params.beta
+  message: <= 0.5
+btsmc_beta_zero.yaml:
+  field: controller.params.beta.theta
+  message: '> 0'
+btsmc_finite_time_condition.yaml:
+  field: controller.params
+  message: 2*beta*a - lambda must be > 0
+btsmc_lambda_string.yaml:
+  field: controller.params.lambda
+  message: must be a number (all channels) or a mapping of channels
+btsmc_mu_negative.yaml:
+  field: controller.params.mu
+  message: '> 0'
+btsmc_pid_param.yaml:
+  field: controller.params.kp
+  message: unknown key
+btsmc_rbf_nodes_fraction.yaml:
+  field: controller.params.rbf_nodes
+  message: whole number
+btsmc_unknown_switching.yaml:
+  field: controller.params.switching
+  message: is not one of
 complex_key.yaml:
   field: null
   message: plain string
