@@ -10,6 +10,7 @@ controller's own parameters, the model file) before any physics runs. Every prob
 from __future__ import annotations
 
 import math
+import os
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -540,6 +541,23 @@ def validate_params(
     raise AssertionError("unreachable")
 
 
+def log_dir_problem(path: Path) -> str | None:
+    """Why logs cannot be written under `path` (an existing file in the way, a parent that is
+    not a directory, no write permission), or None. Nothing is created."""
+    if path.exists():
+        if not path.is_dir():
+            return f"{str(path)!r} exists and is not a directory"
+        return None if os.access(path, os.W_OK | os.X_OK) else f"{str(path)!r} is not writable"
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                return f"{str(parent)!r}, on the way to {str(path)!r}, is not a directory"
+            if not os.access(parent, os.W_OK | os.X_OK):
+                return f"{str(path)!r} cannot be created: {str(parent)!r} is not writable"
+            return None
+    return None
+
+
 def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
     def fail(field: tuple, message: str) -> None:
         raise ScenarioError(file, message, doc.line_of(field), _dotted(list(field)))
@@ -566,10 +584,9 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
                 ),
             )
     if spec.log.dir is not None:
-        base = Path(file).parent
-        log_dir = base / spec.log.dir
-        if log_dir.exists() and not log_dir.is_dir():
-            fail(("log", "dir"), f"{str(log_dir)!r} exists and is not a directory")
+        problem = log_dir_problem(Path(file).parent / spec.log.dir)
+        if problem:
+            fail(("log", "dir"), problem)
     control_rate = 1.0 / (period or spec.timestep)
     if spec.log.rate is not None and spec.log.rate > control_rate * (1 + TIME_TOLERANCE):
         fail(

@@ -227,12 +227,15 @@ def test_a_log_dir_that_is_a_file_is_bad_input(tmp_path: Path) -> None:
     good.write_text(GOOD, encoding="utf-8")
     blocker = tmp_path / "not-a-dir"
     blocker.write_text("x")
-    code, out, err = run_forked(["run", str(good), "--log-dir", str(blocker), "--json"], tmp_path)
-    assert code == 2, err
-    assert err.count("\n") == 1
-    assert "--log-dir" in err and str(blocker) in err
-    assert out == ""
+    for log_dir in (blocker, blocker / "logs"):  # the file itself, or in the way
+        args = ["run", str(good), "--log-dir", str(log_dir), "--json"]
+        code, out, err = run_forked(args, tmp_path)
+        assert code == 2, err
+        assert err.count("\n") == 1
+        assert err.startswith(f"{log_dir}: --log-dir: ") and "not a directory" in err
+        assert out == ""
     assert blocker.read_text() == "x"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["good.yaml", "not-a-dir"]
 
 
 def test_a_missing_file_is_bad_input(tmp_path: Path) -> None:

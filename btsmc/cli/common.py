@@ -53,9 +53,12 @@ def load_all(files: Iterable[str]) -> list[Scenario]:
 
 
 def check_log_dir(log_dir: Path | None) -> None:
-    """--log-dir must be a directory or not exist yet (it is then created): else bad input."""
-    if log_dir is not None and log_dir.exists() and not log_dir.is_dir():
-        raise BadInput([f"{log_dir}: --log-dir: exists and is not a directory"])
+    """--log-dir must be a writable directory, or creatable in one: else bad input."""
+    from btsmc.scenario import log_dir_problem
+
+    problem = log_dir_problem(log_dir) if log_dir is not None else None
+    if problem:
+        raise BadInput([f"{log_dir}: --log-dir: {problem}"])
 
 
 def show_progress(json_mode: bool) -> bool:

@@ -37,7 +37,7 @@ def describe(result: RunResult) -> str:
         common.metrics_table(result.metrics, ("rmse", "max_abs_error", "final_abs_error")),
     ]
     if result.message:
-        lines.append(f"failed: {result.message}")
+        lines.append(f"{result.status}: {result.message}")
     lines.append(f"log: {result.log}" if result.log else "log: none (--no-log)")
     return "\n".join(lines)
 

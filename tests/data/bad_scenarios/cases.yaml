@@ -87,6 +87,9 @@ list_for_params.yaml:
 log_dir_is_file.yaml:
   field: log.dir
   message: not a directory
+log_dir_under_file.yaml:
+  field: log.dir
+  message: is not a directory
 log_rate_too_fast.yaml:
   field: log.rate
   message: faster than the control rate
