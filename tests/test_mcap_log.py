@@ -86,7 +86,7 @@ def test_counts_per_topic_match_the_steps(btsmc_run) -> None:
     every_3d = math.ceil(round(1 / (SCENE_RATE_HZ * scenario.timestep_s), 9))
     assert every_3d == 167
     assert counts["/tf"] == counts["/quad/body"] == math.ceil(n / every_3d) == 12
-    assert counts["/quad/scene"] == math.ceil(n / round(SCENE_PERIOD_S / 1e-4))
+    assert counts["/quad/scene"] == 1  # once a second of simulated time, from t = 0
     assert set(counts) == {
         "/tf",
         "/quad/scene",
@@ -196,12 +196,13 @@ def test_json_schema_channels_carry_a_title(btsmc_run) -> None:
 
 
 def test_log_rate_lowers_the_numeric_rate(tmp_path: Path) -> None:
-    path = write_scenario(tmp_path, name="rate", duration=1.0, timestep=0.001)
+    path = write_scenario(tmp_path, name="rate", duration=3.0, timestep=0.001)
     path.write_text(path.read_text() + "log:\n  rate: 100\n")
     result = run_scenario(load_scenario(path), tmp_path / "logs")
     counts = _counts(Path(result.log))
-    assert counts["/quad/tracking"] == counts["/quad/inputs"] == 100  # 1000 steps / 10
-    assert counts["/tf"] == counts["/quad/body"] == 50  # every 2nd sample: 50 Hz <= 60 Hz
+    assert counts["/quad/tracking"] == counts["/quad/inputs"] == 300  # 3000 steps / 10
+    assert counts["/tf"] == counts["/quad/body"] == 150  # every 2nd sample: 50 Hz <= 60 Hz
+    assert counts["/quad/scene"] == 3 == math.ceil(3.0 / SCENE_PERIOD_S)
     run = read_log(result.log)
     assert run.info.sample_period_s == pytest.approx(0.01)
     assert np.allclose(np.diff(run.data.t), 0.01)

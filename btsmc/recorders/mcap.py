@@ -446,7 +446,7 @@ class McapRecorder:
         every_3d = max(1, math.ceil(round(1.0 / (SCENE_RATE_HZ * period), 9)))
         self._every_3d = every_3d
         self._dt_3d = every_3d * period
-        self._every_scene = max(every_3d, round(SCENE_PERIOD_S / period))
+        self._every_scene = every_3d * max(1, round(SCENE_PERIOD_S / self._dt_3d))  # on a 3-D tick
         arm = float(info.vehicle.get("arm_length_m", 0.225))
         self._arm = arm
         self._rotor_xyz = ((0.0, -arm, _HUB_HEIGHT_M), (arm, 0.0, _HUB_HEIGHT_M),
