@@ -456,7 +456,8 @@ class McapRecorder:
         pace = self._pace if log.live else None
         self._wall_zero: float | None = None
         publish_3d = self._publish_3d
-        check_every = _FLUSH_CHECK_SAMPLES
+        # look at the clock every 64 samples, or every 10 ms of simulated time if sooner
+        check_every = max(1, min(_FLUSH_CHECK_SAMPLES, int(0.01 / period)))
         recorder = self
 
         def record(sample: Sample) -> None:
