@@ -11,7 +11,9 @@
 
 from __future__ import annotations
 
+import atexit
 import math
+import shutil
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -31,8 +33,8 @@ VALID = sorted((ROOT / "scenarios").glob("*.yaml"))
 TEXTS = [p.read_text(encoding="utf-8") for p in VALID]
 SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 WORK = Path(tempfile.mkdtemp(prefix="btsmc-properties-"))
-"""mutated files are written here, as the loader reads files (scenarios/ is their neighbour
-for relative model paths only through the text, never through this directory)"""
+"""mutated files are written here (the loader reads files); removed when the tests end"""
+atexit.register(shutil.rmtree, WORK, True)
 
 
 def load_or_one_line(path: Path) -> Scenario | None:
