@@ -16,24 +16,26 @@ from tests.test_mcap_log import btsmc_scenario
 
 
 def test_report_from_log_equals_the_run_cli(tmp_path: Path) -> None:
-    """The real CLI twice: `run --json`, then `report --json` on its log; the numbers agree."""
+    """The real CLI: `run`, then `report` on its log: the same table, the same digits, and
+    (through --json) every metric equal to the run's own summary, bit for bit."""
     scenario = write_scenario(tmp_path, name="rep", duration=1.5, timestep=0.001)
-    run = run_cli("run", str(scenario), "--log-dir", str(tmp_path / "logs"), "--json")
+    run = run_cli("run", str(scenario), "--log-dir", str(tmp_path / "logs"))
     assert run.returncode == 0, run.stderr
-    ran = json.loads(run.stdout)
-    rep = run_cli("report", ran["log"], "--json", "--out", str(tmp_path / "fig"))
+    printed = run.stdout.splitlines()
+    log = next(line for line in printed if line.startswith("log: ")).removeprefix("log: ")
+    rep = run_cli("report", log, "--json", "--out", str(tmp_path / "fig"))
     assert rep.returncode == 0, rep.stderr
     (line,) = rep.stdout.splitlines()
     got = json.loads(line)
-    assert got["metrics"] == ran["metrics"]  # every metric, bit for bit through JSON
-    assert got["matches_run"] is True and got["samples"] == ran["steps"] == 1500
+    assert got["metrics"] == read_log(log).summary_metrics  # exact, through JSON
+    assert got["matches_run"] is True and got["samples"] == 1500
     assert got["metrics"]["settling_time"]  # the step metrics came through the rebuilt scenario
     assert len(got["figures"]) >= 3
     assert all(Path(f).is_file() and Path(f).stat().st_size > 10_000 for f in got["figures"])
-    text = run_cli("report", ran["log"], "--no-figures")
-    table = text.stdout.splitlines()[1:6]
-    printed = run_cli("run", str(scenario), "--no-log").stdout.splitlines()[1:6]
-    assert table == printed  # the same table, the same digits
+    text = run_cli("report", log, "--no-figures")
+    assert text.returncode == 0, text.stderr
+    assert text.stdout.splitlines()[1:6] == printed[1:6]  # the run's table, line for line
+    assert "equal to the run's own metrics: yes" in text.stdout
 
 
 def test_report_equals_btsmc_on_mujoco(tmp_path: Path) -> None:
