@@ -147,6 +147,7 @@ def main() -> None:
     p.add_argument("--seconds", type=float, default=2.0, help="simulated time per timing run [s]")
     p.add_argument("--repeat", type=int, default=3, help="timing runs per path (best is kept)")
     p.add_argument("--no-memory", action="store_true", help="skip the peak-memory runs")
+    p.add_argument("--memory-only", action="store_true", help="only the peak-memory runs")
     p.add_argument("--no-log", action="store_true", help="skip MCAP (timing row and memory runs)")
     p.add_argument("--memory-timestep", type=float, default=1e-3, help="[s] for the memory runs")
     p.add_argument("--memory-child", type=float, help=argparse.SUPPRESS)
@@ -156,6 +157,18 @@ def main() -> None:
         memory_child(args)
         return
 
+    if args.memory_only:
+        short, long = measure_memory(args, 10.0), measure_memory(args, 600.0)
+        print(
+            json.dumps(
+                {
+                    "run_10s": short,
+                    "run_600s": long,
+                    "peak_ratio": round(long["peak_rss_kib"] / short["peak_rss_kib"], 4),
+                }
+            )
+        )
+        return
     mujoco_run = _scenario(args, "mujoco", args.seconds)
     analytic_run = _scenario(args, "analytic", args.seconds)
     steps = mujoco_run.n_steps

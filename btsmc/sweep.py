@@ -492,7 +492,32 @@ def _nominal_vehicle(model_path: str) -> Any:
 
 
 def run_case(task: CaseTask) -> dict[str, Any]:
-    """Run one case; the table row: case, parameters, resolved vehicle, status, metrics."""
+    """Run one case; the table row: case, parameters, resolved vehicle, status, metrics.
+
+    A case that raises (a bug, not a numeric fault: those end as status 'failed') becomes a row
+    with status 'error' and the exception as its message, so one bad case never loses the rest.
+    """
+    try:
+        return _run_case(task)
+    except Exception as exc:  # reported in the row and by the CLI (exit 1)
+        message = f"{type(exc).__name__}: {exc}".splitlines()[0]
+        return {
+            "case": task.case,
+            **task.values,
+            "status": "error",
+            "steps": 0,
+            "message": message,
+            "_json": {
+                "case": task.case,
+                "params": task.values,
+                "status": "error",
+                "message": message,
+            },
+            "_wall_s": 0.0,
+        }
+
+
+def _run_case(task: CaseTask) -> dict[str, Any]:
     from btsmc.sim import simulate
 
     text = yaml.safe_dump(task.scenario_data, sort_keys=False)
@@ -591,13 +616,15 @@ def run_sweep(
     cluster: str | None = None,
     mcap_dir: Path | None = None,
     on_row: Callable[[dict[str, Any]], None] | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> SweepResult:
     """Run every case of `sweep` and return the rows sorted by case id.
 
     jobs: worker processes (pool, or LocalCluster workers); default all cores. jobs=1 with the
     pool runs in this process. engine 'dask' with `cluster` None starts a LocalCluster; with an
     address it connects to that scheduler (its workers need btsmc installed). `on_row` is told of
-    each finished case, in completion order (progress, JSON lines)."""
+    each finished case, in completion order (progress, JSON lines). Once `should_stop()` is true
+    (a signal, btsmc/cli/signals.py) no further case starts; the rows hold the finished ones."""
     tasks = sweep.tasks
     if mcap_dir is not None:
         tasks = [
@@ -606,9 +633,11 @@ def run_sweep(
     jobs = jobs or os.cpu_count() or 1
     wall0 = time.perf_counter()
     if engine == "dask" or cluster is not None:
-        rows, workers, engine = _run_dask(tasks, jobs, cluster, on_row), jobs, "dask"
+        rows, workers = _run_dask(tasks, jobs, cluster, on_row, should_stop)
+        engine = "dask"
     elif engine == "pool":
-        rows, workers = _run_pool(tasks, jobs, on_row), min(jobs, max(1, len(tasks)))
+        rows = _run_pool(tasks, jobs, on_row, should_stop)
+        workers = min(jobs, max(1, len(tasks)))
     else:
         raise ValueError(f"unknown engine {engine!r} (expected one of: {', '.join(ENGINES)})")
     wall = time.perf_counter() - wall0
@@ -617,11 +646,16 @@ def run_sweep(
 
 
 def _run_pool(
-    tasks: Sequence[CaseTask], jobs: int, on_row: Callable[[dict[str, Any]], None] | None
+    tasks: Sequence[CaseTask],
+    jobs: int,
+    on_row: Callable[[dict[str, Any]], None] | None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> list[dict[str, Any]]:
     rows = []
     if jobs == 1 or len(tasks) <= 1:
         for t in tasks:
+            if should_stop is not None and should_stop():
+                break
             rows.append(run_case(t))
             if on_row:
                 on_row(rows[-1])
@@ -631,7 +665,9 @@ def _run_pool(
 
     method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
     with ProcessPoolExecutor(
-        max_workers=min(jobs, len(tasks)), mp_context=mp.get_context(method)
+        max_workers=min(jobs, len(tasks)),
+        mp_context=mp.get_context(method),
+        initializer=_ignore_sigint,
     ) as pool:
         futures = [pool.submit(run_case, t) for t in tasks]
         try:
@@ -639,11 +675,19 @@ def _run_pool(
                 rows.append(fut.result())
                 if on_row:
                     on_row(rows[-1])
-        except BaseException:
+                if should_stop is not None and should_stop():
+                    break  # the cases running now finish; the rest are cancelled
+        finally:
             for f in futures:
                 f.cancel()
-            raise
     return rows
+
+
+def _ignore_sigint() -> None:
+    """Pool workers leave SIGINT (a Ctrl-C reaches the whole process group) to the parent."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _run_dask(
@@ -651,7 +695,9 @@ def _run_dask(
     jobs: int,
     cluster: str | None,
     on_row: Callable[[dict[str, Any]], None] | None,
-) -> list[dict[str, Any]]:
+    should_stop: Callable[[], bool] | None = None,
+) -> tuple[list[dict[str, Any]], int]:
+    """The rows, and how many workers the cluster had."""
     from dask.distributed import Client, LocalCluster, as_completed
 
     local = None
@@ -663,13 +709,17 @@ def _run_dask(
     else:
         client = Client(cluster)
     try:
+        workers = len(client.scheduler_info()["workers"])
         futures = client.map(run_case, list(tasks), pure=False)
         rows = []
         for fut in as_completed(futures):
             rows.append(fut.result())
             if on_row:
                 on_row(rows[-1])
-        return rows
+            if should_stop is not None and should_stop():
+                client.cancel(futures)
+                break
+        return rows, workers
     finally:
         client.close()
         if local is not None:

@@ -210,3 +210,43 @@ def test_the_bundled_example_validates():
     assert out.returncode == 0, out.stderr
     summary = json.loads(out.stdout.splitlines()[-1])
     assert summary["cases"] == 200
+
+
+def test_sigterm_keeps_the_finished_cases_and_exits_143(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    sweep = write_sweep(
+        tmp_path, "random:\n  seed: {distribution: integers, low: 0, high: 9}\nsamples: 60\n"
+    )
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "btsmc",
+            "sweep",
+            str(sweep),
+            "--jobs",
+            "2",
+            "--json",
+            "--out",
+            str(tmp_path / "o"),
+        ],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={k: v for k, v in os.environ.items() if k != "BTSMC_DEBUG"},
+    )
+    first = json.loads(proc.stdout.readline())  # a case has finished
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=120)  # then read on through the same buffered pipe (not communicate)
+    rest, err = proc.stdout.read(), proc.stderr.read()
+    assert proc.returncode == 143, err
+    assert "SIGTERM" in err
+    done = [first] + [json.loads(x) for x in rest.splitlines()]
+    rows = read_table(tmp_path / "o" / "s.csv")
+    assert 1 <= len(rows) < 60
+    assert sorted(int(r["case"]) for r in rows) == sorted(c["case"] for c in done if "case" in c)

@@ -13,7 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from btsmc.cli import common
+from btsmc.cli import common, signals
 from btsmc.scenario import ScenarioError
 
 
@@ -76,7 +76,8 @@ def main(args: argparse.Namespace) -> int:
 
     engine = "dask" if args.cluster else args.engine
     try:
-        result = run_sweep(sweep, args.jobs, engine, args.cluster, mcap_dir, on_row)
+        with signals.handled() as stop:
+            result = run_sweep(sweep, args.jobs, engine, args.cluster, mcap_dir, on_row, stop)
     finally:
         if bar is not None:
             bar.close()
@@ -99,6 +100,11 @@ def main(args: argparse.Namespace) -> int:
     for row in result.rows:
         if row["status"] != "ok":
             common.error(f"{args.file}: case {row['case']} {row['status']}: {row['message']}")
+    if stop.requested():  # the finished cases are in the table
+        signals.report(stop)
+        return stop.exit_code
+    if any(row["status"] == "error" for row in result.rows):
+        return common.EXIT_INTERNAL
     return common.EXIT_RUN_FAILED if result.failed else common.EXIT_OK
 
 
