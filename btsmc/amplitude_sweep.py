@@ -73,6 +73,14 @@ class SweepRow:
         div = self.comparison.open_loop[target].divergence()
         return {c: float(div[c]["max_abs"]) for c in CHANNELS}  # type: ignore[arg-type]
 
+    def open_loop_first(self, target: str = "analytic") -> dict[str, float]:
+        """First time [s] the open-loop difference passes the threshold (NaN: never)."""
+        div = self.comparison.open_loop[target].divergence()
+        return {
+            c: float(div[c]["t_exceed"]) if div[c]["t_exceed"] is not None else math.nan
+            for c in CHANNELS
+        }
+
 
 @dataclass
 class Sweep:
@@ -94,13 +102,14 @@ class Sweep:
         return None
 
     def arrays(self) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
-        """(rmse[plant] (k, 4), relative (k, 4), open-loop max |diff| on analytic (k, 4))."""
+        """(rmse[plant] (k, 4), relative (k, 4), open-loop first crossing [s] of phi, theta,
+        psi replaying MuJoCo's commands on the analytic plant (k, 3), NaN for never)."""
         rmse = {
             p: np.array([[r.rmse[p][c] for c in CHANNELS] for r in self.rows])
             for p in ("analytic", "mujoco")
         }
         rel = np.array([[r.relative[c] for c in CHANNELS] for r in self.rows])
-        ol = np.array([[r.open_loop_max()[c] for c in CHANNELS] for r in self.rows])
+        ol = np.array([[r.open_loop_first()[c] for c in ATTITUDE] for r in self.rows])
         return rmse, rel, ol
 
     def table(self) -> str:
@@ -109,15 +118,16 @@ class Sweep:
         head = "| A [rad] | " + " | ".join(
             f"{c} RMSE an. | {c} RMSE mj. | {c} Δrel" for c in CHANNELS
         )
-        head += " | open-loop max Δ att. [rad] | status |"
+        head += " | open loop: first t > thr. [s] | status |"
         sep = "|" + "---|" * (2 + 3 * len(CHANNELS) + 1)
         lines = [head, sep]
         for r in self.rows:
-            rm, rel, ol = r.rmse, r.relative, r.open_loop_max()
+            rm, rel, first = r.rmse, r.relative, r.open_loop_first()
             cells = [f"{r.amplitude:g}"]
             for c in CHANNELS:
                 cells += [f"{rm['analytic'][c]:.4g}", f"{rm['mujoco'][c]:.4g}", _pct(rel[c])]
-            cells.append(f"{max(ol[c] for c in ATTITUDE):.3g}")
+            times = [first[c] for c in ATTITUDE if not math.isnan(first[c])]
+            cells.append(f"{min(times):.3g}" if times else "never")
             cells.append(r.comparison.status)
             lines.append("| " + " | ".join(cells) + " |")
         return "\n".join(lines)

@@ -156,27 +156,28 @@ def sweep_figure(
     amplitudes: Sequence[float],
     rmse: dict[str, np.ndarray],
     relative: np.ndarray,
-    open_loop_max: np.ndarray,
+    open_loop_first: np.ndarray,
     directory: Path,
     limit: float,
+    threshold: float,
 ) -> Path:
-    """Closed-loop RMSE of both plants, their relative difference, and the open-loop largest
-    difference, against the attitude amplitude. rmse[plant] and relative are (k, 4) in CHANNELS
-    order; open_loop_max is (k, 4) for the replay of MuJoCo's commands on the analytic plant."""
+    """Closed-loop RMSE of both plants, their relative difference, and the open-loop first time
+    the attitude difference passes the threshold, against the attitude amplitude. rmse[plant] and
+    relative are (k, 4) in CHANNELS order; open_loop_first is (k, 3) [s] (NaN: never) for phi,
+    theta, psi, replaying MuJoCo's commands on the analytic plant."""
     a = np.asarray(amplitudes)
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     for i, c in enumerate(CHANNELS):
         colour = f"C{i}"
         for name, ls in (("analytic", "-"), ("mujoco", "--")):
             axes[0].semilogy(a, rmse[name][:, i], ls, color=colour, marker=".", label=f"{c} {name}")
         axes[1].semilogy(a, np.maximum(relative[:, i], 1e-6), color=colour, marker=".", label=c)
-        axes[2].semilogy(
-            a, np.maximum(open_loop_max[:, i], 1e-12), color=colour, marker=".", label=c
-        )
+        if i < 3:
+            axes[2].semilogy(a, open_loop_first[:, i], color=colour, marker=".", label=c)
     axes[1].axhline(limit, color="k", ls=":", lw=0.8, label=f"{limit:.0%}")
-    axes[0].set_title("closed-loop RMSE")
-    axes[1].set_title("|RMSE_mujoco − RMSE_analytic| / RMSE_analytic")
-    axes[2].set_title("open loop: max |Δ| (MuJoCo commands on Eq. 12)")
+    axes[0].set_title("closed loop: RMSE (solid analytic, dashed MuJoCo)", fontsize=9)
+    axes[1].set_title("closed loop: |RMSE_mj − RMSE_an| / RMSE_an", fontsize=9)
+    axes[2].set_title(f"open loop: first t with |Δ| > {threshold:g} rad [s]", fontsize=9)
     for ax in axes:
         ax.set_xlabel("attitude amplitude [rad]")
         ax.grid(True, which="both", alpha=0.3)

@@ -302,7 +302,9 @@ def _sweep(scenario: Any, amplitudes: list[float], args: argparse.Namespace, sto
 
         rmse, rel, ol = sweep.arrays()
         figures.append(
-            cf.sweep_figure(scenario.name, amplitudes, rmse, rel, ol, args.figures, args.limit)
+            cf.sweep_figure(
+                scenario.name, amplitudes, rmse, rel, ol, args.figures, args.limit, args.threshold
+            )
         )
         table_path = args.figures / f"compare-{scenario.name}-amplitude-sweep.md"
         table_path.write_text(sweep.table() + "\n", encoding="utf-8")
