@@ -52,7 +52,7 @@ class LoggedRun:
     """the `btsmc.summary` record, None when the run never closed (a recovered file)"""
     info: RunInfo
     topics: dict[str, np.ndarray] = field(default_factory=dict)
-    """'tracking', 'inputs', 'diagnostics', 'body', ...: structured arrays, one row per message"""
+    """'tracking', 'diagnostics', 'body', ...: structured arrays, one row per message"""
     log_times: dict[str, np.ndarray] = field(default_factory=dict)
     """the same topics' log times [ns]"""
     counts: dict[str, int] = field(default_factory=dict)
@@ -204,7 +204,7 @@ def _memory(run: LoggedRun) -> MemoryRecorder:
     rec.ref_rate = columns(tr, [f"{c}.reference_rate" for c in CHANNELS])
     rec.x = columns(tr, [f"{c}.state" for c in CHANNELS])
     rec.x_rate = columns(tr, [f"{c}.rate" for c in CHANNELS])
-    inputs = run.topics.get("inputs")
+    inputs = tr  # the inputs ride in the tracking message
     rec.u_cmd = columns(inputs, [f"u_cmd.u{i}" for i in range(1, 5)])
     rec.u_real = columns(inputs, [f"u_real.u{i}" for i in range(1, 5)])
     rec.omega = columns(inputs, [f"rotor_speed.w{i}" for i in range(1, 5)])

@@ -68,8 +68,8 @@ def test_layout_plots_what_the_issue_asks(layout: dict) -> None:
         assert f"/quad/diagnostics.{c}.surface" in paths
         assert f"/quad/diagnostics.{c}.switching_gain" in paths
     for i in range(1, 5):
-        assert {f"/quad/inputs.u_cmd.u{i}", f"/quad/inputs.u_real.u{i}"} <= paths
-        assert f"/quad/inputs.rotor_speed.w{i}" in paths
+        assert {f"/quad/tracking.u_cmd.u{i}", f"/quad/tracking.u_real.u{i}"} <= paths
+        assert f"/quad/tracking.rotor_speed.w{i}" in paths
     for cfg in layout["configById"].values():  # reference against state share a plot
         values = [p["value"] for p in cfg.get("paths", [])]
         if any(v.endswith(".reference") for v in values):

@@ -81,7 +81,7 @@ def test_counts_per_topic_match_the_steps(btsmc_run) -> None:
     assert not partial_path(path).exists()
     counts = _counts(path)
     n = result.steps  # one logged sample per control step, control step = physics step here
-    for topic in ("/quad/tracking", "/quad/inputs", "/quad/diagnostics"):
+    for topic in ("/quad/tracking", "/quad/diagnostics"):
         assert counts[topic] == n
     every_3d = math.ceil(round(1 / (SCENE_RATE_HZ * scenario.timestep_s), 9))
     assert every_3d == 167
@@ -92,7 +92,6 @@ def test_counts_per_topic_match_the_steps(btsmc_run) -> None:
         "/quad/scene",
         "/quad/body",
         "/quad/tracking",
-        "/quad/inputs",
         "/quad/diagnostics",
     }
     assert all(t == t.lower() and (t.startswith("/quad/") or t == "/tf") for t in counts)
@@ -103,7 +102,7 @@ def test_summary_index_and_metadata_present(btsmc_run) -> None:
     with open(path, "rb") as f:
         reader = make_reader(f)
         summary = reader.get_summary()
-        assert summary is not None and summary.statistics.message_count > 6000
+        assert summary is not None and summary.statistics.message_count == 2 * 2000 + 2 * 12 + 1
         assert len(summary.chunk_indexes) >= 1
         assert all(ci.compression == "lz4" for ci in summary.chunk_indexes)
         meta = {m.name: m.metadata for m in reader.iter_metadata()}
@@ -200,7 +199,7 @@ def test_log_rate_lowers_the_numeric_rate(tmp_path: Path) -> None:
     path.write_text(path.read_text() + "log:\n  rate: 100\n")
     result = run_scenario(load_scenario(path), tmp_path / "logs")
     counts = _counts(Path(result.log))
-    assert counts["/quad/tracking"] == counts["/quad/inputs"] == 300  # 3000 steps / 10
+    assert counts["/quad/tracking"] == 300  # 3000 steps / 10
     assert counts["/tf"] == counts["/quad/body"] == 150  # every 2nd sample: 50 Hz <= 60 Hz
     assert counts["/quad/scene"] == 3 == math.ceil(3.0 / SCENE_PERIOD_S)
     run = read_log(result.log)
@@ -297,7 +296,7 @@ def test_every_channel_named_in_the_docs_is_a_channel_name() -> None:
     """The tracking message holds the four channels, in CHANNELS order, under their names."""
     from btsmc.recorders.mcap import TRACKING
 
-    assert [g for g, _ in TRACKING.groups] == list(CHANNELS)
+    assert [g for g, _ in TRACKING.groups][:4] == list(CHANNELS)
     assert TRACKING.field_paths[:3] == ("phi.reference", "phi.reference_rate", "phi.state")
 
 
@@ -335,7 +334,7 @@ def test_live_serves_the_run_over_the_sdk_websocket(tmp_path: Path) -> None:
                 assert proc.poll() is None
                 await asyncio.sleep(0.05)
         topics: set[str] = set()
-        while len(topics) < 6:
+        while len(topics) < 5:
             message = await asyncio.wait_for(ws.read_message(), 30)
             assert message is not None
             if isinstance(message, str) and json.loads(message)["op"] == "advertise":
@@ -351,7 +350,7 @@ def test_live_serves_the_run_over_the_sdk_websocket(tmp_path: Path) -> None:
             proc.kill()
             proc.communicate()
     assert proc.returncode == 0
-    assert topics == {"/tf", "/quad/scene", "/quad/body", "/quad/tracking", "/quad/inputs",
+    assert topics == {"/tf", "/quad/scene", "/quad/body", "/quad/tracking",
                       "/quad/diagnostics"}  # fmt: skip
     result = json.loads(out.splitlines()[-1])
     assert result["wall_s"] >= 0.9  # paced to real time: 1 s of simulated time

@@ -75,7 +75,7 @@ def test_kill_9_file_is_recovered(tmp_path: Path) -> None:
     n = run.data.n
     assert n > 5000
     assert np.array_equal(run.log_times["tracking"], np.arange(n) * 1_000_000)  # no gap
-    assert abs(run.counts["/quad/inputs"] - n) <= 1  # a chunk may end between two topics
+    assert abs(run.counts["/quad/diagnostics"] - n) <= 1  # a chunk may end between topics
     report = report_run(run, figures=False)
     assert report.matches_run is None and report.samples == n
     assert report.metrics["max_abs_error"]["phi"] == 0.18
@@ -111,4 +111,4 @@ def test_samples_reach_the_disk_within_a_second_of_wall_time(tmp_path: Path) -> 
             time.sleep(FLUSH_INTERVAL_S + 0.1)  # the next clock check (sample 20) flushes
     on_disk = _flushed_messages(partial_path(recorder.path))
     recorder.close(RunSummary("ok", 30, 1.0, {}))
-    assert on_disk >= 3 * 20  # tracking, inputs, diagnostics of the first 20 samples at least
+    assert on_disk >= 2 * 20  # tracking and diagnostics of the first 20 samples at least

@@ -13,13 +13,14 @@ which is most of the logging budget (issue 7: logging on >= 0.8 of logging off).
     /quad/scene          foxglove.SceneUpdate  the vehicle (hub, arms, nose, rotor discs with
                          a blade each in the spinning rotor frames) and its translucent ghost in
                          the `reference` frame; frame-locked, lifetime forever       every 1 s
-    /quad/tracking       btsmc/Tracking per channel (phi, theta, psi, z): reference,
-                         reference_rate, state, rate, error = state - reference (Eq. 17),
-                         error_rate                                         every logged step
-    /quad/inputs         btsmc/Inputs   u_cmd.u1..u4 (the controller's), u_real.u1..u4 (what
-                         the rotors produce, Eq. 10), rotor_speed.w1..w4 [rad/s],
-                         saturation.w1..w4 [rad^2/s^2 clamped away], saturated (any rotor),
-                         disturbance.tau_x, tau_y, tau_z [N m, body], force_z [N, world]
+    /quad/tracking       btsmc/Tracking the control loop at each logged step: per channel
+                         (phi, theta, psi, z) reference, reference_rate, state, rate, error =
+                         state - reference (Eq. 17), error_rate; u_cmd.u1..u4 (the
+                         controller's), u_real.u1..u4 (what the rotors produce, Eq. 10),
+                         rotor_speed.w1..w4 [rad/s], saturation.w1..w4 [rad^2/s^2 clamped
+                         away], saturated (any rotor); disturbance.tau_x, tau_y, tau_z [N m,
+                         body], force_z [N, world]. One message, not one per concern: each
+                         SDK log call costs about 1.5 us, the budget is about 12 us a sample
                                                                             every logged step
     /quad/diagnostics    btsmc/<Ctrl>Diagnostics  the controller's diagnostics: a name 'phi.s'
                          becomes the field `phi.s` (plot path /quad/diagnostics.phi.s)
@@ -116,22 +117,19 @@ _U = tuple((f"u{i}", _F) for i in range(1, 5))
 _W = tuple((f"w{i}", _F) for i in range(1, 5))
 _XYZ = (("x", _F), ("y", _F), ("z", _F))
 
+_INPUT_GROUPS = (
+    ("u_cmd", _U),
+    ("u_real", _U),
+    ("rotor_speed", _W),
+    ("saturation", _W),
+    ("", (("saturated", "bool"),)),
+    ("disturbance", (("tau_x", _F), ("tau_y", _F), ("tau_z", _F), ("force_z", _F))),
+)
 TRACKING = Ros1Message(
     "btsmc/Tracking",
-    tuple((c, _TRACK) for c in CHANNELS),
-    tuple((c, "btsmc/ChannelTracking") for c in CHANNELS),
-)
-INPUTS = Ros1Message(
-    "btsmc/Inputs",
+    (*((c, _TRACK) for c in CHANNELS), *_INPUT_GROUPS),
     (
-        ("u_cmd", _U),
-        ("u_real", _U),
-        ("rotor_speed", _W),
-        ("saturation", _W),
-        ("", (("saturated", "bool"),)),
-        ("disturbance", (("tau_x", _F), ("tau_y", _F), ("tau_z", _F), ("force_z", _F))),
-    ),
-    (
+        *((c, "btsmc/ChannelTracking") for c in CHANNELS),
         ("u_cmd", "btsmc/U"),
         ("u_real", "btsmc/U"),
         ("rotor_speed", "btsmc/Rotors"),
@@ -155,7 +153,7 @@ BODY = Ros1Message(
     ),
 )
 
-NUMERIC_TOPICS = ("tracking", "inputs", "diagnostics")
+NUMERIC_TOPICS = ("tracking", "diagnostics")
 """the topics written at every logged step, under <prefix>/quad/"""
 SCENE_TOPICS = ("body", "scene")
 """under <prefix>/quad/ at the 3-D rate, with <prefix>/tf"""
@@ -425,11 +423,9 @@ class McapRecorder:
             return channel.base.log
 
         log_tracking = numeric("tracking", TRACKING)
-        log_inputs = numeric("inputs", INPUTS)
         self._log_body = numeric("body", BODY)
         self._pack_body = BODY.packer().pack
         pack_tracking = TRACKING.packer().pack
-        pack_inputs = INPUTS.packer().pack
         names = info.diagnostic_names
         log_diag = pack_diag = reorder = None
         if names:
@@ -461,7 +457,7 @@ class McapRecorder:
         recorder = self
 
         def record(sample: Sample) -> None:
-            """One logged control step: two or three ROS 1 messages, and the 3-D topics at <= 60 Hz."""
+            """One logged control step: one or two ROS 1 messages, and the 3-D topics at <= 60 Hz."""
             seq = recorder.samples
             recorder.samples = seq + 1
             st = sample.state
@@ -472,6 +468,8 @@ class McapRecorder:
             sec, nsec = divmod(ns, NS_PER_S)
             phi, theta, psi, z = st.phi, st.theta, st.psi, st.z
             dphi, dtheta, dpsi, dz = st.phi_rate, st.theta_rate, st.psi_rate, st.z_rate
+            mix = sample.mix
+            dist = sample.disturbance
             log_tracking(
                 pack_tracking(
                     seq,
@@ -502,23 +500,11 @@ class McapRecorder:
                     dz,
                     z - r3,
                     dz - d3,
-                ),
-                ns,
-                None,
-            )
-            mix = sample.mix
-            dist = sample.disturbance
-            log_inputs(
-                pack_inputs(
-                    seq,
-                    sec,
-                    nsec,
-                    0,
                     *sample.u_cmd,
                     *mix.realised_u,
                     *mix.rotor_speeds,
                     *mix.saturation,
-                    mix.any_saturated,
+                    True in mix.saturated,
                     *dist.torque_body,
                     dist.force_z,
                 ),
