@@ -128,12 +128,14 @@ def run_paper(
     progress: Callable[[Scenario], Any] | None = None,
     experiments: Sequence[str] = EXPERIMENTS,
     controllers: Sequence[str] = CONTROLLER_ORDER,
+    should_stop: Callable[[], bool] | None = None,
 ) -> list[PaperRun]:
     """Run every experiment with every controller; write the figures when `figures_dir` is set.
 
     `plant`/`actuation` override the files' (the paper's own setting is analytic/ideal).
     `on_run` is told of each finished run; `progress(scenario)` may return a context manager
-    yielding a step-progress callback (the CLI's progress bar), or None.
+    yielding a step-progress callback (the CLI's progress bar), or None. `should_stop` (a
+    signal, btsmc/cli/signals.py) ends the current run cleanly and starts no further one.
     """
     from contextlib import nullcontext
 
@@ -142,6 +144,8 @@ def run_paper(
     for name in experiments:
         recordings: dict[str, MemoryRecorder] = {}
         for controller in controllers:
+            if should_stop is not None and should_stop():
+                return runs
             scenario = scenarios[name].with_overrides(plant, actuation, controller)
             scenario = shortened(scenario, duration_s, timestep_s)
             extra: list[Recorder] = []
@@ -153,7 +157,12 @@ def run_paper(
             ctx = progress(scenario) if progress is not None else None
             with ctx if ctx is not None else nullcontext() as bar:
                 result = run_scenario(
-                    scenario, log_dir, log=log, extra_recorders=extra, progress=bar
+                    scenario,
+                    log_dir,
+                    log=log,
+                    extra_recorders=extra,
+                    progress=bar,
+                    should_stop=should_stop,
                 )
             run = PaperRun(name, controller, scenario, result)
             runs.append(run)

@@ -22,11 +22,15 @@ def assert_closed_log(path: Path | str) -> LoggedRun:
         summary = reader.get_summary()
         assert summary is not None, "no summary section: the file was not closed"
         assert summary.statistics is not None
-        assert summary.chunk_indexes, "no chunk index"
         counted = sum(1 for _ in reader.iter_messages())
-        assert counted == summary.statistics.message_count > 0
+        assert counted == summary.statistics.message_count
+        if counted:
+            assert summary.chunk_indexes, "no chunk index"
     run = read_log(path)
     assert run.summary is not None, "no btsmc.summary record"
+    if not counted:  # only a run a signal cut before its first step may be empty
+        assert run.run_summary is not None
+        assert (run.run_summary.status, run.run_summary.steps) == ("interrupted", 0)
     return run
 
 

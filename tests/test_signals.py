@@ -131,15 +131,11 @@ def test_a_signal_during_btsmc_paper_keeps_every_log_valid(tmp_path: Path) -> No
             run["status"],
             run["steps"],
         )
-    assert last["status"] in ("ok", "interrupted")
-    # every log in the directory is closed; at most one, the run the signal cut, was not
-    # reported (when the command is stopped between its own checks), and it says so
+    assert last["status"] in ("ok", "interrupted")  # cut mid-run, or between two runs
+    # every run that started was reported, its log closed: no log the JSON lines do not name
     reported = {Path(r["log"]).name for r in runs}
     unreported = [p for p in logs.iterdir() if p.name not in reported]
-    assert len(unreported) <= 1
-    for path in unreported:
-        cut = assert_closed_log(path).run_summary
-        assert cut is not None and (cut.status, cut.exit_code) == ("interrupted", 143)
+    assert unreported == []
     assert len(runs) + len(unreported) < 12  # nothing started after the signal
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from btsmc.cli import common
+from btsmc.cli import common, signals
 from btsmc.paper import PaperRun, report, run_paper
 from btsmc.scenario import ScenarioError
 
@@ -82,22 +82,28 @@ def main(args: argparse.Namespace) -> int:
                 f"{run.scenario.actuation}): {run.result.message}"
             )
 
+    common.check_log_dir(args.log_dir)
     try:
-        runs = run_paper(
-            plant=args.plant,
-            actuation=args.actuation,
-            log_dir=args.log_dir,
-            log=not args.no_log,
-            figures_dir=args.figures,
-            duration_s=args.duration,
-            timestep_s=args.timestep,
-            on_run=on_run,
-            progress=progress,
-        )
+        with signals.handled() as stop:
+            runs = run_paper(
+                plant=args.plant,
+                actuation=args.actuation,
+                log_dir=args.log_dir,
+                log=not args.no_log,
+                figures_dir=args.figures,
+                duration_s=args.duration,
+                timestep_s=args.timestep,
+                on_run=on_run,
+                progress=progress,
+                should_stop=stop,
+            )
     except ScenarioError as exc:
         raise common.BadInput([str(exc)]) from None
-    if runs and runs[-1].result.status == "interrupted":
-        return runs[-1].result.exit_code
+    if stop.requested():
+        last = runs[-1] if runs else None
+        where = f" during {last.experiment}/{last.controller}" if last is not None else ""
+        signals.report(stop, f"{len(runs)} run(s) logged{where}")
+        return stop.exit_code
     if not args.json:
         print(report(runs), flush=True)
         if args.figures is not None:
