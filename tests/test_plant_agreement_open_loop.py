@@ -11,8 +11,8 @@ Tolerances (2 s at 1e-3 s, PID, the paper's sine references scaled to A = 0.05 r
     angle difference by A^2 omega T = 5e-3 rad (measured: 2.4e-3 rad on phi, 7e-4 on theta and
     psi). The gyroscopic sign (J_r Xi-bar ~ 1e-7 of the torques), the friction form (K_fa/J ~
     0.025 times rate^2 ~ 6e-5 rad/s^2) and the rotors' spin-up reaction are smaller.
-  z: 1e-3 m. z sees the attitude only through cos(phi)cos(theta) u1, second order: (A^2/2 ...)
-    the measured difference is 3.4e-4 m.
+  z: 1e-3 m. z sees the attitude only through cos(phi)cos(theta) u1, a second-order term; the
+    measured difference is 3.4e-4 m.
   x, y: g * 5e-3 rad * T^2 / 2 = 0.098 m: the horizontal position integrates the attitude
     difference twice through the thrust direction (the coupling through x-y motion; measured
     2.5e-2 m on y).
