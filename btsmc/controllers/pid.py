@@ -54,18 +54,26 @@ class PIDController(Controller):
         self._integral = [0.0, 0.0, 0.0, 0.0]
 
     def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
-        gains = self.input_gains(state)
-        x = state.channel_values()
-        dx = state.channel_rates()
-        out = [0.0, 0.0, 0.0, 0.0]
+        # unrolled over the channels (it runs every control step, issue 7); per channel i:
+        # e, e' (Eq. 17); integral += e dt; u_i = (x_d'' - K_p e - K_i integral - K_d e') / g_i
+        g0, g1, g2, g3 = self.input_gains(state)
+        xd, dxd, ddxd = ref
+        kp, ki, kd = self._kp, self._ki, self._kd
+        dt = self.dt
         integral = self._integral
-        for i in range(4):
-            e = x[i] - ref.value[i]
-            de = dx[i] - ref.rate[i]
-            integral[i] += e * self.dt
-            v = ref.accel[i] - self._kp[i] * e - self._ki[i] * integral[i] - self._kd[i] * de
-            if i == 3:
-                v += self.model.gravity
-            out[i] = v / gains[i]
+        e0, e1 = state.phi - xd[0], state.theta - xd[1]
+        e2, e3 = state.psi - xd[2], state.z - xd[3]
+        de0, de1 = state.phi_rate - dxd[0], state.theta_rate - dxd[1]
+        de2, de3 = state.psi_rate - dxd[2], state.z_rate - dxd[3]
+        i0 = integral[0] + e0 * dt
+        i1 = integral[1] + e1 * dt
+        i2 = integral[2] + e2 * dt
+        i3 = integral[3] + e3 * dt
+        integral[:] = (i0, i1, i2, i3)
+        u_phi = (ddxd[0] - kp[0] * e0 - ki[0] * i0 - kd[0] * de0) / g0
+        u_theta = (ddxd[1] - kp[1] * e1 - ki[1] * i1 - kd[1] * de1) / g1
+        u_psi = (ddxd[2] - kp[2] * e2 - ki[2] * i2 - kd[2] * de2) / g2
+        # z: the known gravity as feed-forward
+        u_z = (ddxd[3] - kp[3] * e3 - ki[3] * i3 - kd[3] * de3 + self.model.gravity) / g3
         self.diagnostics[:] = integral
-        return (out[3], out[0], out[1], out[2])
+        return (u_z, u_phi, u_theta, u_psi)
