@@ -15,9 +15,8 @@ differ by one modelling choice each (AnalyticPlant's gyro_sign, friction, euler_
 MujocoPlant's spin_rotors), so every difference between Eq. 12-13 and the rigid body is measured
 on its own.
 
-Limitation: a `noise` disturbance is redrawn from the scenario's seed in the replay; sim.py draws
-it once more at every recorded control step (the sample's copy), so noisy scenarios are replayed
-with the same statistics but not the same draws. Deterministic disturbances replay exactly.
+Disturbances replay exactly, noise included: the replay draws the scenario's DisturbanceSet once
+per physics step from the same seed, as sim.py does.
 """
 
 from __future__ import annotations

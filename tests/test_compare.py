@@ -271,3 +271,20 @@ def _channels(path):
 
     with open(path, "rb") as f:
         return list(make_reader(f).get_summary().channels.values())
+
+
+def test_noisy_disturbances_replay_draw_for_draw(tmp_path):
+    from btsmc.compare import build_plant, compare, replay
+
+    path = sine_file(tmp_path, duration=0.3)
+    path.write_text(
+        path.read_text()
+        + "  - {channel: theta, type: noise, std: 0.02}\n  - {channel: z, type: noise, std: 0.5}\n"
+    )
+    comp = compare(load_scenario(path))
+    s = comp.scenario
+    for name in ("analytic", "mujoco"):
+        rec = comp.recordings[name]
+        assert np.abs(rec.disturbance[:, 1]).max() > 0.0  # the noise is there
+        r = replay(s, build_plant(name, s), rec.omega_sq)
+        np.testing.assert_array_equal(r.outputs, rec.outputs())
