@@ -288,3 +288,11 @@ def test_noisy_disturbances_replay_draw_for_draw(tmp_path):
         assert np.abs(rec.disturbance[:, 1]).max() > 0.0  # the noise is there
         r = replay(s, build_plant(name, s), rec.omega_sq)
         np.testing.assert_array_equal(r.outputs, rec.outputs())
+
+
+def test_cli_log_dir_that_is_a_file_is_bad_input(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    proc = run_cli("compare", str(sine_file(tmp_path)), "--log-dir", str(blocker))
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert "--log-dir" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1

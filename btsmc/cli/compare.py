@@ -182,9 +182,15 @@ def describe(comp: Any) -> str:
 def main(args: argparse.Namespace) -> int:
     from btsmc.amplitude_sweep import NoSineReference, with_attitude_amplitude
     from btsmc.cli import signals
+    from btsmc.scenario import ScenarioError
 
     (scenario,) = common.load_all(args.files)
-    scenario = scenario.with_overrides(None, args.actuation, args.controller)
+    try:  # an override the file's parameters do not suit is bad input, found before any run
+        scenario = scenario.with_overrides(None, args.actuation, args.controller)
+    except ScenarioError as exc:
+        raise common.BadInput([str(exc)]) from None
+    if not args.no_log and args.amplitudes is None:
+        common.check_log_dir(args.log_dir)
     amplitudes = parse_amplitudes(args.amplitudes) if args.amplitudes is not None else None
     if amplitudes is not None:
         try:
