@@ -227,6 +227,8 @@ def _memory(run: LoggedRun) -> MemoryRecorder:
     diag = run.topics.get("diagnostics")
     if names and diag is not None and n:
         message, order = diagnostics_message(info.controller, names)
+        m = min(n, len(diag))  # a recovered log may end between a sample's two messages
+        rec.diagnostics[m:] = np.nan
         for k, path in enumerate(message.field_paths):
-            rec.diagnostics[:, order[k]] = diag[path][:n]
+            rec.diagnostics[:m, order[k]] = diag[path][:m]
     return rec
