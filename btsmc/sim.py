@@ -20,6 +20,7 @@ from btsmc.mixer import Mixer
 from btsmc.plants import make_plant
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
+from btsmc.state import NO_DISTURBANCE
 from btsmc.vehicle import Vehicle
 
 CHUNK_STEPS = 2000
@@ -148,6 +149,8 @@ def simulate(
         plant_step = plant.step
         add_metrics = metrics.add
         check = check_state
+        dist = NO_DISTURBANCE
+        disturbed = not disturbances.empty
         for chunk0 in range(0, n_steps, CHUNK_STEPS):
             if should_stop is not None and should_stop():
                 raise RunStopped
@@ -155,18 +158,20 @@ def simulate(
                 t = n * dt
                 # one disturbance value per step: the one the plant gets is the one logged
                 # (noise draws one value per step, logging on or off)
-                dist = disturbances(t)
+                if disturbed:
+                    dist = disturbances(t)
                 if n % sub == 0:
                     ref = references(t)
                     u = controller(t, state, ref)
                     mix = mixer(u)
                     omega_sq = mix.omega_sq
+                    sat = mix.saturated  # mix.any_saturated, without the property call
                     add_metrics(
                         t,
                         (state.phi, state.theta, state.psi, state.z),
                         ref.value,
                         u,
-                        mix.any_saturated,
+                        sat[0] or sat[1] or sat[2] or sat[3],
                     )
                     if record and control_count % log_sub == 0:
                         sample = Sample(t, state, ref, u, mix, dist, diagnostics)
