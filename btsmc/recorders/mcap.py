@@ -101,6 +101,8 @@ RUN_METADATA = "btsmc.run"
 SUMMARY_METADATA = "btsmc.summary"
 SCENE_RATE_HZ = 60.0
 """the 3-D topics (/tf, /quad/scene) at no more than this rate of simulated time [Hz]"""
+CHUNK_SIZE = 1 << 20
+"""target uncompressed chunk size [bytes] (the SDK's default)"""
 LIVE_PORT = 8765
 """the WebSocket port of `btsmc run --live` (Foxglove's default), on 127.0.0.1 only"""
 FLUSH_INTERVAL_S = 0.5
@@ -282,6 +284,7 @@ class McapLog:
         compression: str | None = "lz4",
         live: bool = False,
         live_port: int = LIVE_PORT,
+        chunk_size: int = CHUNK_SIZE,
     ) -> None:
         self.requested = Path(path) if path is not None else None
         self.path: Path | None = self.requested
@@ -289,6 +292,7 @@ class McapLog:
         self.compression = compression
         self.live = live
         self.live_port = live_port
+        self.chunk_size = chunk_size
         self.context: foxglove.Context | None = None
         self.writer: Any = None
         self.server: Any = None
@@ -316,6 +320,7 @@ class McapLog:
                 compression=codec[self.compression],
                 profile="",
                 compression_threads=0,
+                chunk_size=self.chunk_size,
             )
             self.writer = foxglove.open_mcap(
                 partial_path(self.path),
