@@ -3,7 +3,9 @@
 Writing goes through the Foxglove SDK (`foxglove.open_mcap`, chunked, lz4) on a private
 `foxglove.Context`, so runs in one process never mix. lz4 rather than zstd: the logged floats
 hardly compress (zstd saves about 8 % of the size) and zstd costs about 9 us per sample more,
-which is most of the logging budget (issue 7: logging on >= 0.8 of logging off). Topics of a run (with `topic_prefix` '' ):
+which is most of the logging budget (issue 7: logging on >= 0.8 of logging off). Measured on
+paper_sine_disturbed (BTSMC, MuJoCo, 200,000 samples): record() about 12 us a sample, the file
+118 MB. Topics of a run (with `topic_prefix` ''):
 
     /tf                  foxglove.FrameTransforms  world->base_link, base_link->rotor1..4 (the
                          rotors are bodies spinning at w_i), world->reference (the ghost pose:
@@ -22,8 +24,9 @@ which is most of the logging budget (issue 7: logging on >= 0.8 of logging off).
                          body], force_z [N, world]. One message, not one per concern: each
                          SDK log call costs about 1.5 us, the budget is about 12 us a sample
                                                                             every logged step
-    /quad/diagnostics    btsmc/<Ctrl>Diagnostics  the controller's diagnostics: a name 'phi.s'
-                         becomes the field `phi.s` (plot path /quad/diagnostics.phi.s)
+    /quad/diagnostics    btsmc/<Ctrl>Diagnostics  the controller's diagnostics: a name
+                         'phi.surface' becomes the field `phi.surface` (plot path
+                         /quad/diagnostics.phi.surface); absent when the controller has none
                                                                             every logged step
 
 The numeric topics are fixed-size ROS 1 messages (btsmc/recorders/ros1.py says why and how);
@@ -37,7 +40,7 @@ the end (status, exit code, steps, wall time, metrics as JSON). Both carry `pref
 
 Crash safety: the file is written as `<name>.mcap.partial`, the current chunk is flushed to
 disk at least every `flush_interval_s` of wall time (default 0.5 s), and `close` renames the
-finished, indexed file to `<name>.mcap`. After a kill -9, `btsmc recover` (btsmc/recover.py)
+finished, indexed file to `<name>.mcap`. After a kill -9, `btsmc recover` (recorders/recover.py)
 rebuilds an indexed file from the flushed chunks.
 
 Several runs in one file (for `btsmc compare`): open one `McapLog` and take a recorder per run,

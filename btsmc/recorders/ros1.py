@@ -1,6 +1,6 @@
 """Fixed-size ROS 1 messages for the numeric channels: the message definition and its layout.
 
-The numeric topics of a log (tracking, control, disturbance, diagnostics, body) are ROS 1
+The numeric topics of a log (/quad/tracking, /quad/diagnostics, /quad/body) are ROS 1
 messages (MCAP message encoding `ros1`, schema encoding `ros1msg`), which Foxglove and Lichtblick
 decode natively. Each one is a `std_msgs/Header` followed by float64 and bool fields, grouped in
 nested sub-messages, so a plot path reads `/quad/tracking.phi.reference`. Every field has a fixed
