@@ -10,8 +10,10 @@ thrust (a departure from SPEC.md's bare form, named in the README).
 
 Gains (ours; the paper gives none): each channel is placed as a triple real pole at -8 rad/s of
 the closed loop e''' + K_d e'' + K_p e' + K_i e = 0, i.e. K_d = 24 /s, K_p = 192 /s^2,
-K_i = 512 /s^3: critically damped, no overshoot on the step scenario, a 2 % settling time of
-about 1 s. Tuned once on paper-step and held fixed for every scenario (SPEC.md Part A.7).
+K_i = 512 /s^3: real poles, so no oscillation, and the step RMSEs land within 15 % of the
+paper's PID column (Table 2). The closed loop's zeros (from the integral and derivative
+actions on the error) still give about 25 % overshoot on a step (`btsmc paper` measures it).
+Tuned once on paper-step and held fixed for every scenario (SPEC.md Part A.7).
 """
 
 from __future__ import annotations
