@@ -163,30 +163,43 @@ def draw_figures(run: LoggedRun, directory: Path) -> list[Path]:
     recordings = {run.info.controller: run.data}
     setting = f"{run.info.plant}/{run.info.actuation}"
     paths = figures.experiment_figures(recordings, stem, directory, setting)
-    surfaces = surface_figure(run, f"{stem}: sliding surface and switching gain ({setting})")
+    info = run.info
+    surfaces = surface_figure(
+        run, f"{info.scenario}: {info.controller} on {setting}, sliding surfaces and gains"
+    )
     if surfaces is not None:
         paths.append(figures.save(surfaces, directory / f"{stem}_surface.png"))
     return paths
 
 
+_SYMBOLS = {"phi": r"\phi", "theta": r"\theta", "psi": r"\psi", "z": "z"}
+
+
 def surface_figure(run: LoggedRun, title: str) -> Any:
-    """s_i (Eq. 18) and the switching gain varpi_i (Eq. 24-25) per channel, when logged."""
+    """s_i (Eq. 18) and the switching gain varpi_i (Eq. 24-25) per channel, when logged:
+    one row per channel, the surface on the left, the gain on the right."""
     names = run.data.diagnostic_names
     if not any(n.endswith(".surface") for n in names):
         return None
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
-    fig.suptitle(title)
+    fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex=True, squeeze=False)
+    fig.suptitle(title, fontsize=10)
     data = run.data
     for k, c in enumerate(CHANNELS):
-        ax = axes[k]
-        for what, style in (("surface", "-"), ("switching_gain", "--")):
+        symbol = _SYMBOLS[c]
+        for col, (what, label) in enumerate(
+            (("surface", f"$s_{{{symbol}}}$"), ("switching_gain", f"$\\varpi_{{{symbol}}}$"))
+        ):
+            ax = axes[k, col]
             name = f"{c}.{what}"
             if name in names:
-                ax.plot(data.t, data.diagnostics[:, names.index(name)], style, lw=0.8, label=what)
-        ax.set_ylabel(c)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="best", fontsize=8)
-    axes[-1].set_xlabel("t [s]")
+                ax.plot(data.t, data.diagnostics[:, names.index(name)], lw=0.7)
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+    axes[0, 0].set_title("sliding surface s (Eq. 18)", fontsize=9)
+    axes[0, 1].set_title("switching gain (Eq. 24-25)", fontsize=9)
+    axes[-1, 0].set_xlabel("t [s]")
+    axes[-1, 1].set_xlabel("t [s]")
+    fig.tight_layout()
     return fig
