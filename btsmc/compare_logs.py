@@ -11,11 +11,11 @@ the log keeps the scenario's own `log.rate` by passing on every k-th sample only
 
 from __future__ import annotations
 
-import dataclasses
 from datetime import UTC, datetime
 from pathlib import Path
 
-from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
+from btsmc.recorders.base import Recorder
+from btsmc.recorders.decimated import DecimatedRecorder
 from btsmc.scenario import Scenario
 
 
@@ -23,33 +23,6 @@ def compare_log_name(scenario: Scenario, when: datetime | None = None) -> str:
     stamp = (when or datetime.now(UTC)).strftime("%Y%m%dT%H%M%S")
     actuation = "_ideal" if scenario.actuation == "ideal" else ""
     return f"{scenario.name}_{scenario.controller}_compare{actuation}_{stamp}.mcap"
-
-
-class EveryKth:
-    """Passes every k-th sample on to `inner` (and a RunInfo that says so)."""
-
-    def __init__(self, inner: Recorder, k: int) -> None:
-        self.inner = inner
-        self.k = max(1, k)
-        self._n = 0
-
-    def start(self, info: RunInfo) -> None:
-        k = self.k
-        self.inner.start(
-            dataclasses.replace(
-                info,
-                sample_period_s=info.sample_period_s * k,
-                n_samples=-(-info.n_samples // k),
-            )
-        )
-
-    def record(self, sample: Sample) -> None:
-        if self._n % self.k == 0:
-            self.inner.record(sample)
-        self._n += 1
-
-    def close(self, summary: RunSummary) -> None:
-        self.inner.close(summary)
 
 
 class CompareLog:
@@ -65,7 +38,7 @@ class CompareLog:
         self.every = scenario.log_substeps
 
     def recorders(self, plant: str) -> list[Recorder]:
-        return [EveryKth(self.log.recorder(f"/{plant}"), self.every)]
+        return [DecimatedRecorder(self.log.recorder(f"/{plant}"), self.every)]
 
     def close(self) -> None:
         self.log.close()

@@ -13,12 +13,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from btsmc import CHANNELS
-from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
+from btsmc.recorders.base import Recorder
+from btsmc.recorders.decimated import DecimatedRecorder
 from btsmc.recorders.memory import MemoryRecorder
 from btsmc.runner import run_scenario
 from btsmc.scenario import Scenario, load_scenario
@@ -59,31 +60,6 @@ PAPER_IMPROVEMENT = {
 
 FIGURE_RATE_HZ = 1000.0
 """samples per second kept in memory for the figures (the MCAP log keeps every sample)"""
-
-
-class DecimatedRecorder:
-    """Forwards every `every`-th sample to `inner` (a MemoryRecorder for figures), so that a
-    20 s run at 1e-4 s keeps 20,000 samples in memory rather than 200,000."""
-
-    def __init__(self, inner: Recorder, every: int) -> None:
-        self.inner = inner
-        self.every = max(1, every)
-        self._count = 0
-
-    def start(self, info: RunInfo) -> None:
-        self._count = 0
-        n = math.ceil(info.n_samples / self.every)
-        self.inner.start(
-            replace(info, n_samples=n, sample_period_s=info.sample_period_s * self.every)
-        )
-
-    def record(self, sample: Sample) -> None:
-        if self._count % self.every == 0:
-            self.inner.record(sample)
-        self._count += 1
-
-    def close(self, summary: RunSummary) -> None:
-        self.inner.close(summary)
 
 
 @dataclass
