@@ -702,9 +702,15 @@ def _run_dask(
 
     local = None
     if cluster is None:
-        local = LocalCluster(
-            n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
-        )
+        import dask
+
+        # the workers' statistical profiler samples the running case every 10 ms (GIL-bound):
+        # off, it costs the cases about 5 % (a scheduler you start yourself: set
+        # DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False for its workers)
+        with dask.config.set({"distributed.worker.profile.enabled": False}):
+            local = LocalCluster(
+                n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
+            )
         client = Client(local)
     else:
         client = Client(cluster)
