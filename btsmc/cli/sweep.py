@@ -36,7 +36,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--out", type=Path, help="output directory (default: logs/sweeps/NAME/)")
     p.add_argument("--mcap", action="store_true", help="write one MCAP log per case")
-    p.add_argument("--log-dir", type=Path, help="where per-case MCAP logs go (default: OUT/mcap)")
+    p.add_argument(
+        "--log-dir",
+        type=Path,
+        help="write per-case MCAP logs here (implies --mcap; default OUT/mcap)",
+    )
     p.add_argument("--no-plot", action="store_true", help="write the table only")
     p.add_argument(
         "--dry-run", action="store_true", help="validate the file and list its cases; run nothing"
@@ -61,7 +65,7 @@ def main(args: argparse.Namespace) -> int:
     if args.dry_run:
         return _dry_run(sweep, args.json)
     out = args.out if args.out is not None else default_out_dir(sweep)
-    mcap_dir = (args.log_dir or out / "mcap") if args.mcap else None
+    mcap_dir = (args.log_dir or out / "mcap") if args.mcap or args.log_dir else None
     bar = None
     if common.show_progress(args.json):
         from tqdm import tqdm
