@@ -33,7 +33,7 @@ from btsmc import CHANNELS
 from btsmc.controllers.base import Controller
 from btsmc.controllers.params import Channels, ControllerParams
 from btsmc.controllers.rbf import RBFNetwork
-from btsmc.controllers.surface import SWITCHING_FUNCTIONS, barrier_gain, sig_power, switching
+from btsmc.controllers.surface import SWITCHING_FUNCTIONS, sig_power, switching
 from btsmc.dynamics import ModelCoefficients
 from btsmc.state import Reference, State, Vec4
 
@@ -152,6 +152,7 @@ class BTSMCController(Controller):
         super().__init__(params, model, control_period_s)
         p = params
         self._lam = p.lam.as_tuple()
+        self._one_lam = len(set(self._lam)) == 1  # then exp(-lambda t) is computed once per call
         self._a = p.a.as_tuple()
         self._b = p.b.as_tuple()
         self._p = tuple(1.0 - 2.0 * beta for beta in p.beta.as_tuple())  # exponent 1 - 2 beta
@@ -226,6 +227,10 @@ class BTSMCController(Controller):
         kind = self._switch_kind
         guard = self._guard
         u = [0.0, 0.0, 0.0, 0.0]
+        exp, sqrt = math.exp, math.sqrt
+        shared = exp(-self._lam[0] * t) if self._one_lam else 0.0
+        one_lam = self._one_lam
+        exits = self.barrier_exits
         j = 0
         for i, consts in enumerate(self._constants):
             a, b, lam, p, core, exact, k, inv_layer, kappa, rho, mu, half_mu, eta, f_known, net = (
@@ -234,7 +239,7 @@ class BTSMCController(Controller):
             e = x[i] - xd[i]
             de = dx[i] - dxd[i]
             # Eq. 18 and Eq. 20
-            decay = b * math.exp(-lam * t) if b != 0.0 else 0.0
+            decay = (b * (shared if one_lam else exp(-lam * t))) if b != 0.0 else 0.0
             if exact:  # beta = 1/2, no core: sig^0 = sign(e), slope 0
                 sg = 1.0 if e > 0.0 else (-1.0 if e < 0.0 else 0.0)
                 slope = 0.0
@@ -261,28 +266,31 @@ class BTSMCController(Controller):
             ):
                 ta = switch_time[i] = t
             if ta is not None and t >= ta:
-                varpi = barrier_gain(s, mu, eta, guard)
+                cap = (1.0 - guard) * mu  # barrier_gain(s, mu, eta, guard), inlined
+                varpi = mu * eta / sqrt(mu - (cap if abs_s > cap else abs_s))
                 if abs_s >= mu:
-                    self.barrier_exits[i] += 1
+                    exits[i] += 1
             else:
                 varpi = kappa * t + rho
             # Eq. 23: super-twisting with the integral state v
             sgn_s = 1.0 if s > 0.0 else (-1.0 if s < 0.0 else 0.0)
             v = integral[i]
-            u_sw = -varpi * math.sqrt(abs_s) * sgn_s + v
+            u_sw = -varpi * sqrt(abs_s) * sgn_s + v
             integral[i] = v - dt * varpi * varpi * sgn_s
             # Eq. 26
             u[i] = u_eq + u_sw
-            diag[j] = s
-            diag[j + 1] = zeta
-            diag[j + 2] = varpi
-            diag[j + 3] = v
-            diag[j + 4] = ta if ta is not None else -1.0
-            diag[j + 5] = w_norm
-            diag[j + 6] = f_hat
-            diag[j + 7] = mu - abs_s
-            diag[j + 8] = float(self.barrier_exits[i])
-            diag[j + 9] = u_eq
-            diag[j + 10] = u_sw
+            diag[j : j + N_DIAGNOSTICS] = (  # in DIAGNOSTICS_PER_CHANNEL order, in place
+                s,
+                zeta,
+                varpi,
+                v,
+                ta if ta is not None else -1.0,
+                w_norm,
+                f_hat,
+                mu - abs_s,
+                float(exits[i]),
+                u_eq,
+                u_sw,
+            )
             j += N_DIAGNOSTICS
         return (u[3], u[0], u[1], u[2])
