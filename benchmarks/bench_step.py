@@ -1,8 +1,10 @@
 """Per-step speed and memory of the testbed, as ratios of a bare `mujoco.mj_step` loop (issue 7).
 
 Measured in one process, on the scenario's model (default: the bundled quadrotor through
-scenarios/paper_step.yaml, BTSMC), at the scenario's time step, interleaved and best of
---repeat (the machine is shared; the best run is the least disturbed one):
+scenarios/paper_step.yaml, BTSMC), at the scenario's time step, --repeat times. Steps/s are
+the best run of each path; each ratio is the median over the repeats of the closed-loop rate
+over the mean of the bare-loop runs just before and just after it (the machine is shared and
+its speed drifts from one minute to the next; adjacent runs see the same machine):
 
   bare mj_step            mujoco.mj_step on the same model and time step, rotors at hover
   MuJoCo, no log          closed loop (reference, controller, mixer, plant, metrics), no recorder
@@ -23,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -173,19 +176,33 @@ def main() -> None:
     analytic_run = _scenario(args, "analytic", args.seconds)
     steps = mujoco_run.n_steps
     rates: dict[str, float] = {"bare": 0.0, "mujoco": 0.0, "mujoco_mcap": 0.0, "analytic": 0.0}
+    # ratios: each closed-loop run against the bare loop run just before and just after it,
+    # the median over the repeats (the machine's speed drifts from one minute to the next)
+    ratios: dict[str, list[float]] = {"mujoco": [], "mujoco_mcap": [], "analytic": []}
+    on_off: list[float] = []
+    paths = [("mujoco", mujoco_run, None), ("analytic", analytic_run, None)]
+    if not args.no_log:
+        paths.insert(1, ("mujoco_mcap", mujoco_run, "log"))
+
+    def bare_now() -> float:
+        rate = bare_steps_per_s(mujoco_run.model_path, mujoco_run.timestep_s, steps)
+        rates["bare"] = max(rates["bare"], rate)
+        return rate
+
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(args.repeat):
-            rates["bare"] = max(
-                rates["bare"],
-                bare_steps_per_s(mujoco_run.model_path, mujoco_run.timestep_s, steps),
-            )
-            rates["mujoco"] = max(rates["mujoco"], closed_loop_steps_per_s(mujoco_run, None))
-            if not args.no_log:
-                rates["mujoco_mcap"] = max(
-                    rates["mujoco_mcap"], closed_loop_steps_per_s(mujoco_run, Path(tmp))
-                )
-            rates["analytic"] = max(rates["analytic"], closed_loop_steps_per_s(analytic_run, None))
-    bare = rates["bare"]
+            before = bare_now()
+            this: dict[str, float] = {}
+            for key, scenario, log in paths:
+                rate = closed_loop_steps_per_s(scenario, Path(tmp) if log else None)
+                after = bare_now()
+                rates[key] = max(rates[key], rate)
+                ratios[key].append(rate / (0.5 * (before + after)))
+                this[key] = rate
+                before = after
+            if "mujoco_mcap" in this:
+                on_off.append(this["mujoco_mcap"] / this["mujoco"])
+    median = statistics.median
     report: dict = {
         "scenario": mujoco_run.name,
         "controller": mujoco_run.controller,
@@ -194,8 +211,11 @@ def main() -> None:
         "steps_per_run": steps,
         "repeat": args.repeat,
         "steps_per_s": {k: round(v, 1) for k, v in rates.items()},
-        "ratio_to_bare": {k: round(v / bare, 4) for k, v in rates.items()},
-        "log_on_over_off": round(rates["mujoco_mcap"] / rates["mujoco"], 4),
+        "ratio_to_bare": {
+            "bare": 1.0,
+            **{k: round(median(v), 4) if v else 0.0 for k, v in ratios.items()},
+        },
+        "log_on_over_off": round(median(on_off), 4) if on_off else 0.0,
     }
     if not args.no_memory:
         short, long = measure_memory(args, 10.0), measure_memory(args, 600.0)
@@ -211,7 +231,7 @@ def main() -> None:
     print(
         f"scenario {report['scenario']}: controller {report['controller']}, actuation "
         f"{report['actuation']}, dt {report['timestep_s']:g} s, {steps} steps per run, "
-        f"best of {args.repeat}"
+        f"{args.repeat} repeats (steps/s: best; x bare: median of adjacent ratios)"
     )
     names = {
         "bare": "bare mujoco.mj_step",
@@ -221,7 +241,7 @@ def main() -> None:
     }
     print(f"{'path':<34}{'steps/s':>12}{'x bare':>10}")
     for key, label in names.items():
-        print(f"{label:<34}{rates[key]:>12.0f}{rates[key] / bare:>10.3f}")
+        print(f"{label:<34}{rates[key]:>12.0f}{report['ratio_to_bare'][key]:>10.3f}")
     ok = "ok" if report["ratio_to_bare"]["mujoco_mcap"] >= TARGET_LOGGED_OVER_BARE else "MISSED"
     print(
         f"MuJoCo + MCAP / bare: {report['ratio_to_bare']['mujoco_mcap']:.3f} (target >= {TARGET_LOGGED_OVER_BARE}: {ok})"

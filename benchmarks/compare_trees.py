@@ -1,4 +1,6 @@
-"""Before/after: benchmarks/bench_step.py from two source trees, interleaved, best per path.
+"""Before/after: benchmarks/bench_step.py from two source trees, interleaved.
+
+Steps/s: each path's best run; x bare: the median over the rounds of bench_step.py's ratios.
 
 On a shared machine the load changes from minute to minute; running the two trees in turn,
 ROUNDS times, and keeping each path's best run compares them under the same conditions.
@@ -11,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import statistics
 import subprocess
 import sys
 
@@ -20,6 +23,7 @@ def main() -> None:
         raise SystemExit(__doc__)
     rounds, trees, extra = int(sys.argv[1]), sys.argv[2:4], sys.argv[4:]
     best: dict[str, dict[str, float]] = {t: {} for t in trees}
+    ratios: dict[str, dict[str, list[float]]] = {t: {} for t in trees}
     for _ in range(rounds):
         for tree in trees:
             out = subprocess.run(
@@ -35,20 +39,21 @@ def main() -> None:
                 text=True,
                 check=True,
             )
-            for path, rate in json.loads(out.stdout)["steps_per_s"].items():
+            report = json.loads(out.stdout)
+            for path, rate in report["steps_per_s"].items():
                 best[tree][path] = max(best[tree].get(path, 0.0), rate)
+                ratios[tree].setdefault(path, []).append(report["ratio_to_bare"][path])
+            ratios[tree].setdefault("on_off", []).append(report["log_on_over_off"])
     print(f"{'path':<14}" + "".join(f"{t[-30:]:>34}" for t in trees))
     for path in best[trees[0]]:
         cells = ""
         for t in trees:
-            rate = best[t][path]
-            cells += f"{rate:>18.0f} ({rate / best[t]['bare']:.3f} x bare)"
+            ratio = statistics.median(ratios[t][path])
+            cells += f"{best[t][path]:>18.0f} ({ratio:.3f} x bare)"
         print(f"{path:<14}{cells}")
     for t in trees:
-        b = best[t]
-        if b.get("mujoco_mcap"):
-            print(f"log on / off, {t}: {b['mujoco_mcap'] / b['mujoco']:.3f}")
-    print(json.dumps(best))
+        print(f"log on / off, {t}: {statistics.median(ratios[t]['on_off']):.3f}")
+    print(json.dumps({"best_steps_per_s": best, "ratios": ratios}))
 
 
 if __name__ == "__main__":
