@@ -709,7 +709,7 @@ def _run_dask(
         # DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False for its workers)
         with dask.config.set({"distributed.worker.profile.enabled": False}):
             local = LocalCluster(
-                n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
+                n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=":0"
             )
         client = Client(local)
     else:

@@ -19,7 +19,9 @@ def vehicle() -> Vehicle:
     return load_vehicle(DEFAULT_MODEL)
 
 
-def run_cli(*args: str, cwd: Path | None = None, timeout: float = 300) -> subprocess.CompletedProcess:
+def run_cli(
+    *args: str, cwd: Path | None = None, timeout: float = 300
+) -> subprocess.CompletedProcess:
     """Run `python -m btsmc ARGS` in a subprocess, as a user would."""
     env = {k: v for k, v in os.environ.items() if k != "BTSMC_DEBUG"}
     return subprocess.run(
@@ -52,7 +54,11 @@ references:
 def write_scenario(tmp: Path, **kw: object) -> Path:
     """A step scenario file (the paper's step references) with the given overrides."""
     values = dict(
-        name="test-step", duration=3.0, timestep=0.001, plant="mujoco", actuation="rotors",
+        name="test-step",
+        duration=3.0,
+        timestep=0.001,
+        plant="mujoco",
+        actuation="rotors",
         controller="pid",
     )
     values.update(kw)

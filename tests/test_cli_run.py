@@ -8,7 +8,17 @@ import pytest
 
 from tests.conftest import run_cli, write_scenario
 
-JSON_KEYS = {"scenario", "plant", "actuation", "controller", "status", "log", "steps", "wall_s", "metrics"}
+JSON_KEYS = {
+    "scenario",
+    "plant",
+    "actuation",
+    "controller",
+    "status",
+    "log",
+    "steps",
+    "wall_s",
+    "metrics",
+}
 
 
 def test_run_json_prints_one_object_per_run(tmp_path):
@@ -20,9 +30,12 @@ def test_run_json_prints_one_object_per_run(tmp_path):
     assert len(lines) == 2
     runs = [json.loads(line) for line in lines]
     assert [r["scenario"] for r in runs] == ["a", "b"]
-    assert [(r["plant"], r["actuation"]) for r in runs] == [("mujoco", "rotors"), ("analytic", "ideal")]
+    assert [(r["plant"], r["actuation"]) for r in runs] == [
+        ("mujoco", "rotors"),
+        ("analytic", "ideal"),
+    ]
     for r in runs:
-        assert JSON_KEYS <= set(r)
+        assert set(r) >= JSON_KEYS
         assert r["status"] == "ok" and r["steps"] == 500 and r["controller"] == "pid"
         assert r["log"] is None
         for metric in ("rmse", "max_abs_error", "final_abs_error"):

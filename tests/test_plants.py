@@ -26,7 +26,7 @@ def _plant(name: str, dt: float, ideal: bool = False):
 def test_hover_holds_for_one_second(name):
     """w_i = sqrt(m g / (4 K_P)) holds the vehicle within 1e-6 m for 1 s."""
     plant = _plant(name, 1e-4)
-    w2 = plant.vehicle.hover_speed_rad_s ** 2
+    w2 = plant.vehicle.hover_speed_rad_s**2
     worst = 0.0
     for _ in range(10_000):
         s = plant.step((w2, w2, w2, w2), NO_DISTURBANCE)
@@ -77,7 +77,7 @@ def test_disturbance_is_the_same_physical_push(name):
     (SPEC.md Part A.8); a 2.8 N z force is z'' = 2 m/s^2."""
     dt = 1e-5
     plant = _plant(name, dt)
-    w2 = plant.vehicle.hover_speed_rad_s ** 2
+    w2 = plant.vehicle.hover_speed_rad_s**2
     s = plant.step((w2,) * 4, Disturbance((0.1055, 0.0, 0.0), 2.8))
     assert s.phi_rate / dt == pytest.approx(0.1055 / 0.0211, rel=1e-5)
     assert s.z_rate / dt == pytest.approx(2.8 / 1.4, rel=1e-4)
@@ -120,8 +120,7 @@ def test_plants_agree_for_small_motions():
     peak = 0.0
     for w2 in small_motion_sequence(v, dt, 2.0):
         a, b = (p.step(w2, NO_DISTURBANCE) for p in plants)
-        diff = np.abs(np.subtract(
-            (a.phi, a.theta, a.psi, a.z), (b.phi, b.theta, b.psi, b.z)))
+        diff = np.abs(np.subtract((a.phi, a.theta, a.psi, a.z), (b.phi, b.theta, b.psi, b.z)))
         worst = np.maximum(worst, diff)
         peak = max(peak, abs(a.phi), abs(a.theta), abs(a.psi))
     print(f"max |difference| phi, theta, psi [rad], z [m]: {worst}; peak angle {peak:.4f} rad")

@@ -65,9 +65,18 @@ def test_eq13_coefficients_match_spec_table(vehicle):
     """SPEC.md B§1.4's table, computed from the MJCF."""
     c = ModelCoefficients.from_vehicle(vehicle, YawConvention.TORQUE)
     expected = {
-        "f1": -0.6966825, "f2": -2.524645e-2, "f3": -1.344313e-3, "f4": 0.7077626,
-        "f5": -2.432420e-2, "f6": 1.295205e-3, "f7": -2.185792e-2, "f8": -1.826230e-2,
-        "f9": -4.774286e-4, "b1": 10.663507, "b2": 10.273973, "b3": 27.322404,
+        "f1": -0.6966825,
+        "f2": -2.524645e-2,
+        "f3": -1.344313e-3,
+        "f4": 0.7077626,
+        "f5": -2.432420e-2,
+        "f6": 1.295205e-3,
+        "f7": -2.185792e-2,
+        "f8": -1.826230e-2,
+        "f9": -4.774286e-4,
+        "b1": 10.663507,
+        "b2": 10.273973,
+        "b3": 27.322404,
     }
     for name, value in expected.items():
         assert getattr(c, name) == pytest.approx(value, rel=1e-5), name
