@@ -83,3 +83,20 @@ def test_validate_reports_each_file(tmp_path):
     proc = run_cli("validate", str(good))
     assert proc.returncode == 0
     assert proc.stdout.startswith(f"{good}: ok")
+
+
+def test_live_on_a_busy_port_is_bad_input(tmp_path):
+    import socket
+
+    path = write_scenario(tmp_path, duration=0.2)
+    logs = tmp_path / "logs"
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        proc = run_cli("run", str(path), "--live", "--live-port", str(port), "--log-dir", str(logs))
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == (
+        f"btsmc run: --live-port: cannot serve on 127.0.0.1:{port} (Address already in use)"
+    )
+    assert "Traceback" not in proc.stderr and not logs.exists()

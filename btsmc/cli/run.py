@@ -52,6 +52,21 @@ def stopped_where(result: RunResult | None) -> str:
     return f"after {result.scenario}; no further run started"
 
 
+def check_live_port(port: int) -> None:
+    """--live needs a free TCP port on 127.0.0.1: else bad input, before any run or log."""
+    import socket
+
+    if not 1 <= port <= 65535:
+        raise common.BadInput([f"btsmc run: --live-port: {port} is not a TCP port (1 to 65535)"])
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        try:
+            probe.bind(("127.0.0.1", port))
+        except OSError as exc:
+            raise common.BadInput(
+                [f"btsmc run: --live-port: cannot serve on 127.0.0.1:{port} ({exc.strerror})"]
+            ) from None
+
+
 def main(args: argparse.Namespace) -> int:
     scenarios = common.load_all(args.files)
     try:  # an override the file's parameters do not suit is bad input too, found before any run
@@ -61,6 +76,8 @@ def main(args: argparse.Namespace) -> int:
     except ScenarioError as exc:
         raise common.BadInput([str(exc)]) from None
     common.check_log_dir(args.log_dir)
+    if getattr(args, "live", False):
+        check_live_port(args.live_port)
     status = common.EXIT_OK
     result: RunResult | None = None
     with signals.handled() as stop:
