@@ -18,7 +18,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from btsmc import CHANNELS
-from btsmc.controllers import CONTROLLER_NAMES, CONTROLLERS
+from btsmc.controllers import CONTROLLERS
 from btsmc.controllers.params import ControllerParams
 from btsmc.plants.base import InitialState
 from btsmc.signals import Constant, DisturbanceSet, Push, Ramp, ReferenceSet, Signal, Sine, Step
@@ -620,6 +620,3 @@ def _check_model(file: str, doc: YamlDocument, scenario: Scenario) -> None:
     except (ValueError, KeyError) as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise ScenarioError(file, f"MuJoCo rejects {path.name}: {first}", line, "model") from None
-
-
-CONTROLLER_CHOICES = CONTROLLER_NAMES

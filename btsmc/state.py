@@ -45,14 +45,6 @@ class State(NamedTuple):
     rotor_speeds: Vec4
     """realised rotor speeds w_1..w_4 [rad/s]"""
 
-    def channel_values(self) -> Vec4:
-        """(phi, theta, psi, z): the controlled outputs in CHANNELS order."""
-        return (self.phi, self.theta, self.psi, self.z)
-
-    def channel_rates(self) -> Vec4:
-        """(phi_rate, theta_rate, psi_rate, z_rate) in CHANNELS order."""
-        return (self.phi_rate, self.theta_rate, self.psi_rate, self.z_rate)
-
 
 class Reference(NamedTuple):
     """The reference of every channel at one instant, in CHANNELS order (phi, theta, psi, z).

@@ -37,56 +37,29 @@ class RBFNetwork:
         self.gamma = gamma
         self.sigma = sigma
         self.weights = [0.0] * nodes
-        self.basis = [0.0] * nodes
 
     def reset(self) -> None:
         """W_hat(0) = 0."""
         for j in range(self.nodes):
             self.weights[j] = 0.0
-            self.basis[j] = 0.0
-
-    def estimate(self, x1: float, x2: float) -> float:
-        """f_hat = W_hat^T S(x1, x2) with the current weights; S is kept for `adapt`."""
-        k = self._inv_two_b2
-        w, basis = self.weights, self.basis
-        f = 0.0
-        for j, c in enumerate(self.centres):
-            d1 = x1 - c
-            d2 = x2 - c
-            sj = math.exp(-(d1 * d1 + d2 * d2) * k)
-            basis[j] = sj
-            f += w[j] * sj
-        return f
-
-    def adapt(self, s: float, dt: float) -> None:
-        """One forward-Euler step of Eq. 27 over dt [s], using S from the last `estimate`."""
-        g = self.gamma * dt
-        leak = self.sigma
-        w, basis = self.weights, self.basis
-        for j in range(self.nodes):
-            w[j] += g * (s * basis[j] - leak * w[j])
 
     def estimate_and_adapt(self, x1: float, x2: float, s: float, dt: float) -> tuple[float, float]:
-        """`estimate` then `adapt` in one pass (s does not depend on f_hat): returns f_hat with
-        the weights before the step, and ||W_hat|| after it. The control loop's fast path."""
+        """f_hat = W_hat^T S(x1, x2) with the weights before this step, then one forward-Euler
+        step of Eq. 27 over dt [s] (s does not depend on f_hat); returns (f_hat, ||W_hat|| after
+        the step)."""
         k = self._inv_two_b2
         g = self.gamma * dt
         leak = self.sigma
-        w, basis = self.weights, self.basis
+        w = self.weights
         f = 0.0
         norm_sq = 0.0
         for j, c in enumerate(self.centres):
             d1 = x1 - c
             d2 = x2 - c
             sj = math.exp(-(d1 * d1 + d2 * d2) * k)
-            basis[j] = sj
             wj = w[j]
             f += wj * sj
             wj += g * (s * sj - leak * wj)
             w[j] = wj
             norm_sq += wj * wj
         return f, math.sqrt(norm_sq)
-
-    def weights_norm(self) -> float:
-        """||W_hat||_2."""
-        return math.sqrt(sum(x * x for x in self.weights))
