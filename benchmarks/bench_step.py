@@ -190,6 +190,11 @@ def main() -> None:
         return rate
 
     with tempfile.TemporaryDirectory() as tmp:
+        # warm-up, untimed: imports, the compiled BTSMC law's load from numba's cache (or its
+        # first compile), the first MCAP file; the timed runs measure the steady per-step cost
+        for _, scenario, log in paths:
+            warm = scenario_with(args.scenario, _changes(args, scenario.plant, 0.05))
+            closed_loop_steps_per_s(warm, Path(tmp) if log else None)
         for _ in range(args.repeat):
             before = bare_now()
             this: dict[str, float] = {}

@@ -17,7 +17,7 @@ import pytest
 from btsmc import CHANNELS
 from btsmc.controllers import make_controller
 from btsmc.controllers.btsmc import DIAGNOSTICS_PER_CHANNEL, BTSMCParams
-from btsmc.controllers.surface import barrier_gain
+from btsmc.controllers.btsmc_law import barrier_gain
 from btsmc.recorders.memory import MemoryRecorder
 from btsmc.scenario import ScenarioError, load_scenario
 from btsmc.sim import simulate

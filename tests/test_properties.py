@@ -23,7 +23,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from btsmc.controllers import make_controller
-from btsmc.controllers.surface import barrier_gain
+from btsmc.controllers.btsmc_law import barrier_gain
 from btsmc.scenario import Scenario, ScenarioError, load_scenario
 from btsmc.state import Reference, State
 from btsmc.vehicle import load_vehicle

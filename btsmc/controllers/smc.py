@@ -24,13 +24,17 @@ from pydantic import Field
 
 from btsmc import CHANNELS
 from btsmc.controllers.base import Controller
+from btsmc.controllers.btsmc_law import SWITCHING_FUNCTIONS, switching
 from btsmc.controllers.params import Channels, ControllerParams
-from btsmc.controllers.surface import SWITCHING_FUNCTIONS, switching
 from btsmc.dynamics import ModelCoefficients
 from btsmc.state import Reference, State, Vec4
 
 Positive = Annotated[float, Field(gt=0.0)]
 NonNegative = Annotated[float, Field(ge=0.0)]
+
+_switching = getattr(switching, "py_func", switching)
+"""BTSMC's switching function, the interpreted original: SMC's loop is Python, and a call into
+the compiled one from Python costs more than the function (btsmc_law.py)"""
 
 
 class SMCParams(ControllerParams):
@@ -94,7 +98,7 @@ class SMCController(Controller):
             de = dx[i] - dxd[i]
             c = self._c[i]
             s = c * e + de
-            sw = switching(kind, s, self._inv_layer[i])
+            sw = _switching(kind, s, self._inv_layer[i])
             u[i] = (-c * de - f[i] + ddxd[i] - self._k[i] * sw) / gains[i]
             diag[2 * i] = s
             diag[2 * i + 1] = f[i]

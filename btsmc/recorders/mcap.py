@@ -68,6 +68,7 @@ import operator
 import os
 import platform
 import re
+import struct
 import subprocess
 import time
 from datetime import UTC, datetime
@@ -75,6 +76,7 @@ from importlib import metadata as importlib_metadata
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
 from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 from foxglove.messages import (
@@ -96,7 +98,7 @@ from foxglove.messages import (
 import foxglove
 from btsmc import CHANNELS, __version__
 from btsmc.recorders.base import RunInfo, RunSummary, Sample
-from btsmc.recorders.ros1 import Ros1Message
+from btsmc.recorders.ros1 import HEADER_FORMAT, Ros1Message
 from btsmc.rotations import quat_from_euler
 from btsmc.vehicle import PROJECT_ROOT
 
@@ -435,6 +437,7 @@ class McapRecorder:
         self._pack_body = BODY.packer().pack
         pack_tracking = TRACKING.packer().pack
         names = info.diagnostic_names
+        pack_header = struct.Struct("<" + HEADER_FORMAT).pack
         log_diag = pack_diag = reorder = None
         if names:
             diag_msg, order = diagnostics_message(info.controller, names)
@@ -463,6 +466,8 @@ class McapRecorder:
         # look at the clock every 64 samples, or every 10 ms of simulated time if sooner
         check_every = max(1, min(_FLUSH_CHECK_SAMPLES, int(0.01 / period)))
         recorder = self
+
+        raw = np.ndarray if reorder is None else None  # float64 diagnostics in wire order
 
         def record(sample: Sample) -> None:
             """One logged control step: one or two ROS 1 messages, and the 3-D topics at <= 60 Hz."""
@@ -521,9 +526,12 @@ class McapRecorder:
             )
             if log_diag is not None:
                 diag = sample.diagnostics
-                if reorder is not None:
-                    diag = reorder(diag)
-                log_diag(pack_diag(seq, sec, nsec, 0, *diag), ns, None)  # type: ignore[misc]
+                if diag.__class__ is raw:  # a controller's float64 array: its bytes are the fields
+                    log_diag(pack_header(seq, sec, nsec, 0) + diag.tobytes(), ns, None)
+                else:
+                    if reorder is not None:
+                        diag = reorder(diag)
+                    log_diag(pack_diag(seq, sec, nsec, 0, *diag), ns, None)  # type: ignore[misc]
             if seq % every_3d == 0:
                 publish_3d(sample, seq, ns)
             if seq % check_every == 0:

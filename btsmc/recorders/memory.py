@@ -58,7 +58,7 @@ class MemoryRecorder:
         self.disturbance[i] = (*d.torque_body, d.force_z)
         self.position[i] = s.position
         self.quat_xyzw[i] = s.quat_xyzw
-        if sample.diagnostics:
+        if len(sample.diagnostics):
             self.diagnostics[i] = sample.diagnostics
         self.n = i + 1
 
