@@ -34,7 +34,9 @@ class CompareLog:
         from btsmc.recorders.mcap import McapLog
 
         directory = log_dir if log_dir is not None else scenario.log_dir
-        self.log = McapLog(directory / compare_log_name(scenario))
+        self.log = McapLog(
+            directory / compare_log_name(scenario), compression=scenario.log_compression
+        )
         self.every = scenario.log_substeps
 
     def recorders(self, plant: str) -> list[Recorder]:

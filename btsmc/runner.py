@@ -39,6 +39,7 @@ def run_scenario(
         directory = log_dir if log_dir is not None else scenario.log_dir
         mcap_log = McapLog(
             directory / log_file_name(scenario) if log else None,
+            compression=scenario.log_compression,
             live=live,
             live_port=live_port or LIVE_PORT,
         )

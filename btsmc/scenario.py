@@ -198,6 +198,9 @@ class LogSpec(BaseModel):
     """log directory, relative to the scenario file"""
     rate: Positive | None = None
     """numeric channels' rate [Hz], at most the control rate"""
+    compression: Literal["none", "lz4", "zstd"] = "none"
+    """the MCAP chunks' compression: `none` (default; the fastest to write, issue 7), `lz4`
+    (about 30 % smaller) or `zstd` (about 45 % smaller, the slowest)"""
 
 
 class ScenarioSpec(BaseModel):
@@ -297,6 +300,12 @@ class Scenario:
         if self.spec.log.rate is None:
             return 1
         return max(1, round(1.0 / (self.spec.log.rate * self.control_period_s)))
+
+    @property
+    def log_compression(self) -> str | None:
+        """The MCAP chunk compression for McapLog: None, 'lz4' or 'zstd' (log.compression)."""
+        kind = self.spec.log.compression
+        return None if kind == "none" else kind
 
     def initial_state(self) -> InitialState:
         return self.spec.initial_state.value()

@@ -535,7 +535,7 @@ def _run_case(task: CaseTask) -> dict[str, Any]:
 
         log_path = Path(task.mcap_dir) / log_file_name(scenario)
         log_path.parent.mkdir(parents=True, exist_ok=True)
-        recorders.append(McapRecorder(log_path))
+        recorders.append(McapRecorder(log_path, compression=scenario.log_compression))
         log = str(log_path)
     result = simulate(scenario, recorders, model=variant.model, controller_vehicle=nominal)
     result.log = str(recorders[0].path) if recorders else log  # the name taken (maybe '-1')

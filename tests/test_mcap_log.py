@@ -97,6 +97,26 @@ def test_counts_per_topic_match_the_steps(btsmc_run) -> None:
     assert all(t == t.lower() and (t.startswith("/quad/") or t == "/tf") for t in counts)
 
 
+@pytest.mark.parametrize("kind", ["lz4", "zstd"])
+def test_log_compression_is_the_scenario_s_and_reads_back_the_same(
+    tmp_path: Path, btsmc_run, kind: str
+) -> None:
+    """`log.compression` compresses every chunk and changes nothing a reader sees."""
+    _, plain_result, _, plain_path = btsmc_run
+    text = SINE_BTSMC.format(name="log-btsmc", duration=0.2) + f"log: {{compression: {kind}}}\n"
+    path = tmp_path / "compressed.yaml"
+    path.write_text(text)
+    result = run_scenario(load_scenario(path), tmp_path / "logs")
+    with open(result.log, "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary.chunk_indexes and all(ci.compression == kind for ci in summary.chunk_indexes)
+    assert Path(result.log).stat().st_size < 0.9 * plain_path.stat().st_size
+    plain, packed = read_log(plain_path), read_log(Path(result.log))
+    assert np.array_equal(plain.data.x, packed.data.x)
+    assert np.array_equal(plain.data.diagnostics, packed.data.diagnostics)
+    assert result.metrics == plain_result.metrics
+
+
 def test_summary_index_and_metadata_present(btsmc_run) -> None:
     scenario, result, _, path = btsmc_run
     with open(path, "rb") as f:
@@ -104,7 +124,7 @@ def test_summary_index_and_metadata_present(btsmc_run) -> None:
         summary = reader.get_summary()
         assert summary is not None and summary.statistics.message_count == 2 * 2000 + 2 * 12 + 1
         assert len(summary.chunk_indexes) >= 1
-        assert all(ci.compression == "lz4" for ci in summary.chunk_indexes)
+        assert all(ci.compression == "" for ci in summary.chunk_indexes)  # log.compression: none
         meta = {m.name: m.metadata for m in reader.iter_metadata()}
     run = meta["btsmc.run"]
     assert run["scenario_text"] == scenario.text

@@ -1,11 +1,12 @@
 """The MCAP recorder: every run as one file that replays in Foxglove / Lichtblick with no set-up.
 
-Writing goes through the Foxglove SDK (`foxglove.open_mcap`, chunked, lz4) on a private
-`foxglove.Context`, so runs in one process never mix. lz4 rather than zstd: the logged floats
-hardly compress (zstd saves about 8 % of the size) and zstd costs about 9 us per sample more,
-which is most of the logging budget (issue 7: logging on >= 0.8 of logging off). Measured on
-paper_sine_disturbed (BTSMC, MuJoCo, 200,000 samples): record() about 12 us a sample, the file
-118 MB. Topics of a run (with `topic_prefix` ''):
+Writing goes through the Foxglove SDK (`foxglove.open_mcap`, chunked, indexed) on a private
+`foxglove.Context`, so runs in one process never mix. Chunks are not compressed by default
+(`log.compression: none`): compressing in the loop's thread cost about 6 us per logged step of
+a 1e-4 s run, over 10 % of the step, and logging on must stay >= 0.8 of logging off (issue 7,
+benchmarks/bench_step.py). `lz4` makes the file about 30 % smaller (paper_step, 1 s: 8.4 MB
+uncompressed, 5.1 MB lz4, 4.5 MB zstd), `zstd` about 45 %. Topics of a run (with `topic_prefix`
+''):
 
     /tf                  foxglove.FrameTransforms  world->base_link, base_link->rotor1..4 (the
                          rotors are bodies spinning at w_i), world->reference (the ghost pose:
@@ -226,6 +227,7 @@ def git_commit() -> str:
     return out.stdout.strip() if out.returncode == 0 else ""
 
 
+@functools.cache
 def _version(dist: str) -> str:
     try:
         return importlib_metadata.version(dist)
@@ -286,7 +288,7 @@ class McapLog:
         path: Path | str | None,
         *,
         flush_interval_s: float = FLUSH_INTERVAL_S,
-        compression: str | None = "lz4",
+        compression: str | None = None,
         live: bool = False,
         live_port: int = LIVE_PORT,
         chunk_size: int = CHUNK_SIZE,
@@ -386,13 +388,20 @@ class McapRecorder:
         target: the file to write (a path ending in .mcap; a free name is chosen at start if it
             is taken), or an open `McapLog` shared with other runs.
         topic_prefix: '' for a single run; e.g. '/analytic' to hold several runs in one file.
+        compression: for a file this recorder opens itself (see McapLog).
     """
 
-    def __init__(self, target: McapLog | Path | str, *, topic_prefix: str = "") -> None:
+    def __init__(
+        self,
+        target: McapLog | Path | str,
+        *,
+        topic_prefix: str = "",
+        compression: str | None = None,
+    ) -> None:
         if isinstance(target, McapLog):
             self.log, self._owns_log = target, False
         else:
-            self.log, self._owns_log = McapLog(target), True
+            self.log, self._owns_log = McapLog(target, compression=compression), True
         if topic_prefix and (not topic_prefix.startswith("/") or topic_prefix.endswith("/")):
             raise ValueError(f"topic_prefix must look like '/name', not {topic_prefix!r}")
         self.prefix = topic_prefix

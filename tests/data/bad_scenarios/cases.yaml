@@ -84,6 +84,9 @@ list_for_mapping.yaml:
 list_for_params.yaml:
   field: controller.params
   message: must be a mapping
+log_compression_unknown.yaml:
+  field: log.compression
+  message: is not one of
 log_dir_is_file.yaml:
   field: log.dir
   message: not a directory
