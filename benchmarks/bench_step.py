@@ -4,7 +4,10 @@ Measured in one process, on the scenario's model (default: the bundled quadrotor
 scenarios/paper_step.yaml, BTSMC), at the scenario's time step, --repeat times. Steps/s are
 the best run of each path; each ratio is the median over the repeats of the closed-loop rate
 over the mean of the bare-loop runs just before and just after it (the machine is shared and
-its speed drifts from one minute to the next; adjacent runs see the same machine):
+its speed drifts from one minute to the next; adjacent runs see the same machine). The MuJoCo
+runs without and with the log go back to back, in alternating order, and "log on / off" is the
+median of their ratios. Before timing, one short run of each path warms up (imports, numba's
+cache of the BTSMC law, the first MCAP file):
 
   bare mj_step            mujoco.mj_step on the same model and time step, rotors at hover
   MuJoCo, no log          closed loop (reference, controller, mixer, plant, metrics), no recorder
@@ -16,7 +19,7 @@ resident set of a fresh process flying a 10 s and a 600 s MuJoCo run with full M
 --memory-timestep (default 1e-3 s, so that the 600 s run is 600,000 steps); target: the 600 s
 run's peak <= 1.2 x the 10 s run's.
 
-Usage: .venv/bin/python benchmarks/bench_step.py [--scenario FILE] [--seconds 2] [--repeat 3]
+Usage: .venv/bin/python benchmarks/bench_step.py [--scenario FILE] [--seconds 2] [--repeat 7]
        [--controller btsmc|smc|pid] [--no-memory] [--json]
 """
 
@@ -148,7 +151,7 @@ def main() -> None:
     p.add_argument("--controller", choices=("btsmc", "smc", "pid"), help="override the file's")
     p.add_argument("--actuation", choices=("rotors", "ideal"), help="override the file's")
     p.add_argument("--seconds", type=float, default=2.0, help="simulated time per timing run [s]")
-    p.add_argument("--repeat", type=int, default=3, help="timing runs per path (best is kept)")
+    p.add_argument("--repeat", type=int, default=7, help="timing runs per path (best is kept)")
     p.add_argument("--no-memory", action="store_true", help="skip the peak-memory runs")
     p.add_argument("--memory-only", action="store_true", help="only the peak-memory runs")
     p.add_argument("--no-log", action="store_true", help="skip MCAP (timing row and memory runs)")
@@ -195,15 +198,20 @@ def main() -> None:
         for _, scenario, log in paths:
             warm = scenario_with(args.scenario, _changes(args, scenario.plant, 0.05))
             closed_loop_steps_per_s(warm, Path(tmp) if log else None)
-        for _ in range(args.repeat):
+        for repeat in range(args.repeat):
+            # groups of runs between two bare runs: the MuJoCo runs without and with the log
+            # back to back (their ratio is logging on / off), in alternating order, then analytic
+            pair = [p for p in paths if p[0] != "analytic"]
+            groups = [pair if repeat % 2 == 0 else pair[::-1], [paths[-1]]]
             before = bare_now()
             this: dict[str, float] = {}
-            for key, scenario, log in paths:
-                rate = closed_loop_steps_per_s(scenario, Path(tmp) if log else None)
+            for group in groups:
+                for key, scenario, log in group:
+                    this[key] = closed_loop_steps_per_s(scenario, Path(tmp) if log else None)
                 after = bare_now()
-                rates[key] = max(rates[key], rate)
-                ratios[key].append(rate / (0.5 * (before + after)))
-                this[key] = rate
+                for key, _, _ in group:
+                    rates[key] = max(rates[key], this[key])
+                    ratios[key].append(this[key] / (0.5 * (before + after)))
                 before = after
             if "mujoco_mcap" in this:
                 on_off.append(this["mujoco_mcap"] / this["mujoco"])

@@ -143,6 +143,7 @@ def simulate(
         n_steps = scenario.n_steps
         diagnostics = controller.diagnostics
         record = [r.record for r in started]
+        record_one = record[0] if len(record) == 1 else None  # the common case, called directly
         control_count = 0
         omega_sq = (0.0, 0.0, 0.0, 0.0)
         # the per-step path: bound methods looked up once (benchmarks/bench_step.py, issue 7)
@@ -175,8 +176,11 @@ def simulate(
                     )
                     if record and control_count % log_sub == 0:
                         sample = Sample(t, state, ref, u, mix, dist, diagnostics)
-                        for rec_fn in record:
-                            rec_fn(sample)
+                        if record_one is not None:
+                            record_one(sample)
+                        else:
+                            for rec_fn in record:
+                                rec_fn(sample)
                     control_count += 1
                 state = plant_step(omega_sq, dist)
                 steps = n + 1

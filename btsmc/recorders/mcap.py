@@ -101,6 +101,7 @@ from btsmc import CHANNELS, __version__
 from btsmc.recorders.base import RunInfo, RunSummary, Sample
 from btsmc.recorders.ros1 import HEADER_FORMAT, Ros1Message
 from btsmc.rotations import quat_from_euler
+from btsmc.state import State
 from btsmc.vehicle import PROJECT_ROOT
 
 RUN_METADATA = "btsmc.run"
@@ -160,6 +161,10 @@ BODY = Ros1Message(
         ("body_rates", "btsmc/BodyRates"),
     ),
 )
+
+_STATE_CHANNEL_FIELDS = ("phi", "theta", "psi", "phi_rate", "theta_rate", "psi_rate", "z", "z_rate")
+if State._fields[1:9] != _STATE_CHANNEL_FIELDS:  # record() unpacks state[1:9] in this order
+    raise ImportError(f"State's fields 1..8 must be {_STATE_CHANNEL_FIELDS}")
 
 NUMERIC_TOPICS = ("tracking", "diagnostics")
 """the topics written at every logged step, under <prefix>/quad/"""
@@ -488,8 +493,8 @@ class McapRecorder:
             d0, d1, d2, d3 = ref.rate
             ns = round(sample.t * 1e9)
             sec, nsec = divmod(ns, NS_PER_S)
-            phi, theta, psi, z = st.phi, st.theta, st.psi, st.z
-            dphi, dtheta, dpsi, dz = st.phi_rate, st.theta_rate, st.psi_rate, st.z_rate
+            # State's fields 1..8 in one unpack: phi, theta, psi, their rates, z, z_rate
+            phi, theta, psi, dphi, dtheta, dpsi, z, dz = st[1:9]
             mix = sample.mix
             dist = sample.disturbance
             log_tracking(
