@@ -20,8 +20,10 @@ from btsmc.mixer import Mixer
 from btsmc.plants import make_plant
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
-from btsmc.state import NO_DISTURBANCE
+from btsmc.state import NO_DISTURBANCE, Reference
 from btsmc.vehicle import Vehicle
+
+_ZEROS = (0.0, 0.0, 0.0, 0.0)
 
 CHUNK_STEPS = 2000
 """physics steps between checks of the stop flag and progress updates"""
@@ -144,6 +146,17 @@ def simulate(
         diagnostics = controller.diagnostics
         record = [r.record for r in started]
         record_one = record[0] if len(record) == 1 else None  # the common case, called directly
+        # one Sample for the whole run, its fields overwritten at each logged step (recorders
+        # copy what they keep: btsmc/recorders/base.py)
+        sample = Sample(
+            0.0,
+            state,
+            Reference(_ZEROS, _ZEROS, _ZEROS),
+            _ZEROS,
+            mixer(_ZEROS),
+            NO_DISTURBANCE,
+            diagnostics,
+        )
         control_count = 0
         omega_sq = (0.0, 0.0, 0.0, 0.0)
         # the per-step path: bound methods looked up once (benchmarks/bench_step.py, issue 7)
@@ -175,7 +188,12 @@ def simulate(
                         sat[0] or sat[1] or sat[2] or sat[3],
                     )
                     if record and control_count % log_sub == 0:
-                        sample = Sample(t, state, ref, u, mix, dist, diagnostics)
+                        sample.t = t
+                        sample.state = state
+                        sample.ref = ref
+                        sample.u_cmd = u
+                        sample.mix = mix
+                        sample.disturbance = dist
                         if record_one is not None:
                             record_one(sample)
                         else:

@@ -1,8 +1,10 @@
 """The recorder interface (ARCHITECTURE.md): start(info), record(sample) per sample, close(summary).
 
-The loop hands every recorder the same `Sample` at each logged control step. A sample's
-`diagnostics` list is the controller's own, overwritten on the next step: a recorder that keeps
-it must copy it.
+The loop hands every recorder the same `Sample` at each logged control step, and reuses that one
+object for the whole run, overwriting its fields at the next logged step (making a new one cost
+half a microsecond a step, issue 7). Its `diagnostics` list is the controller's own, overwritten
+on the next step too. A recorder that keeps anything past `record` must copy it (the values of
+the other fields are immutable tuples, so keeping those is safe).
 """
 
 from __future__ import annotations
