@@ -19,7 +19,7 @@ resident set of a fresh process flying a 10 s and a 600 s MuJoCo run with full M
 --memory-timestep (default 1e-3 s, so that the 600 s run is 600,000 steps); target: the 600 s
 run's peak <= 1.2 x the 10 s run's.
 
-Usage: .venv/bin/python benchmarks/bench_step.py [--scenario FILE] [--seconds 2] [--repeat 7]
+Usage: .venv/bin/python benchmarks/bench_step.py [--scenario FILE] [--seconds 2] [--repeat 15]
        [--controller btsmc|smc|pid] [--no-memory] [--json]
 """
 
@@ -151,7 +151,7 @@ def main() -> None:
     p.add_argument("--controller", choices=("btsmc", "smc", "pid"), help="override the file's")
     p.add_argument("--actuation", choices=("rotors", "ideal"), help="override the file's")
     p.add_argument("--seconds", type=float, default=2.0, help="simulated time per timing run [s]")
-    p.add_argument("--repeat", type=int, default=7, help="timing runs per path (best is kept)")
+    p.add_argument("--repeat", type=int, default=15, help="timing runs per path (best is kept)")
     p.add_argument("--no-memory", action="store_true", help="skip the peak-memory runs")
     p.add_argument("--memory-only", action="store_true", help="only the peak-memory runs")
     p.add_argument("--no-log", action="store_true", help="skip MCAP (timing row and memory runs)")
