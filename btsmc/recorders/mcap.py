@@ -535,17 +535,16 @@ class McapRecorder:
                     *dist.torque_body,
                     dist.force_z,
                 ),
-                ns,
-                None,
+                ns,  # log time; no sink id (all sinks): the two-argument call is the cheapest
             )
             if log_diag is not None:
                 diag = sample.diagnostics
                 if diag.__class__ is raw:  # a controller's float64 array: its bytes are the fields
-                    log_diag(pack_header(seq, sec, nsec, 0) + diag.tobytes(), ns, None)
+                    log_diag(pack_header(seq, sec, nsec, 0) + diag.tobytes(), ns)
                 else:
                     if reorder is not None:
                         diag = reorder(diag)
-                    log_diag(pack_diag(seq, sec, nsec, 0, *diag), ns, None)  # type: ignore[misc]
+                    log_diag(pack_diag(seq, sec, nsec, 0, *diag), ns)  # type: ignore[misc]
             if seq % every_3d == 0:
                 publish_3d(sample, seq, ns)
             if seq % check_every == 0:
