@@ -20,6 +20,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from btsmc import CHANNELS
 from btsmc.controllers import CONTROLLERS
 from btsmc.controllers.params import ControllerParams
+from btsmc.envelope import LimitsSpec  # wiring: the flight envelope
+from btsmc.mixer import MixerSpec  # wiring: the allocation rule
 from btsmc.plants.base import InitialState
 from btsmc.signals import Constant, DisturbanceSet, Push, Ramp, ReferenceSet, Signal, Sine, Step
 from btsmc.vehicle import DEFAULT_MODEL, PROJECT_ROOT
@@ -222,6 +224,9 @@ class ScenarioSpec(BaseModel):
     references: References
     disturbances: list[DisturbanceSpec] = Field(default_factory=list)
     log: LogSpec = Field(default_factory=LogSpec)
+    # wiring: the flight envelope (btsmc/envelope.py) and the mixer's allocation rule
+    limits: LimitsSpec = Field(default_factory=LimitsSpec)
+    mixer: MixerSpec = Field(default_factory=MixerSpec)
 
 
 # --- the loaded scenario -----------------------------------------------------------------------
@@ -306,6 +311,15 @@ class Scenario:
         """The MCAP chunk compression for McapLog: None, 'lz4' or 'zstd' (log.compression)."""
         kind = self.spec.log.compression
         return None if kind == "none" else kind
+
+    # wiring: the flight envelope's bounds and the mixer's allocation rule
+    @property
+    def limits(self) -> LimitsSpec:
+        return self.spec.limits
+
+    @property
+    def allocation(self) -> str:
+        return self.spec.mixer.allocation
 
     def initial_state(self) -> InitialState:
         return self.spec.initial_state.value()

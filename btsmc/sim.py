@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from btsmc.controllers import make_controller
+from btsmc.envelope import Envelope  # wiring: the flight envelope
 from btsmc.health import HealthError, check_state
 from btsmc.metrics import RunMetrics
 from btsmc.mixer import Mixer
@@ -31,6 +32,11 @@ CHUNK_STEPS = 2000
 
 class RunStopped(Exception):
     """Raised inside the loop when the caller asks the run to stop (a signal)."""
+
+
+class VehicleLost(Exception):
+    """wiring: raised inside the loop when the vehicle leaves the flight envelope; its text is
+    the one line that says when and why (btsmc/envelope.py)."""
 
 
 @dataclass
@@ -124,8 +130,12 @@ def simulate(
         scenario.control_period_s,
     )
     mixer = Mixer(
-        vehicle, scenario.controller_params.yaw_convention, limits=scenario.actuation == "rotors"
+        vehicle,
+        scenario.controller_params.yaw_convention,
+        limits=scenario.actuation == "rotors",
+        allocation=scenario.allocation,  # wiring: the allocation rule
     )
+    envelope = Envelope(scenario.limits)  # wiring: the flight envelope
     references = scenario.references()
     disturbances = scenario.disturbances()
     metrics = RunMetrics(scenario)
@@ -165,6 +175,10 @@ def simulate(
         check = check_state
         dist = NO_DISTURBANCE
         disturbed = not disturbances.empty
+        # wiring: the realised u goes back to the controller when the mixer gave something up
+        # (a run that never saturates never calls it); the envelope is checked every control step
+        realised = controller.realised
+        outside = envelope.check
         for chunk0 in range(0, n_steps, CHUNK_STEPS):
             if should_stop is not None and should_stop():
                 raise RunStopped
@@ -180,6 +194,8 @@ def simulate(
                     mix = mixer(u)
                     omega_sq = mix.omega_sq
                     sat = mix.saturated  # mix.any_saturated, without the property call
+                    if sat[0] or sat[1] or sat[2] or sat[3]:  # wiring: anti-windup
+                        realised(mix.realised_u)
                     add_metrics(
                         t,
                         (state.phi, state.theta, state.psi, state.z),
@@ -200,6 +216,9 @@ def simulate(
                             for rec_fn in record:
                                 rec_fn(sample)
                     control_count += 1
+                    reason = outside(t, state, ref)  # wiring: the flight envelope
+                    if reason is not None:
+                        raise VehicleLost(reason)
                 state = plant_step(omega_sq, dist)
                 steps = n + 1
                 check(state)
@@ -207,6 +226,8 @@ def simulate(
                 progress(steps)
     except HealthError as exc:
         status, message, exit_code = "failed", str(exc), 3
+    except VehicleLost as exc:  # wiring: status `lost`, exit 3, the log closed up to here
+        status, message, exit_code = "lost", str(exc), 3
     except RunStopped:
         status, exit_code = "interrupted", getattr(should_stop, "exit_code", 130)  # cli/signals
         message = getattr(should_stop, "reason", "") or "stopped by a signal"

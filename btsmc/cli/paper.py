@@ -75,10 +75,11 @@ def main(args: argparse.Namespace) -> int:
     def on_run(run: PaperRun) -> None:
         if args.json:
             common.emit_json(run.result.as_json())
-        if run.result.status == "failed":
+        if run.result.status in ("failed", "lost"):  # wiring: a lost vehicle, exit 3
             failed.append(run)
+            what = "vehicle lost" if run.result.status == "lost" else "run failed"
             common.error(
-                f"{run.scenario.path}: run failed ({run.controller} on {run.scenario.plant}/"
+                f"{run.scenario.path}: {what} ({run.controller} on {run.scenario.plant}/"
                 f"{run.scenario.actuation}): {run.result.message}"
             )
 
