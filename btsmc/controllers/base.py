@@ -17,6 +17,16 @@ from btsmc.controllers.params import ControllerParams
 from btsmc.dynamics import ModelCoefficients
 from btsmc.state import Reference, State, Vec4
 
+GIVEN_UP_TOLERANCE = 1e-9
+"""a difference between requested and realised u_i below this, relative to max(1, |u_i|), is
+the mixer's rounding: the channel got what it asked"""
+
+
+def given_up(requested: float, realised: float) -> float:
+    """requested - realised, or 0.0 when that is rounding (GIVEN_UP_TOLERANCE)."""
+    d = requested - realised
+    return d if abs(d) > GIVEN_UP_TOLERANCE * max(1.0, abs(requested)) else 0.0
+
 
 class Controller(ABC):
     """Base of the PID, SMC and BTSMC controllers.
@@ -50,6 +60,13 @@ class Controller(ABC):
     @abstractmethod
     def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
         """The command (u1, u2, u3, u4) at time t [s]."""
+
+    def realised(self, u: Vec4) -> None:
+        """The (u1..u4) the rotors realised for the last command, told only when the mixer gave
+        something up (anti-windup): an integrating state stops winding in a direction the
+        rotors cannot follow. Called after `__call__` of the same control step; the default
+        does nothing (a controller without integrating states)."""
+        return None
 
     def input_gains(self, state: State) -> Vec4:
         """g_i of Eq. 14 at this state, in CHANNELS order: b1, b2, b3 and cos(phi)cos(theta)/m,

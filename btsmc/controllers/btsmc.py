@@ -24,13 +24,15 @@ from pydantic import Field, model_validator
 
 from btsmc import CHANNELS
 from btsmc.controllers import btsmc_law as law
-from btsmc.controllers.base import Controller
+from btsmc.controllers.base import Controller, given_up
 from btsmc.controllers.btsmc_law import (
     DIAGNOSTICS_PER_CHANNEL,
+    N_DIAGNOSTICS,
     SWITCH_TIME,
     SWITCHING_FUNCTIONS,
     WEIGHTS,
     btsmc_law,
+    btsmc_unwind,
     memory_size,
     rbf_centres,
 )
@@ -174,10 +176,15 @@ class BTSMCController(Controller):
         self._nodes = nodes
         self.memory = np.zeros(memory_size(nodes))
         """the law's state: v_i, t_a, exit counts, W_hat, then the diagnostics (btsmc_law)"""
-        self.diagnostics = self.memory[WEIGHTS + 4 * nodes :]  # type: ignore[assignment]
+        diag0 = WEIGHTS + 4 * nodes
+        self.diagnostics = self.memory[diag0 : diag0 + 4 * N_DIAGNOSTICS]  # type: ignore[assignment]
         self._fixed_ta = tuple(-1.0 if ta is None else float(ta) for ta in p.t_a.as_tuple())
         self._law = btsmc_law
+        self._unwind = btsmc_unwind
         self._params_view = self.params_array
+        self._last_u: Vec4 = (0.0, 0.0, 0.0, 0.0)
+        self._last_t = 0.0
+        self._last_gains: Vec4 = (1.0, 1.0, 1.0, 1.0)
         self.reset()
 
     def _diagnostic_names(self) -> tuple[str, ...]:
@@ -194,14 +201,33 @@ class BTSMCController(Controller):
         return self.memory[WEIGHTS : WEIGHTS + 4 * self._nodes].reshape(4, self._nodes)
 
     def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
-        return self._law(
+        gains = self.input_gains(state)
+        u = self._law(
             t,
             (state.phi, state.theta, state.psi, state.z),
             (state.phi_rate, state.theta_rate, state.psi_rate, state.z_rate),
             ref.value,
             ref.rate,
             ref.accel,
-            self.input_gains(state),
+            gains,
+            self._params_view,
+            self.memory,
+        )
+        self._last_t, self._last_u, self._last_gains = t, u, gains
+        return u
+
+    def realised(self, u: Vec4) -> None:
+        """Anti-windup (btsmc_law.btsmc_unwind): what each channel gave up this step."""
+        req = self._last_u
+        self._unwind(
+            self._last_t,
+            (  # channels (phi, theta, psi, z) are (u2, u3, u4, u1)
+                given_up(req[1], u[1]),
+                given_up(req[2], u[2]),
+                given_up(req[3], u[3]),
+                given_up(req[0], u[0]),
+            ),
+            self._last_gains,
             self._params_view,
             self.memory,
         )

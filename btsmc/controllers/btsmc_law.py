@@ -31,8 +31,18 @@ Array layouts (built by btsmc.controllers.btsmc.BTSMCController):
 
   params[i, :]  per channel i, the constants A .. DT below, then the RBF centres c_j
   memory        INTEGRAL (v_i), SWITCH_TIME (t_a per channel, < 0 until set), EXITS (steps with
-                |s| >= mu after t_a, as floats), the weights W_hat (4 x N, row by row), and last
-                the diagnostics (4 x N_DIAGNOSTICS, in DIAGNOSTICS_PER_CHANNEL order)
+                |s| >= mu after t_a, as floats), the weights W_hat (4 x N, row by row), the
+                diagnostics (4 x N_DIAGNOSTICS, in DIAGNOSTICS_PER_CHANNEL order), and last the
+                anti-windup block (`unwind_offsets`): v_i before this step, the time the
+                pre-switch gain's clock stood still per channel, the change of f_hat this step
+                made, and W_hat before this step
+
+Anti-windup (`btsmc_unwind`): when the rotors could not realise channel i's command, called
+after the law with what each channel gave up (requested minus realised u_i), it takes back this
+step's integration of v_i and of W_hat_i where that integration pushed u_i further past what the
+rotors gave, and stops the pre-switch gain's clock (varpi = kappa t + varrho grows with t, so
+before t_a the clock of channel i counts only the steps the rotors followed). A run in which the
+rotors never saturate never calls it: its clocks stand at 0 and the law is Eq. 18-27 exactly.
 """
 
 from __future__ import annotations
@@ -96,7 +106,15 @@ def rbf_centres(nodes: int, span: float) -> list[float]:
 
 def memory_size(nodes: int) -> int:
     """The length of `memory` for N = `nodes` RBF nodes."""
-    return WEIGHTS + 4 * nodes + 4 * N_DIAGNOSTICS
+    return WEIGHTS + 4 * nodes + 4 * N_DIAGNOSTICS + 12 + 4 * nodes
+
+
+@njit(cache=True)
+def unwind_offsets(nodes: int) -> tuple[int, int, int, int]:
+    """Offsets in `memory` of the anti-windup block: v before this step (4), the stopped time of
+    the pre-switch gain's clock (4), the change of f_hat this step (4), W_hat before (4 N)."""
+    prev_v = WEIGHTS + 4 * nodes + 4 * N_DIAGNOSTICS
+    return prev_v, prev_v + 4, prev_v + 8, prev_v + 12
 
 
 @njit(cache=True)
@@ -151,6 +169,7 @@ def barrier_gain(s: float, mu: float, eta: float, guard: float) -> float:
 def rbf_estimate_and_adapt(
     memory: np.ndarray,
     start: int,
+    prev: int,
     centres: np.ndarray,
     inv_two_width_sq: float,
     gain_dt: float,
@@ -160,21 +179,26 @@ def rbf_estimate_and_adapt(
     s: float,
 ) -> tuple[float, float]:
     """f_hat = W_hat^T S(x1, x2) with the weights memory[start : start + N] before this step,
-    then one forward-Euler step of Eq. 27 (gain_dt = Gamma dt) in place; returns (f_hat,
-    ||W_hat|| after the step)."""
+    then one forward-Euler step of Eq. 27 (gain_dt = Gamma dt) in place, the weights before it
+    kept at memory[prev : prev + N]; returns (f_hat, ||W_hat|| after the step, the change of
+    f_hat at this Xi that the step made)."""
     f = 0.0
     norm_sq = 0.0
+    df = 0.0
     for j in range(centres.shape[0]):
         c = centres[j]
         d1 = x1 - c
         d2 = x2 - c
         sj = math.exp(-(d1 * d1 + d2 * d2) * inv_two_width_sq)
         wj = memory[start + j]
+        memory[prev + j] = wj
         f += wj * sj
-        wj += gain_dt * (s * sj - leak * wj)
+        step = gain_dt * (s * sj - leak * wj)
+        wj += step
+        df += step * sj
         memory[start + j] = wj
         norm_sq += wj * wj
-    return f, math.sqrt(norm_sq)
+    return f, math.sqrt(norm_sq), df
 
 
 @njit(cache=True)
@@ -197,6 +221,7 @@ def btsmc_law(
     """
     nodes = params.shape[1] - N_PARAMS
     diag0 = WEIGHTS + 4 * nodes
+    prev_v, clock, delta_f, prev_w = unwind_offsets(nodes)
     u_phi = u_theta = u_psi = u_z = 0.0
     for i in range(4):
         row = params[i]
@@ -217,9 +242,10 @@ def btsmc_law(
         s = a * e + decay * sg + de
         zeta = decay * (slope * de - lam * sg)
         # the RBF estimate with the weights before this step, then Eq. 27 (corrected sign)
-        f_net, w_norm = rbf_estimate_and_adapt(
+        f_net, w_norm, df = rbf_estimate_and_adapt(
             memory,
             WEIGHTS + i * nodes,
+            prev_w + i * nodes,
             row[N_PARAMS:],
             row[INV_TWO_WIDTH_SQ],
             row[GAMMA] * dt,
@@ -228,6 +254,7 @@ def btsmc_law(
             de,
             s,
         )
+        memory[delta_f + i] = df
         f_hat = f_net + row[F_KNOWN]
         # Eq. 22
         sw = switching(int(row[SWITCH_KIND]), s, row[INV_LAYER])
@@ -246,11 +273,12 @@ def btsmc_law(
             varpi = barrier_gain(s, mu, row[ETA], row[GUARD])
             if abs_s >= mu:
                 memory[EXITS + i] += 1.0
-        else:
-            varpi = row[KAPPA] * t + row[RHO]
+        else:  # the clock stands still while the rotors cannot follow (btsmc_unwind)
+            varpi = row[KAPPA] * (t - memory[clock + i]) + row[RHO]
         # Eq. 23: super-twisting with the integral state v
         sgn_s = 1.0 if s > 0.0 else (-1.0 if s < 0.0 else 0.0)
         v = memory[INTEGRAL + i]
+        memory[prev_v + i] = v
         u_sw = -varpi * math.sqrt(abs_s) * sgn_s + v
         memory[INTEGRAL + i] = v - dt * varpi * varpi * sgn_s
         # Eq. 26, and the diagnostics in DIAGNOSTICS_PER_CHANNEL order
@@ -275,3 +303,36 @@ def btsmc_law(
         else:
             u_z = u_eq + u_sw
     return (u_z, u_phi, u_theta, u_psi)
+
+
+@njit(cache=True)
+def btsmc_unwind(
+    t: float,
+    given_up: tuple[float, float, float, float],
+    gains: tuple[float, float, float, float],
+    params: np.ndarray,
+    memory: np.ndarray,
+) -> None:
+    """Anti-windup after a control step whose command the rotors could not realise.
+
+    given_up: requested minus realised u per channel, in (phi, theta, psi, z) order (0 where
+    the channel got what it asked); gains: g_i of that step. Per channel that gave something up:
+    v_i returns to its value before the step when the step moved it (and u_i, which holds v_i
+    as it is) in the direction of what was given up; W_hat_i likewise when its step moved
+    -f_hat_i / g_i that way; and before t_a the pre-switch gain's clock loses the step.
+    """
+    nodes = params.shape[1] - N_PARAMS
+    prev_v, clock, delta_f, prev_w = unwind_offsets(nodes)
+    for i in range(4):
+        d = given_up[i]
+        if d == 0.0:
+            continue
+        v_step = memory[INTEGRAL + i] - memory[prev_v + i]
+        if v_step * d > 0.0:
+            memory[INTEGRAL + i] = memory[prev_v + i]
+        if -memory[delta_f + i] / gains[i] * d > 0.0:
+            for j in range(nodes):
+                memory[WEIGHTS + i * nodes + j] = memory[prev_w + i * nodes + j]
+        ta = memory[SWITCH_TIME + i]
+        if ta < 0.0 or t < ta:
+            memory[clock + i] += params[i, DT]

@@ -22,7 +22,7 @@ from typing import Annotated
 
 from pydantic import Field
 
-from btsmc.controllers.base import Controller
+from btsmc.controllers.base import Controller, given_up
 from btsmc.controllers.params import Channels, ControllerParams
 from btsmc.state import Reference, State, Vec4
 
@@ -54,6 +54,19 @@ class PIDController(Controller):
 
     def reset(self) -> None:
         self._integral = [0.0, 0.0, 0.0, 0.0]
+        self._last_step: Vec4 = (0.0, 0.0, 0.0, 0.0)  # e dt of the last call, per channel
+        self._last_u: Vec4 = (0.0, 0.0, 0.0, 0.0)
+
+    def realised(self, u: Vec4) -> None:
+        """Anti-windup by conditional integration: a channel whose command the rotors could not
+        realise takes back the last step of its integral when that step pushed u_i further
+        past what the rotors gave (the integral acts as -K_i / g_i, g_i > 0)."""
+        req, step, integral = self._last_u, self._last_step, self._integral
+        for i, j in ((0, 1), (1, 2), (2, 3), (3, 0)):  # channel i's input is u_(j+1)
+            d = given_up(req[j], u[j])
+            if d != 0.0 and -self._ki[i] * step[i] * d > 0.0:
+                integral[i] -= step[i]
+        self.diagnostics[:] = integral
 
     def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
         # unrolled over the channels (it runs every control step, issue 7); per channel i:
@@ -72,10 +85,12 @@ class PIDController(Controller):
         i2 = integral[2] + e2 * dt
         i3 = integral[3] + e3 * dt
         integral[:] = (i0, i1, i2, i3)
+        self._last_step = (e0 * dt, e1 * dt, e2 * dt, e3 * dt)
         u_phi = (ddxd[0] - kp[0] * e0 - ki[0] * i0 - kd[0] * de0) / g0
         u_theta = (ddxd[1] - kp[1] * e1 - ki[1] * i1 - kd[1] * de1) / g1
         u_psi = (ddxd[2] - kp[2] * e2 - ki[2] * i2 - kd[2] * de2) / g2
         # z: the known gravity as feed-forward
         u_z = (ddxd[3] - kp[3] * e3 - ki[3] * i3 - kd[3] * de3 + self.model.gravity) / g3
         self.diagnostics[:] = integral
-        return (u_z, u_phi, u_theta, u_psi)
+        self._last_u = (u_z, u_phi, u_theta, u_psi)
+        return self._last_u

@@ -1,0 +1,113 @@
+"""The flight envelope: when a run's vehicle is lost, and why, checked once per control step.
+
+A run whose vehicle leaves the envelope ends there with status `lost` and exit status 3; the one
+line printed says when and why, e.g.
+
+    t=2.410 s: z error 5.2 m exceeds limits.z_error (5 m)
+
+and its log is closed up to that step, with the metrics up to then. The bounds are the scenario's
+`limits:` block (docs/scenarios.md); each can be set, or switched off with `null`:
+
+  tilt_deg        90     the body's z axis more than this from the vertical [deg]: flipped over
+                         at 90 (cos(phi) cos(theta) < 0)
+  attitude_error  2.0    |phi - phi_d|, |theta - theta_d| or |psi - psi_d| [rad]: twice the paper's
+                         largest reference step (the 1 rad of cos(0.5 t) at t = 0)
+  z_error         5.0    |z - z_d| [m]
+  speed           10.0   |z'|, the vertical speed [m/s] (x and y are not controlled, so their
+                         speed is not judged): fifty times the paper's 0.2 m/s climb
+  rate            30.0   |p|, |q| or |r|, the body rates [rad/s]
+
+Every bundled scenario flown on either plant stays far inside these (docs/allocation.md gives the
+measured margins); a lost vehicle crosses one of them within a second or so of losing control,
+long before the numeric runaway bounds of btsmc/health.py.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated
+
+from pydantic import BaseModel, Field
+
+from btsmc.controllers.params import STRICT  # btsmc.errors.STRICT once it lands
+from btsmc.state import Reference, State
+
+Positive = Annotated[float, Field(gt=0.0)]
+
+
+class LimitsSpec(BaseModel):
+    """The scenario's `limits:` block: the envelope's bounds; `null` switches one off."""
+
+    model_config = STRICT
+
+    tilt_deg: Annotated[float, Field(gt=0.0, le=180.0)] | None = 90.0
+    """the largest angle between the body's z axis and the vertical [deg]"""
+    attitude_error: Positive | None = 2.0
+    """the largest |phi - phi_d|, |theta - theta_d|, |psi - psi_d| [rad]"""
+    z_error: Positive | None = 5.0
+    """the largest |z - z_d| [m]"""
+    speed: Positive | None = 10.0
+    """the largest vertical speed |z'| [m/s]"""
+    rate: Positive | None = 30.0
+    """the largest body rate |p|, |q|, |r| [rad/s]"""
+
+
+class Envelope:
+    """`check(t, state, ref)` is None inside the envelope, else the one line that says why."""
+
+    def __init__(self, limits: LimitsSpec | None = None) -> None:
+        self.limits = limits = limits if limits is not None else LimitsSpec()
+        inf = math.inf
+        self._cos_tilt = math.cos(math.radians(limits.tilt_deg)) if limits.tilt_deg else -inf
+        self._attitude = limits.attitude_error if limits.attitude_error is not None else inf
+        self._z = limits.z_error if limits.z_error is not None else inf
+        self._speed = limits.speed if limits.speed is not None else inf
+        self._rate = limits.rate if limits.rate is not None else inf
+
+    def check(self, t: float, state: State, ref: Reference) -> str | None:
+        """None when `state` is inside the envelope at time t [s], else the reason (one line).
+
+        Cheap: it runs every control step (two cosines and a few comparisons)."""
+        xd = ref.value
+        att = self._attitude
+        p, q, r = state.body_rates
+        rate = self._rate
+        if (
+            math.cos(state.phi) * math.cos(state.theta) >= self._cos_tilt
+            and abs(state.phi - xd[0]) <= att
+            and abs(state.theta - xd[1]) <= att
+            and abs(state.psi - xd[2]) <= att
+            and abs(state.z - xd[3]) <= self._z
+            and abs(state.z_rate) <= self._speed
+            and abs(p) <= rate
+            and abs(q) <= rate
+            and abs(r) <= rate
+        ):
+            return None
+        return f"t={t:.3f} s: {self._why(state, ref)}"
+
+    def _why(self, state: State, ref: Reference) -> str:
+        lim = self.limits
+        tilt = math.degrees(
+            math.acos(max(-1.0, min(1.0, math.cos(state.phi) * math.cos(state.theta))))
+        )
+        if lim.tilt_deg is not None and tilt > lim.tilt_deg:
+            return f"tilt {tilt:.3g} deg exceeds limits.tilt_deg ({lim.tilt_deg:g} deg)"
+        xd = ref.value
+        x = (state.phi, state.theta, state.psi)
+        for name, value, want in zip(("phi", "theta", "psi"), x, xd, strict=False):
+            err = abs(value - want)
+            if lim.attitude_error is not None and err > lim.attitude_error:
+                return (
+                    f"{name} error {err:.3g} rad exceeds limits.attitude_error "
+                    f"({lim.attitude_error:g} rad)"
+                )
+        err = abs(state.z - xd[3])
+        if lim.z_error is not None and err > lim.z_error:
+            return f"z error {err:.3g} m exceeds limits.z_error ({lim.z_error:g} m)"
+        if lim.speed is not None and abs(state.z_rate) > lim.speed:
+            return f"vertical speed {abs(state.z_rate):.3g} m/s exceeds limits.speed ({lim.speed:g} m/s)"
+        for name, value in zip(("p", "q", "r"), state.body_rates, strict=True):
+            if lim.rate is not None and abs(value) > lim.rate:
+                return f"body rate {name} {abs(value):.3g} rad/s exceeds limits.rate ({lim.rate:g} rad/s)"
+        return "a value is not finite"  # NaN fails every comparison above
