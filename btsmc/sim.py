@@ -72,7 +72,12 @@ class RunResult:
         }
 
 
-def run_info(scenario: Scenario, diagnostic_names: tuple[str, ...], vehicle: dict) -> RunInfo:
+def run_info(
+    scenario: Scenario,
+    diagnostic_names: tuple[str, ...],
+    vehicle: dict,
+    params: Any = None,  # wiring: the parameters as resolved for the actuation
+) -> RunInfo:
     sub = scenario.control_substeps
     log_sub = scenario.log_substeps
     n_control = math.ceil(scenario.n_steps / sub)
@@ -90,7 +95,7 @@ def run_info(scenario: Scenario, diagnostic_names: tuple[str, ...], vehicle: dic
         diagnostic_names=diagnostic_names,
         scenario_text=scenario.text,
         scenario_path=str(scenario.path) if scenario.path else None,
-        controller_params=scenario.controller_params.resolved(),
+        controller_params=(params or scenario.controller_params).resolved(),
         vehicle=vehicle,
     )
 
@@ -123,9 +128,11 @@ def simulate(
         model=model,
     )
     vehicle = plant.vehicle
+    # wiring: the controller's tuning follows the actuation unless the scenario names one
+    params = scenario.controller_params.for_actuation(scenario.actuation)
     controller = make_controller(
         scenario.controller,
-        scenario.controller_params,
+        params,
         controller_vehicle if controller_vehicle is not None else vehicle,
         scenario.control_period_s,
     )
@@ -139,7 +146,7 @@ def simulate(
     references = scenario.references()
     disturbances = scenario.disturbances()
     metrics = RunMetrics(scenario)
-    info = run_info(scenario, controller.diagnostic_names, vehicle.as_dict())
+    info = run_info(scenario, controller.diagnostic_names, vehicle.as_dict(), params)
     started: list[Recorder] = []
     status, message, exit_code = "ok", "", 0
     steps = 0

@@ -27,5 +27,8 @@ def make_plant(
     if name == "analytic":
         from pathlib import Path
 
-        return AnalyticPlant(vehicle_from_model(model, Path(model_path)), timestep_s)
+        # wiring: the rotors' lag under `rotors` actuation, as the MuJoCo plant has it
+        return AnalyticPlant(
+            vehicle_from_model(model, Path(model_path)), timestep_s, motor_lag=not ideal
+        )
     raise ValueError(f"unknown plant {name!r} (expected one of: {', '.join(PLANTS)})")
