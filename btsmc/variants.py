@@ -15,6 +15,8 @@ Parameters (`VEHICLE_PARAMETERS`), all multiplicative on the file's value unless
   drag_scale                 factor on K_fd and K_fa (Eq. 5 and 8)
   translational_drag_scale   factor on K_fd [N s/m]
   rotational_drag_scale      factor on K_fa [N m/(rad/s)^2]
+  motor_time_constant_s      the rotors' first-order time constant tau_m [s] (absolute, >= 0;
+                             0: instantaneous), <custom><numeric name="motor_time_constant_s">
 
 The composite inertia: the frame body carries Table 1 minus the rotor discs (models/quadrotor.xml
 header), so a target composite J is reached by giving the frame J minus the rotors' share
@@ -32,7 +34,13 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from btsmc.vehicle import BASE_BODY, ROTOR_BODIES, Vehicle, vehicle_from_model
+from btsmc.vehicle import (
+    BASE_BODY,
+    MOTOR_TIME_CONSTANT,
+    ROTOR_BODIES,
+    Vehicle,
+    vehicle_from_model,
+)
 
 AXES = ("x", "y", "z")
 VEHICLE_PARAMETERS: tuple[str, ...] = (
@@ -48,7 +56,10 @@ VEHICLE_PARAMETERS: tuple[str, ...] = (
     "drag_scale",
     "translational_drag_scale",
     "rotational_drag_scale",
+    "motor_time_constant_s",
 )
+NON_NEGATIVE = frozenset({"motor_time_constant_s"})
+"""the parameters that may be 0"""
 
 
 class VariantError(ValueError):
@@ -73,7 +84,10 @@ def check_changes(changes: Mapping[str, float]) -> None:
             )
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise VariantError(f"vehicle.{name} must be a number, not {value!r}")
-        if not math.isfinite(value) or value <= 0.0:
+        if name in NON_NEGATIVE:
+            if not math.isfinite(value) or value < 0.0:
+                raise VariantError(f"vehicle.{name} must be a finite number >= 0, not {value!r}")
+        elif not math.isfinite(value) or value <= 0.0:
             raise VariantError(f"vehicle.{name} must be a positive finite number, not {value!r}")
 
 
@@ -106,6 +120,26 @@ def make_variant(model_path: Path | str, changes: Mapping[str, float]) -> Vehicl
     if not changes:
         return VehicleVariant(base_model, base)
     want = targets(base, changes)
+    if set(changes) - NON_NEGATIVE:  # the body: mass, inertia, drag
+        _edit_body(spec, base_model, base, want)
+    if "motor_time_constant_s" in changes:
+        tau = [float(changes["motor_time_constant_s"])]
+        numeric = spec.numeric(MOTOR_TIME_CONSTANT)
+        if numeric is None:
+            spec.add_numeric(name=MOTOR_TIME_CONSTANT, data=tau)
+        else:
+            numeric.data = tau
+    try:
+        model = spec.compile()
+    except ValueError as exc:
+        raise VariantError(f"MuJoCo rejects the variant: {exc}") from None
+    return VehicleVariant(model, vehicle_from_model(model, model_path))
+
+
+def _edit_body(
+    spec: mujoco.MjSpec, base_model: mujoco.MjModel, base: Vehicle, want: Mapping[str, object]
+) -> None:
+    """The frame's mass and inertia and the drag coefficients of `targets` (module docstring)."""
     frame = spec.body(BASE_BODY)
     if frame is None:
         raise VariantError(f"the model has no body {BASE_BODY!r}")
@@ -130,8 +164,3 @@ def make_variant(model_path: Path | str, changes: Mapping[str, float]) -> Vehicl
         if numeric is None:
             raise VariantError(f"the model has no <custom><numeric name={name!r}>")
         numeric.data = [float(x) * float(want[key]) for x in numeric.data]  # type: ignore[arg-type]
-    try:
-        model = spec.compile()
-    except ValueError as exc:
-        raise VariantError(f"MuJoCo rejects the variant: {exc}") from None
-    return VehicleVariant(model, vehicle_from_model(model, model_path))

@@ -7,6 +7,7 @@ controllers' nominal model share.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,6 +21,8 @@ ROTOR_ACTUATORS = ("rotor1", "rotor2", "rotor3", "rotor4")
 SPIN_ACTUATORS = ("spin1", "spin2", "spin3", "spin4")
 ROTOR_BODIES = ("rotor1", "rotor2", "rotor3", "rotor4")
 BASE_BODY = "base_link"
+MOTOR_TIME_CONSTANT = "motor_time_constant_s"
+"""the MJCF <custom><numeric> holding the rotors' first-order time constant [s]"""
 
 
 @dataclass(frozen=True, slots=True)
@@ -37,6 +40,8 @@ class Vehicle:
         translational_drag: (K_fdx, K_fdy, K_fdz) [N s/m] (Eq. 5).
         rotational_drag: (K_fax, K_fay, K_faz) [N m/(rad/s)^2] (Eq. 8).
         omega_max_rad_s: rotor speed limit w_max [rad/s].
+        motor_time_constant_s: tau_m [s], the first-order lag of each rotor's w^2 behind its
+            command under `rotors` actuation (0: instantaneous; a model without the field: 0).
         gravity_m_s2: g [m/s^2], from the model's <option gravity>.
         timestep_s: the model's own time step [s] (a scenario overrides it).
         model_path: the MJCF the values came from.
@@ -55,6 +60,7 @@ class Vehicle:
     gravity_m_s2: float
     timestep_s: float
     model_path: Path
+    motor_time_constant_s: float = 0.0
 
     @property
     def hover_speed_rad_s(self) -> float:
@@ -74,6 +80,7 @@ class Vehicle:
             "rotational_drag_Nm_per_rad2s2": list(self.rotational_drag),
             "omega_max_rad_s": self.omega_max_rad_s,
             "gravity_m_s2": self.gravity_m_s2,
+            "motor_time_constant_s": self.motor_time_constant_s,
             "model_path": str(self.model_path),
         }
 
@@ -83,6 +90,14 @@ def _numeric(model: mujoco.MjModel, name: str) -> np.ndarray:
         return np.array(model.numeric(name).data, dtype=float)
     except KeyError as exc:
         raise ValueError(f"the model has no <custom><numeric name={name!r}>") from exc
+
+
+def motor_lag_factor(time_constant_s: float, timestep_s: float) -> float:
+    """1 - exp(-h / tau_m): the share of the gap between command and w^2 that one time step h
+    closes (the exact discrete first-order lag under a held command); 1.0 for tau_m = 0."""
+    if time_constant_s <= 0.0:
+        return 1.0
+    return -math.expm1(-timestep_s / time_constant_s)
 
 
 def _triple(values: np.ndarray, name: str) -> tuple[float, float, float]:
@@ -135,7 +150,22 @@ def vehicle_from_model(model: mujoco.MjModel, model_path: Path) -> Vehicle:
         gravity_m_s2=float(-model.opt.gravity[2]),
         timestep_s=float(model.opt.timestep),
         model_path=model_path,
+        motor_time_constant_s=_motor_time_constant(model),
     )
+
+
+def _motor_time_constant(model: mujoco.MjModel) -> float:
+    """<custom><numeric name="motor_time_constant_s"> [s], 0 when the model has none."""
+    try:
+        values = np.array(model.numeric(MOTOR_TIME_CONSTANT).data, dtype=float)
+    except KeyError:
+        return 0.0
+    if values.shape != (1,) or not np.isfinite(values[0]) or values[0] < 0.0:
+        raise ValueError(
+            f"<custom><numeric name={MOTOR_TIME_CONSTANT!r}> must be one number >= 0 [s], "
+            f"not {values.tolist()}"
+        )
+    return float(values[0])
 
 
 def load_model(path: Path | str = DEFAULT_MODEL) -> mujoco.MjModel:

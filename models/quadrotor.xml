@@ -40,6 +40,9 @@
     <numeric name="K_fa" data="5.3270e-4 5.3270e-4 6.6840e-4"/>
     <!-- rotor speed limit [rad/s] (our choice, Table 1 gives none) -->
     <numeric name="omega_max" data="60"/>
+    <!-- the rotors' first-order time constant tau_m [s] under `rotors` actuation: each w_i^2
+         follows its command as d(w^2)/dt = (w_cmd^2 - w^2) / tau_m (our choice; 0: at once) -->
+    <numeric name="motor_time_constant_s" data="0.01"/>
   </custom>
 
   <default>

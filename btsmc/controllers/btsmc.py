@@ -17,7 +17,7 @@ The (u_phi, u_theta, u_psi, u_z) of the four channels are (u2, u3, u4, u1).
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -53,6 +53,25 @@ class BTSMCParams(ControllerParams):
 
     Validated: every range below, and 2 beta a - lambda > 0 per channel (Eq. 19's condition).
     """
+
+    ROTORS_TUNING: ClassVar[dict[str, Any]] = {
+        "switching": "tanh",
+        "boundary_layer": 1.0,
+        "k": 10.0,
+        "beta": 0.3,
+        "b": 5.0,
+        "rho": 0.5,
+        "kappa": 0.5,
+        "mu": 5.0,
+        "gravity_feedforward": True,
+    }
+    """the `rotors` tuning: the same surface, network and barrier super-twisting law, with the
+    switching term of u_eq smoothed (tanh, boundary layer 1), a reaching gain the rotors can
+    deliver (k = 10), the fast-terminal surface with its linear core (beta = 0.3) and a terminal
+    gain b = 5 (with 85 the core's slope makes zeta ask hundreds of N when e crosses 0 at speed),
+    a softer super-twisting gain (varrho = 0.5, kappa = 0.5, a barrier of mu = 5: with 2 the
+    sqrt(|s|) term, not divided by g_i, sets up a growing oscillation through the 10 ms rotor
+    lag at 50 deg of tilt), and -g known to the nominal model (README, real rotors)"""
 
     lam: Channels[Positive] = Field(Channels.all(4.0), alias="lambda")
     """lambda, decay rate of the terminal term, Eq. 18 [1/s]"""

@@ -6,7 +6,7 @@ mapping naming some channels (the others keep their defaults), SCENARIOS.md `con
 
 from __future__ import annotations
 
-from typing import Any, Generic, TypeVar
+from typing import Any, ClassVar, Generic, Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, model_validator
 
@@ -48,7 +48,14 @@ class ControllerParams(BaseModel):
     model_config = STRICT
 
     yaw_convention: YawConvention = YawConvention.TORQUE
-    """what u4 means: `torque` (N m, b3 = 1/J_z) or `paper` (b3 = C_d/J_z), SPEC.md B§1.5(a)"""
+    """what u4 means: `torque` (N m, b3 = 1/J_z) or `paper` (b3 = C_d/J_z), docs/model.md"""
+    tuning: Literal["paper", "rotors"] | None = None
+    """which defaults the parameters not written take: `paper` (Section 4's, realisable only
+    with ideal actuation) or `rotors` (ours, realisable within the rotor limits,
+    `ROTORS_TUNING`); unset: `rotors` under `rotors` actuation, else `paper`"""
+
+    ROTORS_TUNING: ClassVar[dict[str, Any]] = {}
+    """the defaults that the `rotors` tuning changes, as a scenario writes them"""
 
     @model_validator(mode="before")
     @classmethod
@@ -72,3 +79,14 @@ class ControllerParams(BaseModel):
     def resolved(self) -> dict[str, Any]:
         """Every parameter with its value, for logs and reports."""
         return self.model_dump(mode="json")
+
+    def for_actuation(self, actuation: str) -> ControllerParams:
+        """These parameters with the tuning resolved for `actuation` (`rotors` or `ideal`):
+        under the `rotors` tuning every parameter the scenario did not write takes its
+        ROTORS_TUNING value. Unchanged (the same object) under the `paper` tuning."""
+        tuning = self.tuning or ("rotors" if actuation == "rotors" else "paper")
+        if tuning == "paper" or not self.ROTORS_TUNING:
+            return self if self.tuning == tuning else self.model_copy(update={"tuning": tuning})
+        written = self.model_dump(mode="python", by_alias=True, include=self.model_fields_set)
+        data = {**self.ROTORS_TUNING, **written, "tuning": "rotors"}
+        return type(self).model_validate(data)

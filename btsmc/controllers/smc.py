@@ -18,7 +18,7 @@ rate reaching phase, is faster than the paper's unidentified one. Held fixed for
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field
 
@@ -38,6 +38,11 @@ the compiled one from Python costs more than the function (btsmc_law.py)"""
 
 
 class SMCParams(ControllerParams):
+    ROTORS_TUNING: ClassVar[dict[str, Any]] = {"switching": "sat", "boundary_layer": 10.0}
+    """the `rotors` tuning: the same surface and reaching gain k = 100, its sign smoothed by a
+    boundary layer of 10 (a linear gain k / phi_bl = 10 /s near s = 0), so that the command
+    stays within what the rotors make (README, real rotors)"""
+
     c: Channels[Positive] = Channels.all(50.0)
     """c, slope of the linear surface s = c e + e' [1/s]"""
     k: Channels[NonNegative] = Channels.all(100.0)

@@ -3,8 +3,10 @@
 State: x, y, z [m], their rates [m/s], phi, theta, psi [rad] and their rates [rad/s]. The Euler
 rates stand in for the body rates (the paper drops Eq. 3 in Eq. 12), rotational friction is the
 paper's -K_fa x'^2 (Eq. 8, element-wise square, no sign), and the gyroscopic term keeps the
-paper's sign with Xi-bar = w1 - w2 + w3 - w4 (Eq. 9, erratum 2). The rotors have no dynamics:
-the commanded w_i^2 act at once. A disturbance in physical units (SCENARIOS.md) becomes the
+paper's sign with Xi-bar = w1 - w2 + w3 - w4 (Eq. 9, erratum 2). The rotors have no dynamics
+in the paper (the commanded w_i^2 act at once); with `motor_lag=True` (the `rotors` actuation)
+each w_i^2 follows its command with the vehicle's first-order time constant, the same discrete
+lag as the MuJoCo plant's. A disturbance in physical units (SCENARIOS.md) becomes the
 paper's d(t) by dividing the body torque by J and the z force by m.
 
 The torque acting is physical whatever the controller's yaw convention: tau_z = C_d sum(+-w^2).
@@ -18,7 +20,7 @@ from btsmc.health import overflow_fault
 from btsmc.plants.base import InitialState
 from btsmc.rotations import body_from_euler_rates, euler_rates_from_body, quat_from_euler
 from btsmc.state import Disturbance, State, Vec4
-from btsmc.vehicle import Vehicle
+from btsmc.vehicle import Vehicle, motor_lag_factor
 
 _State12 = tuple[float, float, float, float, float, float, float, float, float, float, float, float]
 _GYRO_SIGNS = {"paper": 1.0, "physical": -1.0, "none": 0.0}
@@ -37,6 +39,7 @@ class AnalyticPlant:
         gyro_sign: str = "paper",
         friction: str = "paper",
         euler_as_body_rates: bool = True,
+        motor_lag: bool = False,
     ) -> None:
         """Keyword options isolate the model's departures from rigid-body physics one at a time
         (docs/analytic-vs-mujoco.md); every default is the paper's Eq. 12.
@@ -46,7 +49,9 @@ class AnalyticPlant:
         friction: 'paper' (-K_fa x'^2, Eq. 8) or 'signed' (-K_fa x'|x'|, always opposing).
         euler_as_body_rates: True (Eq. 12: the Euler rates stand in for the body rates, Eq. 3
             dropped); False: the rigid body, Euler's equations in the body rates (p, q, r) with
-            the inverse of Eq. 3 for the angles (SPEC.md B§1.1).
+            the inverse of Eq. 3 for the angles (docs/model.md).
+        motor_lag: False (the paper, and `ideal` actuation): w_i^2 act at once; True: each
+            follows its command with the vehicle's motor_time_constant_s (0: at once).
         """
         if gyro_sign not in _GYRO_SIGNS:
             raise ValueError(f"gyro_sign must be one of {sorted(_GYRO_SIGNS)}, not {gyro_sign!r}")
@@ -59,6 +64,11 @@ class AnalyticPlant:
             self.derivative = self._derivative_variant  # type: ignore[method-assign]
         self.vehicle = vehicle
         self.timestep_s = timestep_s
+        self._lag = (
+            motor_lag_factor(vehicle.motor_time_constant_s, timestep_s) if motor_lag else 1.0
+        )
+        self._lagged = self._lag < 1.0
+        self._acting = [0.0, 0.0, 0.0, 0.0]  # w_i^2 acting [rad^2/s^2], behind the command
         v = vehicle
         self._m = v.mass_kg
         self._jx, self._jy, self._jz = v.inertia_kgm2
@@ -84,6 +94,7 @@ class AnalyticPlant:
             self._x = (*self._x[:9], *pqr)  # type: ignore[assignment]
         self._t = 0.0
         self._speeds = rotor_speeds
+        self._acting[:] = [w * w for w in rotor_speeds]
         self._state = self._read()
         return self._state
 
@@ -142,6 +153,12 @@ class AnalyticPlant:
 
     def step(self, omega_sq: Vec4, disturbance: Disturbance) -> State:
         w1, w2, w3, w4 = omega_sq
+        if self._lagged:  # the rotors' speed lag, as in the MuJoCo plant
+            k, a = self._lag, self._acting
+            w1 = a[0] = a[0] + k * (w1 - a[0])
+            w2 = a[1] = a[1] + k * (w2 - a[1])
+            w3 = a[2] = a[2] + k * (w3 - a[2])
+            w4 = a[3] = a[3] + k * (w4 - a[3])
         kp, cd, d, sg = self._kp, self._cd, self._d, self._sg
         u1 = kp * (w1 + w2 + w3 + w4)  # Eq. 10 row 1
         tau = (

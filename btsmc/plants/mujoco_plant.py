@@ -2,6 +2,9 @@
 
 Thrust and yaw reaction torque come from the rotor actuators (control w_i^2, gear
 (0, 0, K_P, 0, 0, +-C_d)); the spinning rotor bodies give the gyroscopic and spin-up torques.
+A rotor's w_i^2 follows its command with the first-order lag of the vehicle's
+motor_time_constant_s (exact for a command held over the step; the updated value acts over the
+step); `ideal` actuation and a time constant of 0 apply the command at once.
 Drag is applied each step as generalised forces on the free joint, whose translational DOFs take
 world-frame forces and whose rotational DOFs take body-frame torques:
 
@@ -28,6 +31,7 @@ from btsmc.vehicle import (
     ROTOR_ACTUATORS,
     SPIN_ACTUATORS,
     load_model,
+    motor_lag_factor,
     vehicle_from_model,
 )
 
@@ -62,6 +66,12 @@ class MujocoPlant:
         model.opt.timestep = timestep_s
         self.timestep_s = timestep_s
         self.ideal = ideal
+        # the rotors' first-order lag on w^2 (vehicle.motor_time_constant_s); none under `ideal`
+        self._lag = (
+            1.0 if ideal else motor_lag_factor(self.vehicle.motor_time_constant_s, timestep_s)
+        )
+        self._lagged = self._lag < 1.0
+        self._acting = [0.0, 0.0, 0.0, 0.0]  # w_i^2 acting [rad^2/s^2], behind the command
         self._rotor_ids = [model.actuator(n).id for n in ROTOR_ACTUATORS]
         self._spin_ids = [model.actuator(n).id for n in SPIN_ACTUATORS]
         if self._rotor_ids != [0, 1, 2, 3] or self._spin_ids != [4, 5, 6, 7]:
@@ -113,6 +123,7 @@ class MujocoPlant:
         for i, (dof, sgn) in enumerate(zip(self._spin_dofs, self._spin_dir, strict=True)):
             d.qvel[dof] = sgn * rotor_speeds[i] if self.spin_rotors else 0.0
             d.ctrl[self._spin_ids[i]] = sgn * rotor_speeds[i]
+        self._acting[:] = [w * w for w in rotor_speeds]
         mujoco.mj_forward(m, d)
         self._psi = initial.psi
         self._state = self._read()
@@ -121,6 +132,12 @@ class MujocoPlant:
     def step(self, omega_sq: Vec4, disturbance: Disturbance) -> State:
         d = self.data
         w1, w2, w3, w4 = omega_sq
+        if self._lagged:  # the rotors' speed lag: each w_i^2 closes a share k of its gap
+            k, a = self._lag, self._acting
+            w1 = a[0] = a[0] + k * (w1 - a[0])
+            w2 = a[1] = a[1] + k * (w2 - a[1])
+            w3 = a[2] = a[2] + k * (w3 - a[2])
+            w4 = a[3] = a[3] + k * (w4 - a[3])
         s = self._spin_dir
         sqrt = math.sqrt
         # rotor thrust commands w_i^2, then the spin servos' signed rate targets
