@@ -177,22 +177,42 @@ def rmse_table(runs: Sequence[PaperRun], experiment: str) -> str:
     head = f"RMSE, {experiment}" + (
         f" (paper's {title}: ours [paper, ours/paper])" if title else ""
     )
+    rotors = any(by[c].scenario.actuation == "rotors" for c in controllers)
+    if rotors:  # the tuning each controller flew (README, real rotors)
+        head += "; tunings: " + ", ".join(
+            f"{CONTROLLER_LABELS[c]} {tuning_of(by[c])}" for c in controllers
+        )
     width = 30 if paper else 12
     lines = [
         head,
         f"{'channel':<8}" + "".join(f"{CONTROLLER_LABELS[c]:>{width}}" for c in controllers),
     ]
+    lost = [c for c in controllers if by[c].result.status == "lost"]
     for ch in CHANNELS:
         cells = []
         for c in controllers:
             ours = by[c].result.metrics["rmse"][ch]
+            mark = "!" if c in lost else ""  # a lost run's RMSE, up to where it was lost
             if paper:
                 p = paper[c][ch]
-                cells.append(f"{ours:.5f} [{p:.5f}, x{ratio(ours, p):.2f}]".rjust(width))
+                cells.append(f"{mark}{ours:.5f} [{p:.5f}, x{ratio(ours, p):.2f}]".rjust(width))
             else:
-                cells.append(f"{ours:.5f}".rjust(width))
+                cells.append(f"{mark}{ours:.5f}".rjust(width))
         lines.append(f"{ch:<8}" + "".join(cells))
+    if rotors:
+        shares = [
+            100.0 * by[c].result.metrics["saturation_share"]["any_rotor"] for c in controllers
+        ]
+        lines.append(f"{'sat. %':<8}" + "".join(f"{x:.2f}".rjust(width) for x in shares))
+    for c in lost:
+        lines.append(f"! {CONTROLLER_LABELS[c]} lost: {by[c].result.message}")
     return "\n".join(lines)
+
+
+def tuning_of(run: PaperRun) -> str:
+    """The tuning the run's controller flew: `paper` (Section 4) or `rotors` (ours)."""
+    params = run.scenario.controller_params.for_actuation(run.scenario.actuation)
+    return str(params.tuning)
 
 
 def improvement(runs: Sequence[PaperRun], experiment: str, baseline: str) -> float | None:

@@ -10,13 +10,17 @@ import pytest
 from btsmc.mixer import Mixer
 from btsmc.plants import InitialState, make_plant
 from btsmc.state import NO_DISTURBANCE, Disturbance
-from btsmc.vehicle import DEFAULT_MODEL
+from btsmc.variants import make_variant
+from btsmc.vehicle import DEFAULT_MODEL, load_vehicle, motor_lag_factor
 
 PLANTS = ("mujoco", "analytic")
 
 
-def _plant(name: str, dt: float, ideal: bool = False):
-    plant = make_plant(name, str(DEFAULT_MODEL), dt, ideal)
+def _plant(name: str, dt: float, ideal: bool = False, motor_time_constant_s: float = 0.0):
+    """The plant at hover. The rotors' lag is off by default (motor_time_constant_s = 0): these
+    tests hold the plants to Eq. 12, whose rotors act at once; the lag has its own tests."""
+    model = make_variant(DEFAULT_MODEL, {"motor_time_constant_s": motor_time_constant_s}).model
+    plant = make_plant(name, str(DEFAULT_MODEL), dt, ideal, model=model)
     w = plant.vehicle.hover_speed_rad_s
     plant.reset(InitialState(), (w, w, w, w))
     return plant
@@ -127,3 +131,27 @@ def test_plants_agree_for_small_motions():
     assert 0.02 < peak < 0.05  # the sequence really moves the vehicle, and only a little
     assert worst[:3].max() < AGREEMENT_TOL_RAD
     assert worst[3] < AGREEMENT_TOL_M
+
+
+@pytest.mark.parametrize("name", PLANTS)
+def test_rotor_lag_is_first_order_and_the_same_on_both_plants(name):
+    """Under `rotors` actuation a step in the w^2 command reaches 1 - exp(-t / tau_m) of its
+    size (the exact discrete lag), on both plants alike; `ideal` acts at once."""
+    tau = load_vehicle().motor_time_constant_s
+    assert tau > 0.0  # the bundled vehicle has a lag (models/quadrotor.xml)
+    dt = 1e-4
+    plant = _plant(name, dt, motor_time_constant_s=tau)
+    w2 = plant.vehicle.hover_speed_rad_s**2
+    target = 1.2 * w2
+    n = round(tau / dt)
+    s = plant.state
+    for _ in range(n):
+        before, s = s, plant.step((target,) * 4, NO_DISTURBANCE)
+    # the thrust acting in step n, from the vertical acceleration: m z'' = 4 K_P w^2 - m g
+    share = (s.z_rate - before.z_rate) / dt / (0.2 * 9.81)
+    k = motor_lag_factor(tau, dt)
+    assert share == pytest.approx(1.0 - (1.0 - k) ** n, rel=1e-3)
+    assert share == pytest.approx(1.0 - math.exp(-1.0), rel=1e-2)
+    ideal = _plant(name, dt, ideal=True, motor_time_constant_s=tau)
+    s = ideal.step((target,) * 4, NO_DISTURBANCE)
+    assert s.z_rate / dt == pytest.approx(0.2 * 9.81, rel=1e-3)  # 20 % more thrust at once

@@ -1,0 +1,70 @@
+"""The flight envelope (btsmc/envelope.py): a lost vehicle is reported lost, through the CLI."""
+
+from __future__ import annotations
+
+import json
+
+from btsmc.envelope import Envelope, LimitsSpec
+from btsmc.state import Reference, State
+from tests.conftest import run_cli, write_scenario
+
+ZERO3 = (0.0, 0.0, 0.0)
+
+
+def _state(phi=0.0, theta=0.0, z=0.0, z_rate=0.0, r=0.0) -> State:
+    return State(
+        0.0, phi, theta, 0.0, 0.0, 0.0, 0.0, z, z_rate, ZERO3, ZERO3, (0.0, 0.0, 0.0, 1.0),
+        (0.0, 0.0, r), (0.0,) * 4,
+    )  # fmt: skip
+
+
+REF = Reference((0.0,) * 4, (0.0,) * 4, (0.0,) * 4)
+
+
+def test_the_envelope_says_when_and_why():
+    env = Envelope()
+    assert env.check(1.0, _state(phi=0.5, z=1.0), REF) is None
+    assert env.check(2.41, _state(z=-5.2), REF) == (
+        "t=2.410 s: z error 5.2 m exceeds limits.z_error (5 m)"
+    )
+    assert "exceeds limits.tilt_deg (90 deg)" in env.check(0.1, _state(phi=3.0), REF)
+    assert "limits.speed" in env.check(0.1, _state(z_rate=-11.0), REF)
+    assert "body rate r" in env.check(0.1, _state(r=31.0), REF)
+    off = Envelope(LimitsSpec(z_error=None))
+    assert off.check(0.1, _state(z=-50.0), REF) is None
+
+
+PUSH = """\
+disturbances:
+  - {channel: z, type: step, start: 0.5, magnitude: -60.0}
+"""
+
+
+def test_a_push_past_the_spare_thrust_is_lost_with_exit_3(tmp_path):
+    """A downward push of 60 N against 43 N of full thrust: the vehicle falls, the run ends
+    `lost` at the step it leaves the envelope, one line says when and why, exit 3, and the log
+    is closed with the metrics up to then."""
+    path = write_scenario(tmp_path, name="falls", duration=10.0)
+    path.write_text(path.read_text() + PUSH)
+    out = run_cli("run", str(path), "--json", "--log-dir", str(tmp_path / "logs"))
+    assert out.returncode == 3, out.stderr
+    result = json.loads(out.stdout)
+    assert result["status"] == "lost"
+    assert result["message"].startswith("t=") and "exceeds limits.speed" in result["message"]
+    assert result["steps"] < 10_000  # it ended before the 10 s
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and "vehicle lost: t=" in lines[0]
+    report = run_cli("report", result["log"], "--json")
+    assert report.returncode in (0, 3), report.stderr
+    assert "lost" in report.stdout
+
+
+def test_limits_are_validated_like_every_key(tmp_path):
+    path = write_scenario(tmp_path, name="bad-limits")
+    path.write_text(path.read_text() + "limits: {z_error: -1}\n")
+    out = run_cli("validate", str(path))
+    assert out.returncode == 2
+    assert "limits.z_error" in out.stderr and "> 0" in out.stderr
+    path.write_text(path.read_text().replace("z_error: -1", "z_eror: 1"))
+    out = run_cli("validate", str(path))
+    assert out.returncode == 2 and "limits.z_eror" in out.stderr
