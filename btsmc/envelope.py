@@ -17,9 +17,9 @@ and its log is closed up to that step, with the metrics up to then. The bounds a
                          speed is not judged): fifty times the paper's 0.2 m/s climb
   rate            30.0   |p|, |q| or |r|, the body rates [rad/s]
 
-Every bundled scenario flown on either plant stays far inside these (docs/allocation.md gives the
-measured margins); a lost vehicle crosses one of them within a second or so of losing control,
-long before the numeric runaway bounds of btsmc/health.py.
+The paper's experiments reach at most the 1 rad attitude error of their sine's start and a few
+cm of height error; a lost vehicle crosses one of these bounds within a second or so of losing
+control, long before the numeric runaway bounds of btsmc/health.py (docs/allocation.md).
 """
 
 from __future__ import annotations
@@ -50,6 +50,15 @@ class LimitsSpec(BaseModel):
     """the largest vertical speed |z'| [m/s]"""
     rate: Positive | None = 30.0
     """the largest body rate |p|, |q|, |r| [rad/s]"""
+
+
+def _past(value: float, limit: float) -> str:
+    """`value` with the fewest significant digits (3 to 8) that tell it from `limit`."""
+    for digits in range(3, 9):
+        text = f"{value:.{digits}g}"
+        if text != f"{limit:.{digits}g}":
+            return text
+    return text
 
 
 class Envelope:
@@ -92,22 +101,30 @@ class Envelope:
             math.acos(max(-1.0, min(1.0, math.cos(state.phi) * math.cos(state.theta))))
         )
         if lim.tilt_deg is not None and tilt > lim.tilt_deg:
-            return f"tilt {tilt:.3g} deg exceeds limits.tilt_deg ({lim.tilt_deg:g} deg)"
+            return (
+                f"tilt {_past(tilt, lim.tilt_deg)} deg exceeds limits.tilt_deg "
+                f"({lim.tilt_deg:g} deg)"
+            )
         xd = ref.value
         x = (state.phi, state.theta, state.psi)
         for name, value, want in zip(("phi", "theta", "psi"), x, xd, strict=False):
             err = abs(value - want)
             if lim.attitude_error is not None and err > lim.attitude_error:
                 return (
-                    f"{name} error {err:.3g} rad exceeds limits.attitude_error "
+                    f"{name} error {_past(err, lim.attitude_error)} rad exceeds "
+                    "limits.attitude_error "
                     f"({lim.attitude_error:g} rad)"
                 )
         err = abs(state.z - xd[3])
         if lim.z_error is not None and err > lim.z_error:
-            return f"z error {err:.3g} m exceeds limits.z_error ({lim.z_error:g} m)"
+            return f"z error {_past(err, lim.z_error)} m exceeds limits.z_error ({lim.z_error:g} m)"
         if lim.speed is not None and abs(state.z_rate) > lim.speed:
-            return f"vertical speed {abs(state.z_rate):.3g} m/s exceeds limits.speed ({lim.speed:g} m/s)"
+            speed = _past(abs(state.z_rate), lim.speed)
+            return f"vertical speed {speed} m/s exceeds limits.speed ({lim.speed:g} m/s)"
         for name, value in zip(("p", "q", "r"), state.body_rates, strict=True):
             if lim.rate is not None and abs(value) > lim.rate:
-                return f"body rate {name} {abs(value):.3g} rad/s exceeds limits.rate ({lim.rate:g} rad/s)"
+                return (
+                    f"body rate {name} {_past(abs(value), lim.rate)} rad/s exceeds limits.rate "
+                    f"({lim.rate:g} rad/s)"
+                )
         return "a value is not finite"  # NaN fails every comparison above

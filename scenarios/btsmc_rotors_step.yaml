@@ -1,16 +1,14 @@
-# BTSMC on real rotors: the paper's step, on MuJoCo with 0 <= w_i <= 60 rad/s.
-#
-# Not the paper's tuning. With Section 4's k = 100 and an exact sign (paper_step.yaml), u1 swings
-# by about +-140 N against a 0-43 N rotor range and u2 by +-9.4 N, so the rotors clamp together
-# and the vehicle cannot fly (erratum 27). This file keeps every part of the design (fast
-# terminal surface, RBF network, super-twisting barrier gain) and only smooths it:
-#   switching: tanh, boundary_layer 1.0  the switching term of u_eq smoothed (SPEC.md Part A.6)
-#   k: 10                                 a reaching gain the rotors can deliver
-#   beta: 0.3                             the fast-terminal surface with its linear core (B§2.3)
-#   gravity_feedforward: true             -g known to the nominal model (SPEC.md B§4)
+# BTSMC on real rotors: the paper's step, on MuJoCo with 0 <= w_i <= 60 rad/s and the rotors'
+# 10 ms lag, with BTSMC's `rotors` tuning named explicitly (it is also the default under
+# `actuation: rotors`; docs/allocation.md). Section 4's values (`tuning: paper`) are realisable
+# only with ideal actuation: k = 100 with an exact sign swings u1 by about +-140 N against the
+# 0-43 N the rotors make. The rotors tuning keeps every part of the design (fast terminal
+# surface, RBF network, barrier super-twisting law) and changes only gains and smoothing:
+# switching tanh with boundary layer 1, k 10, beta 0.3, b 5, rho 0.5, kappa 0.5, mu 10,
+# barrier_guard 0.01, and -g known to the nominal model (README, real rotors).
 version: 1
 name: btsmc-rotors-step
-description: BTSMC smoothed to fly the paper's step on MuJoCo with real rotor limits
+description: BTSMC's rotors tuning on the paper's step, on MuJoCo with real rotor limits
 duration: 20.0
 timestep: 0.0001
 plant: mujoco
@@ -18,11 +16,7 @@ actuation: rotors
 controller:
   type: btsmc
   params:
-    switching: tanh
-    boundary_layer: 1.0
-    k: 10
-    beta: 0.3
-    gravity_feedforward: true
+    tuning: rotors
 references:
   phi:   {type: step, value: 0.18}
   theta: {type: step, value: 0.10}

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any, ClassVar, Generic, Literal, TypeVar
 
-from pydantic import BaseModel, ConfigDict, model_validator
+from pydantic import BaseModel, ConfigDict, PrivateAttr, model_validator
 
 from btsmc import CHANNELS
 from btsmc.dynamics import YawConvention
@@ -57,24 +57,33 @@ class ControllerParams(BaseModel):
     ROTORS_TUNING: ClassVar[dict[str, Any]] = {}
     """the defaults that the `rotors` tuning changes, as a scenario writes them"""
 
-    @model_validator(mode="before")
+    _partial: dict[str, tuple[str, ...]] = PrivateAttr(default_factory=dict)
+    """the per-channel parameters written as a partial mapping, and the channels written (the
+    others follow the tuning's defaults, `for_actuation`)"""
+
+    @model_validator(mode="wrap")
     @classmethod
-    def _expand_channels(cls, data: Any) -> Any:
-        if not isinstance(data, dict):
-            return data
-        out = dict(data)
-        for name, field in cls.model_fields.items():
-            key = field.alias or name  # e.g. BTSMC's `lambda`, a Python keyword
-            if key not in out or not _is_channels(field.annotation):
-                continue
-            raw = out[key]
-            if isinstance(raw, bool):
-                continue  # let the field's own type reject it
-            if isinstance(raw, int | float):
-                out[key] = {c: raw for c in CHANNELS}
-            elif isinstance(raw, dict) and isinstance(field.default, Channels):
-                out[key] = {**field.default.model_dump(), **raw}
-        return out
+    def _expand_channels(cls, data: Any, handler: Any) -> Any:
+        partial: dict[str, tuple[str, ...]] = {}
+        if isinstance(data, dict):
+            out = dict(data)
+            for name, field in cls.model_fields.items():
+                key = field.alias or name  # e.g. BTSMC's `lambda`, a Python keyword
+                if key not in out or not _is_channels(field.annotation):
+                    continue
+                raw = out[key]
+                if isinstance(raw, bool):
+                    continue  # let the field's own type reject it
+                if isinstance(raw, int | float):
+                    out[key] = {c: raw for c in CHANNELS}
+                elif isinstance(raw, dict) and isinstance(field.default, Channels):
+                    out[key] = {**field.default.model_dump(), **raw}
+                    partial[key] = tuple(c for c in CHANNELS if c in raw)
+            data = out
+        result = handler(data)
+        if partial:
+            result._partial = partial
+        return result
 
     def resolved(self) -> dict[str, Any]:
         """Every parameter with its value, for logs and reports."""
@@ -89,4 +98,10 @@ class ControllerParams(BaseModel):
             return self if self.tuning == tuning else self.model_copy(update={"tuning": tuning})
         written = self.model_dump(mode="python", by_alias=True, include=self.model_fields_set)
         data = {**self.ROTORS_TUNING, **written, "tuning": "rotors"}
+        for key, channels in self._partial.items():  # the channels not written: the tuning's
+            if key in self.ROTORS_TUNING:
+                data[key] = {
+                    **{c: self.ROTORS_TUNING[key] for c in CHANNELS},
+                    **{c: written[key][c] for c in channels},
+                }
         return type(self).model_validate(data)
