@@ -1,5 +1,5 @@
 """The bundled rotor tuning of BTSMC flies the paper's step on MuJoCo with real rotor limits,
-where Section 4's tuning cannot (erratum 27)."""
+where Section 4's tuning cannot: named on rotors, it saturates and the vehicle is lost."""
 
 from __future__ import annotations
 
@@ -24,10 +24,13 @@ def test_smoothed_btsmc_flies_on_real_rotors():
     assert result.metrics["saturation_share"]["any_rotor"] < 0.05
 
 
-def test_the_papers_tuning_saturates_real_rotors():
-    """The same step with Section 4's tuning: the rotors clamp almost all the time."""
-    scenario = load_scenario(ROOT / "scenarios" / "paper_step.yaml").with_overrides(
-        plant="mujoco", actuation="rotors"
-    )
-    result = simulate(shortened(scenario, 0.5, 5e-4))
+def test_the_papers_tuning_saturates_real_rotors_and_is_lost(tmp_path):
+    """The same step with Section 4's tuning named (`tuning: paper`): the rotors saturate
+    almost all the time, and the run ends `lost`."""
+    text = (ROOT / "scenarios" / "paper_step.yaml").read_text()
+    path = tmp_path / "paper_tuning.yaml"
+    path.write_text(text.replace("  type: btsmc\n", "  type: btsmc\n  params: {tuning: paper}\n"))
+    scenario = load_scenario(path).with_overrides(plant="mujoco", actuation="rotors")
+    result = simulate(shortened(scenario, 4.0, 5e-4))
     assert result.metrics["saturation_share"]["any_rotor"] > 0.9
+    assert result.status == "lost" and "exceeds limits." in result.message

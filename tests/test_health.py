@@ -42,6 +42,8 @@ references:
   theta: {{type: constant, value: 0.0}}
   psi: {{type: constant, value: 0.0}}
   z: {{type: constant, value: 0.0}}
+# the flight envelope off: these runs are about the numeric health checks behind it
+limits: {{tilt_deg: null, attitude_error: null, z_error: null, speed: null, rate: null}}
 disturbances:
 {disturbances}
 """
