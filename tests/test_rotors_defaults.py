@@ -1,9 +1,14 @@
-"""Each controller's defaults fly the paper's four experiments on MuJoCo with rotor limits
-(shortened to 2 s to keep the suite quick; the README's table is the 20 s run)."""
+"""Each controller's defaults fly every bundled scenario on MuJoCo with rotor limits (shortened
+to 2-3 s to keep the suite quick; the README's tables are the 20 s runs)."""
 
 from __future__ import annotations
 
-from btsmc.paper import report, run_paper
+import pytest
+
+from btsmc.paper import report, run_paper, shortened
+from btsmc.scenario import load_scenario
+from btsmc.sim import simulate
+from tests.conftest import ROOT
 
 
 def test_defaults_fly_the_paper_experiments_on_rotors():
@@ -16,3 +21,14 @@ def test_defaults_fly_the_paper_experiments_on_rotors():
     text = report(runs)
     assert "tunings: PID rotors, SMC rotors, BTSMC rotors" in text
     assert "sat. %" in text
+
+
+@pytest.mark.parametrize("controller", ["pid", "smc", "btsmc"])
+@pytest.mark.parametrize("name", ["pid_step", "btsmc_rotors_step", "rotors_manoeuvre"])
+def test_defaults_fly_the_other_bundled_scenarios_on_rotors(name, controller):
+    scenario = load_scenario(ROOT / "scenarios" / f"{name}.yaml").with_overrides(
+        "mujoco", "rotors", controller
+    )
+    result = simulate(shortened(scenario, 3.0, None))
+    assert result.status == "ok", result.message
+    assert result.metrics["max_abs_error"]["z"] < 0.1
