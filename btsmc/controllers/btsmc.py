@@ -60,8 +60,9 @@ class BTSMCParams(ControllerParams):
         "k": 10.0,
         "beta": 0.3,
         "b": 5.0,
-        "rho": 0.5,
-        "kappa": 0.5,
+        "rho": 0.2,
+        "kappa": 0.2,
+        "gamma": 0.2,
         "mu": 10.0,
         "barrier_guard": 0.01,
         "gravity_feedforward": True,
@@ -70,11 +71,11 @@ class BTSMCParams(ControllerParams):
     switching term of u_eq smoothed (tanh, boundary layer 1), a reaching gain the rotors can
     deliver (k = 10), the fast-terminal surface with its linear core (beta = 0.3) and a terminal
     gain b = 5 (with 85 the core's slope makes zeta ask hundreds of N when e crosses 0 at speed),
-    a softer super-twisting gain (varrho = 0.5, kappa = 0.5: with 2 the sqrt(|s|) term, not
-    divided by g_i, sets up a growing oscillation through the 10 ms rotor lag at 50 deg of
-    tilt), a wider barrier (mu = 10) whose guarded gain stops at varrho / sqrt(0.01) = 5
-    (with the guard 1e-3 it reaches 16 when |s| leaves the barrier, and its u_sw asks 4 times
-    the pitch the rotors have), and -g known to the nominal model (README, real rotors)"""
+    a softer super-twisting gain (varrho = 0.2, kappa = 0.2) in a wider barrier (mu = 10) whose
+    guarded gain stops at varrho / sqrt(0.01) = 2, a slower network (Gamma = 0.2), and -g known
+    to the nominal model. With Section 4's varrho, kappa, Gamma and guard, the sqrt(|s|) term
+    (not divided by g_i) and the adapting weights set up an oscillation through the 10 ms rotor
+    lag at 55 deg of tilt (README, real rotors)."""
 
     lam: Channels[Positive] = Field(Channels.all(4.0), alias="lambda")
     """lambda, decay rate of the terminal term, Eq. 18 [1/s]"""
