@@ -31,9 +31,10 @@ import numpy as np
 
 from btsmc import CHANNELS
 from btsmc.health import HealthError, check_state
-from btsmc.plants import PLANTS, AnalyticPlant, MujocoPlant, Plant
+from btsmc.plants import AnalyticPlant, MujocoPlant, Plant
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.recorders.memory import MemoryRecorder
+from btsmc.registry import PLANTS as PLANT_REGISTRY
 from btsmc.scenario import LogSpec, Scenario
 from btsmc.sim import CHUNK_STEPS, RunResult, simulate
 from btsmc.vehicle import load_model, vehicle_from_model
@@ -42,6 +43,9 @@ DIVERGENCE_CHANNELS = ("phi", "theta", "psi", "z", "x", "y")
 """Compared outputs: the controlled channels [rad, rad, rad, m] and the uncontrolled x, y [m]."""
 DEFAULT_THRESHOLD = 0.01
 """|difference| whose first crossing is reported [rad on angles, m on z, x, y]"""
+
+
+PLANTS = PLANT_REGISTRY.names()
 
 
 def other_plant(name: str) -> str:

@@ -1,4 +1,5 @@
-"""Numeric health of the run, checked once per physics step (ARCHITECTURE.md, errors at the edge).
+"""Numeric health of the run, checked once per physics step (docs/architecture.md, errors at
+the edge).
 
 A fault ends the run within the step it shows up in: status 'failed', exit 3, the log written up
 to that point and closed, and one line naming the simulated time and the channel:
@@ -43,6 +44,7 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from btsmc.errors import RunError
 from btsmc.state import State
 
 MAX_RATE_RAD_S = 1e3
@@ -51,7 +53,7 @@ MAX_SPEED_M_S = 1e3
 MAX_YAW_RAD = 1e4
 
 
-class HealthError(RuntimeError):
+class HealthError(RunError):
     """The run cannot go on: the message names the time and the channel."""
 
 

@@ -39,8 +39,6 @@ METRIC_NAMES = (
     "chattering",
     "saturation_share",
 )
-PER_CHANNEL_METRICS = ("rmse", "max_abs_error", "final_abs_error", "control_effort", "chattering")
-STEP_METRICS = ("overshoot", "settling_time")
 SETTLING_BAND = 0.02
 """the settling band, a fraction of the step size (2 %)"""
 

@@ -12,7 +12,7 @@ chattering, saturation).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -79,17 +79,22 @@ def load_experiments(directory: Path = SCENARIO_DIR) -> dict[str, Scenario]:
 
 def shortened(scenario: Scenario, duration_s: float | None, timestep_s: float | None) -> Scenario:
     """The scenario with another duration and/or time step (quick looks; the tables need the
-    defaults). Disturbances starting after the new end simply never act."""
-    update: dict[str, Any] = {}
+    defaults). Disturbances starting after the new end simply never act; the derived scenario's
+    text (in each log's metadata) says what was run."""
+    changes: dict[str, Any] = {}
     if duration_s is not None:
-        update["duration"] = duration_s
+        changes["duration"] = duration_s
     if timestep_s is not None:
-        update["timestep"] = timestep_s
-        update["control_period"] = None
-    if not update:
-        return scenario
-    spec = scenario.spec.model_copy(update=update)
-    return Scenario(spec, scenario.path, scenario.text, scenario.controller_params)
+        changes["timestep"] = timestep_s
+        changes["control_period"] = None
+    if duration_s is not None:
+        # a disturbance past the new end would be refused at load: it never acts, so drop it
+        kept = [
+            d for d in scenario.data.get("disturbances") or [] if d.get("start", 0.0) < duration_s
+        ]
+        if len(kept) != len(scenario.data.get("disturbances") or []):
+            changes["disturbances"] = kept
+    return scenario.derive(**changes) if changes else scenario
 
 
 def run_paper(
@@ -287,7 +292,3 @@ def ratios(runs: Sequence[PaperRun]) -> dict[str, dict[str, dict[str, float]]]:
             if c in by
         }
     return out
-
-
-def results_by_run(runs: Sequence[PaperRun]) -> Mapping[tuple[str, str], RunResult]:
-    return {(r.experiment, r.controller): r.result for r in runs}

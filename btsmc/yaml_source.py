@@ -18,6 +18,8 @@ from typing import Any
 
 import yaml
 
+from btsmc.errors import BtsmcError
+
 MAX_FILE_BYTES = 1 << 20
 MAX_NODES = 20_000
 MAX_DEPTH = 64
@@ -38,7 +40,7 @@ _MAP_TAG = "tag:yaml.org,2002:map"
 _SEQ_TAG = "tag:yaml.org,2002:seq"
 
 
-class SourceError(ValueError):
+class SourceError(BtsmcError, ValueError):
     """A problem with the file itself, with the line (1-based) and dotted field where known."""
 
     def __init__(self, message: str, line: int | None = None, path: Path_ = ()) -> None:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from btsmc.mixer import Mixer
-from btsmc.plants import InitialState, make_plant
+from btsmc.plants import InitialState, plant_from_model
 from btsmc.state import NO_DISTURBANCE, Disturbance
 from btsmc.vehicle import DEFAULT_MODEL
 
@@ -16,7 +16,7 @@ PLANTS = ("mujoco", "analytic")
 
 
 def _plant(name: str, dt: float, ideal: bool = False):
-    plant = make_plant(name, str(DEFAULT_MODEL), dt, ideal)
+    plant = plant_from_model(name, DEFAULT_MODEL, dt, "ideal" if ideal else "rotors")
     w = plant.vehicle.hover_speed_rad_s
     plant.reset(InitialState(), (w, w, w, w))
     return plant

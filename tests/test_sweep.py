@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 from mcap.reader import make_reader
 
-from btsmc.plants import make_plant
+from btsmc.plants import plant_from_model
 from btsmc.sim import simulate
 from btsmc.sweep import build_case, load_sweep, read_table, run_sweep, scenario_with
 from btsmc.variants import make_variant
@@ -103,8 +103,8 @@ def test_vehicle_variant_scales_the_composite_and_reaches_both_plants():
     ]
     assert frame[0] == pytest.approx(jx - share[0], rel=1e-12)
     # both plants fly the same values
-    mujoco_plant = make_plant("mujoco", str(DEFAULT_MODEL), 1e-3, False, model=v.model)
-    analytic = make_plant("analytic", str(DEFAULT_MODEL), 1e-3, False, model=v.model)
+    mujoco_plant = plant_from_model("mujoco", DEFAULT_MODEL, 1e-3, "rotors", model=v.model)
+    analytic = plant_from_model("analytic", DEFAULT_MODEL, 1e-3, "rotors", model=v.model)
     assert (
         mujoco_plant.vehicle.inertia_kgm2 == analytic.vehicle.inertia_kgm2 == v.vehicle.inertia_kgm2
     )

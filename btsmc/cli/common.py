@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from btsmc import CHANNELS
+from btsmc.errors import InputError
 from btsmc.scenario import Scenario, ScenarioError, load_scenario
 
 EXIT_OK = 0
@@ -17,14 +18,15 @@ EXIT_INTERNAL = 1
 EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
 EXIT_SIGINT = 130
-EXIT_SIGTERM = 143
 
 
-class BadInput(Exception):
-    """Bad input found by a command: its lines go to stderr and the exit status is 2."""
+class BadInput(InputError):
+    """Bad input found by a command, one line per problem: the lines go to stderr and the exit
+    status is 2."""
 
     def __init__(self, lines: list[str]) -> None:
-        super().__init__("\n".join(lines))
+        ValueError.__init__(self, "\n".join(lines))
+        self.file, self.line, self.field, self.message = "", None, "", "\n".join(lines)
         self.lines = lines
 
 
@@ -99,17 +101,16 @@ def metrics_table(metrics: dict[str, dict[str, float]], names: Iterable[str] | N
 
 def add_run_options(parser: Any, plant: bool = True) -> None:
     """--plant, --actuation, --controller, --log-dir, --no-log and --json."""
-    from btsmc.controllers import CONTROLLER_NAMES
+    from btsmc.controllers import CONTROLLERS
+    from btsmc.plants import PLANTS
 
     if plant:
-        parser.add_argument(
-            "--plant", choices=("mujoco", "analytic"), help="override the file's plant"
-        )
+        parser.add_argument("--plant", choices=PLANTS.names(), help="override the file's plant")
     parser.add_argument(
         "--actuation", choices=("rotors", "ideal"), help="override the file's actuation"
     )
     parser.add_argument(
-        "--controller", choices=CONTROLLER_NAMES, help="override the file's controller"
+        "--controller", choices=CONTROLLERS.names(), help="override the file's controller"
     )
     parser.add_argument(
         "--log-dir",

@@ -1,6 +1,6 @@
 """The `btsmc` program: parse the command line, dispatch, map outcomes to exit statuses.
 
-Exit statuses (SCENARIOS.md): 0 success; 1 an internal error (a bug); 2 bad input; 3 a run
+Exit statuses (README "Commands"): 0 success; 1 an internal error (a bug); 2 bad input; 3 a run
 failed (its log written and closed); 130 SIGINT; 143 SIGTERM.
 """
 
@@ -52,6 +52,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     from btsmc.cli import common
+    from btsmc.errors import InputError, RunError
 
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -61,6 +62,12 @@ def _main(argv: list[str] | None) -> int:
         for line in exc.lines:
             common.error(line)
         return common.EXIT_BAD_INPUT
+    except InputError as exc:
+        common.error(str(exc))
+        return common.EXIT_BAD_INPUT
+    except RunError as exc:
+        common.error(str(exc))
+        return common.EXIT_RUN_FAILED
     except BrokenPipeError:
         return common.EXIT_OK
     except Exception as exc:  # a bug: one line, the traceback only on request

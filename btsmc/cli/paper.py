@@ -13,6 +13,7 @@ from pathlib import Path
 
 from btsmc.cli import common, signals
 from btsmc.paper import PaperRun, report, run_paper
+from btsmc.registry import PLANTS
 from btsmc.scenario import ScenarioError
 
 
@@ -20,7 +21,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "paper", help="reproduce the paper's Tables 2-3 and Figs 2-11", description=__doc__
     )
-    p.add_argument("--plant", choices=("mujoco", "analytic"), help="override the files' plant")
+    p.add_argument("--plant", choices=PLANTS.names(), help="override the files' plant")
     p.add_argument("--actuation", choices=("rotors", "ideal"), help="override the files' actuation")
     p.add_argument(
         "--log-dir",

@@ -1,31 +1,84 @@
-"""The two plants behind one interface: MuJoCo rigid-body physics and the paper's Eq. 13."""
+"""The two plants behind one interface: MuJoCo rigid-body physics and the paper's Eq. 13.
+
+Both register a factory in `btsmc.registry.PLANTS`; `make_plant` is the one way to build a plant.
+"""
 
 from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from btsmc.plants.analytic import AnalyticPlant
 from btsmc.plants.base import InitialState, Plant
 from btsmc.plants.mujoco_plant import MujocoPlant
+from btsmc.registry import PLANTS
 
-PLANTS = ("mujoco", "analytic")
+if TYPE_CHECKING:
+    from btsmc.scenario import Scenario
 
-__all__ = ["PLANTS", "AnalyticPlant", "InitialState", "MujocoPlant", "Plant", "make_plant"]
+
+@PLANTS.add("mujoco")
+def mujoco_plant(
+    model: Any, model_path: Path, timestep_s: float, actuation: str, **options: Any
+) -> Plant:
+    """MuJoCo rigid-body physics of the MJCF (options: MujocoPlant's, e.g. spin_rotors)."""
+    return MujocoPlant(model, timestep_s, ideal=actuation == "ideal", **options)
+
+
+@PLANTS.add("analytic")
+def analytic_plant(
+    model: Any, model_path: Path, timestep_s: float, actuation: str, **options: Any
+) -> Plant:
+    """The paper's Eq. 12-13 with RK4 for the vehicle in the MJCF (options: AnalyticPlant's,
+    e.g. gyro_sign, friction, euler_as_body_rates). Actuation is the mixer's business here."""
+    from btsmc.vehicle import vehicle_from_model
+
+    return AnalyticPlant(vehicle_from_model(model, Path(model_path)), timestep_s, **options)
 
 
 def make_plant(
-    name: str, model_path: str, timestep_s: float, ideal: bool, *, model: object | None = None
+    scenario: Scenario, *, name: str | None = None, model: Any = None, **options: Any
 ) -> Plant:
-    """A plant by name ('mujoco' or 'analytic') for the MJCF at `model_path`.
+    """The plant `name` (default: the scenario's) for the scenario's model, time step and
+    actuation, with the plant's keyword `options`.
 
-    `model`: an already compiled MjModel to use instead of loading `model_path` (a sweep's
+    `model`: an already compiled MjModel to fly instead of the scenario's model file (a sweep's
     edited vehicle); the plant takes it over (the MuJoCo plant sets its time step).
     """
-    from btsmc.vehicle import load_model, vehicle_from_model
+    return plant_from_model(
+        name or scenario.plant,
+        scenario.model_path,
+        scenario.timestep_s,
+        scenario.actuation,
+        model=model,
+        **options,
+    )
 
-    model = load_model(model_path) if model is None else model
-    if name == "mujoco":
-        return MujocoPlant(model, timestep_s, ideal=ideal)
-    if name == "analytic":
-        from pathlib import Path
 
-        return AnalyticPlant(vehicle_from_model(model, Path(model_path)), timestep_s)
-    raise ValueError(f"unknown plant {name!r} (expected one of: {', '.join(PLANTS)})")
+def plant_from_model(
+    name: str,
+    model_path: Path | str,
+    timestep_s: float,
+    actuation: str,
+    *,
+    model: Any = None,
+    **options: Any,
+) -> Plant:
+    """The plant `name` for the MJCF at `model_path` (or the compiled `model`), without a
+    scenario: what `make_plant` calls."""
+    from btsmc.vehicle import load_model
+
+    factory = PLANTS.get(name)
+    compiled = load_model(model_path) if model is None else model
+    return factory(compiled, Path(model_path), timestep_s, actuation, **options)  # type: ignore[return-value]
+
+
+__all__ = [
+    "PLANTS",
+    "AnalyticPlant",
+    "InitialState",
+    "MujocoPlant",
+    "Plant",
+    "make_plant",
+    "plant_from_model",
+]

@@ -1,0 +1,338 @@
+"""The loop: `build` assembles a run's parts, `run` is the only code that knows their order.
+
+Per physics step n (t = n * timestep):
+  every control period: read state -> reference -> command (controller -> mixer, or a recorded
+                        w_i^2) -> metrics -> record (at the log rate)
+  every step:           disturbance -> plant step (command held, ZOH) -> numeric health check
+
+A rig holds one vehicle. The batched engine (btsmc/batch) steps many rigs' worth of vehicles
+together with the same order of things and the same parts: references, disturbances (with the
+same seeded draws), mixer, controller law and metrics.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from btsmc.controllers import make_controller
+from btsmc.controllers.base import Controller
+from btsmc.health import HealthError, check_state
+from btsmc.metrics import RunMetrics
+from btsmc.mixer import Mixer, MixerOutput
+from btsmc.plants import make_plant
+from btsmc.plants.base import Plant
+from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
+from btsmc.scenario import Scenario
+from btsmc.signals import DisturbanceSet, ReferenceSet
+from btsmc.state import NO_DISTURBANCE, Reference
+from btsmc.vehicle import Vehicle
+
+_ZEROS = (0.0, 0.0, 0.0, 0.0)
+
+CHUNK_STEPS = 2000
+"""physics steps between checks of the stop flag and progress updates"""
+
+
+class RunStopped(Exception):
+    """Raised inside the loop when the caller asks the run to stop (a signal)."""
+
+
+@dataclass
+class RunResult:
+    """The outcome of one run: the `btsmc run --json` object, plus what the caller may need."""
+
+    scenario: str
+    plant: str
+    actuation: str
+    controller: str
+    status: str
+    steps: int
+    wall_s: float
+    metrics: dict[str, dict[str, float]]
+    log: str | None = None
+    message: str = ""
+    exit_code: int = 0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def as_json(self) -> dict[str, Any]:
+        return {
+            "scenario": self.scenario,
+            "plant": self.plant,
+            "actuation": self.actuation,
+            "controller": self.controller,
+            "status": self.status,
+            "log": self.log,
+            "steps": self.steps,
+            "wall_s": round(self.wall_s, 6),
+            "metrics": self.metrics,
+            **({"message": self.message} if self.message else {}),
+            **self.extra,
+        }
+
+
+# --- command sources ---------------------------------------------------------------------------
+
+
+@dataclass
+class ControllerCommand:
+    """Closed loop: the controller's (u1..u4), turned into w_i^2 by the mixer (Eq. 11)."""
+
+    controller: Controller
+    mixer: Mixer
+
+
+@dataclass
+class RecordedCommand:
+    """Open loop: recorded w_i^2 [rad^2/s^2], one row per control step, applied as they are.
+
+    The run ends when the rows run out. `u` is what each row produces through Eq. 10."""
+
+    omega_sq: np.ndarray
+
+    def outputs(self, mixer: Mixer) -> list[MixerOutput]:
+        """Each row as the mixer's output (nothing saturated, nothing given up)."""
+        rows = [tuple(r) for r in np.asarray(self.omega_sq, dtype=float).tolist()]
+        none = (False, False, False, False)
+        return [
+            MixerOutput(
+                w,  # type: ignore[arg-type]
+                tuple(math.sqrt(x) if x > 0.0 else 0.0 for x in w),  # type: ignore[arg-type]
+                mixer.to_u(w),  # type: ignore[arg-type]
+                none,
+                _ZEROS,
+            )
+            for w in rows
+        ]
+
+
+CommandSource = ControllerCommand | RecordedCommand
+
+
+# --- the rig -----------------------------------------------------------------------------------
+
+
+@dataclass
+class Rig:
+    """Everything one run needs, assembled: what `run` steps."""
+
+    scenario: Scenario
+    plant: Plant
+    mixer: Mixer
+    command: CommandSource
+    references: ReferenceSet
+    disturbances: DisturbanceSet
+
+    @property
+    def vehicle(self) -> Vehicle:
+        return self.plant.vehicle
+
+    @property
+    def controller(self) -> Controller | None:
+        return self.command.controller if isinstance(self.command, ControllerCommand) else None
+
+    @property
+    def diagnostic_names(self) -> tuple[str, ...]:
+        c = self.controller
+        return c.diagnostic_names if c is not None else ()
+
+
+def build(
+    scenario: Scenario,
+    *,
+    plant: Plant | None = None,
+    controller: Controller | None = None,
+    model: Any = None,
+    controller_vehicle: Vehicle | None = None,
+    command: RecordedCommand | None = None,
+) -> Rig:
+    """Assemble the scenario's plant, controller, mixer, references and disturbances.
+
+    `plant`, `controller`: objects a caller built, flown instead of the scenario's. `model`: a
+    compiled MjModel to fly instead of the scenario's model file (a sweep's edited vehicle).
+    `controller_vehicle`: the vehicle the controller's nominal model is built from (default: the
+    plant's own), so that a sweep can hold the controller to the nominal vehicle while the plant
+    varies. `command`: recorded w_i^2 to replay open loop instead of a controller.
+    """
+    if plant is None:
+        plant = make_plant(scenario, model=model)
+    vehicle = plant.vehicle
+    params = scenario.controller_params
+    mixer = Mixer(vehicle, params.yaw_convention, limits=scenario.actuation == "rotors")
+    source: CommandSource
+    if command is not None:
+        source = command
+    else:
+        if controller is None:
+            controller = make_controller(
+                scenario.controller,
+                params,
+                controller_vehicle if controller_vehicle is not None else vehicle,
+                scenario.control_period_s,
+            )
+        source = ControllerCommand(controller, mixer)
+    return Rig(scenario, plant, mixer, source, scenario.references(), scenario.disturbances())
+
+
+def run_info(scenario: Scenario, diagnostic_names: tuple[str, ...], vehicle: dict) -> RunInfo:
+    """What the recorders are told before the first step."""
+    sub = scenario.control_substeps
+    log_sub = scenario.log_substeps
+    n_control = math.ceil(scenario.n_steps / sub)
+    return RunInfo(
+        scenario=scenario.name,
+        plant=scenario.plant,
+        actuation=scenario.actuation,
+        controller=scenario.controller,
+        seed=scenario.seed,
+        duration_s=scenario.duration_s,
+        timestep_s=scenario.timestep_s,
+        control_period_s=scenario.control_period_s,
+        sample_period_s=scenario.control_period_s * log_sub,
+        n_samples=math.ceil(n_control / log_sub),
+        diagnostic_names=diagnostic_names,
+        scenario_text=scenario.text,
+        scenario_path=str(scenario.path) if scenario.path else None,
+        controller_params=scenario.controller_params.resolved(),
+        vehicle=vehicle,
+    )
+
+
+# --- the loop ----------------------------------------------------------------------------------
+
+
+def run(
+    rig: Rig,
+    recorders: Sequence[Recorder] = (),
+    *,
+    progress: Callable[[int], None] | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> RunResult:
+    """Step `rig` to the scenario's end (or to a numeric fault, or until `should_stop()`).
+
+    `progress(n)` is told of every CHUNK_STEPS physics steps done. Recorders are started before
+    the first step and always closed, whatever ends the run.
+    """
+    wall0 = time.perf_counter()
+    scenario, plant, mixer = rig.scenario, rig.plant, rig.mixer
+    vehicle = plant.vehicle
+    controller = rig.controller
+    references, disturbances = rig.references, rig.disturbances
+    metrics = RunMetrics(scenario)
+    info = run_info(scenario, rig.diagnostic_names, vehicle.as_dict())
+    started: list[Recorder] = []
+    status, message, exit_code = "ok", "", 0
+    steps = 0
+    try:
+        for rec in recorders:
+            rec.start(info)
+            started.append(rec)
+        hover = vehicle.hover_speed_rad_s
+        state = plant.reset(scenario.initial_state(), (hover, hover, hover, hover))
+        dt = scenario.timestep_s
+        sub = scenario.control_substeps
+        log_sub = scenario.log_substeps
+        n_steps = scenario.n_steps
+        recorded: list[MixerOutput] | None = None
+        if isinstance(rig.command, RecordedCommand):
+            recorded = rig.command.outputs(mixer)
+            n_steps = min(n_steps, len(recorded) * sub)
+        diagnostics = controller.diagnostics if controller is not None else []
+        record = [r.record for r in started]
+        record_one = record[0] if len(record) == 1 else None  # the common case, called directly
+        # one Sample for the whole run, its fields overwritten at each logged step (recorders
+        # copy what they keep: btsmc/recorders/base.py)
+        sample = Sample(
+            0.0,
+            state,
+            Reference(_ZEROS, _ZEROS, _ZEROS),
+            _ZEROS,
+            mixer(_ZEROS),
+            NO_DISTURBANCE,
+            diagnostics,
+        )
+        control_count = 0
+        omega_sq = (0.0, 0.0, 0.0, 0.0)
+        # the per-step path: bound methods looked up once (benchmarks/bench_step.py)
+        plant_step = plant.step
+        add_metrics = metrics.add
+        check = check_state
+        dist = NO_DISTURBANCE
+        disturbed = not disturbances.empty
+        for chunk0 in range(0, n_steps, CHUNK_STEPS):
+            if should_stop is not None and should_stop():
+                raise RunStopped
+            for n in range(chunk0, min(chunk0 + CHUNK_STEPS, n_steps)):
+                t = n * dt
+                # one disturbance value per step: the one the plant gets is the one logged
+                # (noise draws one value per step, logging on or off)
+                if disturbed:
+                    dist = disturbances(t)
+                if n % sub == 0:
+                    ref = references(t)
+                    if recorded is None:
+                        u = controller(t, state, ref)  # type: ignore[misc]
+                        mix = mixer(u)
+                    else:
+                        mix = recorded[control_count]
+                        u = mix.realised_u
+                    omega_sq = mix.omega_sq
+                    sat = mix.saturated  # mix.any_saturated, without the property call
+                    add_metrics(
+                        t,
+                        (state.phi, state.theta, state.psi, state.z),
+                        ref.value,
+                        u,
+                        sat[0] or sat[1] or sat[2] or sat[3],
+                    )
+                    if record and control_count % log_sub == 0:
+                        sample.t = t
+                        sample.state = state
+                        sample.ref = ref
+                        sample.u_cmd = u
+                        sample.mix = mix
+                        sample.disturbance = dist
+                        if record_one is not None:
+                            record_one(sample)
+                        else:
+                            for rec_fn in record:
+                                rec_fn(sample)
+                    control_count += 1
+                state = plant_step(omega_sq, dist)
+                steps = n + 1
+                check(state)
+            if progress is not None:
+                progress(steps)
+    except HealthError as exc:
+        status, message, exit_code = "failed", str(exc), 3
+    except RunStopped:
+        status, exit_code = "interrupted", getattr(should_stop, "exit_code", 130)  # cli/signals
+        message = getattr(should_stop, "reason", "") or "stopped by a signal"
+    except BaseException as exc:  # Ctrl-C, SIGTERM's exception (cli/signals.py) or a bug:
+        interrupted = not isinstance(exc, Exception)  # the log's summary says it did not finish
+        status = "interrupted" if interrupted else "failed"
+        exit_code = getattr(exc, "exit_code", 130 if isinstance(exc, KeyboardInterrupt) else 1)
+        message = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+        raise
+    finally:
+        wall = time.perf_counter() - wall0
+        summary = RunSummary(status, steps, wall, metrics.result(), message, exit_code)
+        for rec in started:
+            rec.close(summary)
+    return RunResult(
+        scenario=scenario.name,
+        plant=scenario.plant,
+        actuation=scenario.actuation,
+        controller=scenario.controller,
+        status=status,
+        steps=steps,
+        wall_s=wall,
+        metrics=summary.metrics,
+        message=message,
+        exit_code=exit_code,
+    )

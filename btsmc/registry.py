@@ -1,0 +1,80 @@
+"""Controllers and plants registered by name, in one place.
+
+Modelled on dm_control's suite (`containers.TaggedTasks` and `@SUITE.add`): each built-in
+controller class and plant factory adds itself with a decorator, and everything that needs the
+names (the CLI's choices, scenario validation, `btsmc paper`, the tests) reads them from here.
+
+    @CONTROLLERS.add("pid")
+    class PIDController(Controller): ...
+
+    @PLANTS.add("analytic")
+    def analytic_plant(model, model_path, timestep_s, actuation, **options) -> Plant: ...
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator, Mapping
+from typing import TypeVar
+
+T = TypeVar("T")
+
+
+class UnknownName(KeyError):
+    """A name that is not registered; `str()` lists the registered ones."""
+
+    def __init__(self, kind: str, name: str, choices: tuple[str, ...]) -> None:
+        self.kind = kind
+        self.name = name
+        self.choices = choices
+        super().__init__(f"unknown {kind} {name!r} (expected one of: {', '.join(choices)})")
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
+class Registry(Mapping[str, T]):
+    """Entries of one kind by name, in registration order (a read-only mapping)."""
+
+    def __init__(self, kind: str) -> None:
+        self.kind = kind
+        self._entries: dict[str, T] = {}
+
+    def add(self, name: str) -> Callable[[T], T]:
+        """A decorator registering its argument under `name` (a name is registered once)."""
+
+        def register(entry: T) -> T:
+            if name in self._entries and self._entries[name] is not entry:
+                raise ValueError(f"{self.kind} {name!r} is registered already")
+            self._entries[name] = entry
+            return entry
+
+        return register
+
+    def get(self, name: str) -> T:
+        """The entry named `name`; UnknownName (a KeyError) lists the choices."""
+        try:
+            return self._entries[name]
+        except KeyError:
+            raise UnknownName(self.kind, name, self.names()) from None
+
+    def __getitem__(self, name: str) -> T:
+        return self.get(name)
+
+    def names(self) -> tuple[str, ...]:
+        return tuple(self._entries)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._entries
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._entries)
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+
+CONTROLLERS: Registry[type] = Registry("controller")
+"""controller classes (subclasses of btsmc.controllers.base.Controller) by scenario name"""
+
+PLANTS: Registry[Callable[..., object]] = Registry("plant")
+"""plant factories `(model, model_path, timestep_s, actuation, **options) -> Plant` by name"""

@@ -1,0 +1,212 @@
+"""Loading a scenario file: read the YAML, validate it completely, resolve what it names.
+
+A scenario is validated as a whole when it loads (types, ranges, units, unknown keys, the
+controller's own parameters, the model file) before any physics runs. Every problem becomes a
+`ScenarioError` whose `str()` is the one line the CLI prints:
+
+    scenarios/bad.yaml:12: references.phi.type: unknown reference type 'sin' (expected one of: ...)
+"""
+
+from __future__ import annotations
+
+import os
+from enum import Enum
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from btsmc.controllers.params import ControllerParams
+from btsmc.errors import InputError
+from btsmc.registry import PLANTS, UnknownName
+from btsmc.scenario.core import Scenario
+from btsmc.scenario.describe import describe_error, dotted, type_name
+from btsmc.scenario.spec import ScenarioSpec
+from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
+
+MAX_STEPS = 1_000_000_000
+TIME_TOLERANCE = 1e-9
+
+
+class ScenarioError(InputError):
+    """Bad input in a scenario file: the file, the line (when known), the dotted field and what
+    is wrong (exit 2)."""
+
+
+def _raise_validation(
+    file: str, doc: YamlDocument, exc: ValidationError, prefix: tuple = ()
+) -> None:
+    err = exc.errors(include_url=False)[0]
+    path, message = describe_error(err, _walk(doc.data, prefix))
+    full = [*prefix, *path]
+    raise ScenarioError(file, message, doc.line_of(tuple(full)), dotted(full)) from None
+
+
+def _walk(data: Any, path: tuple) -> Any:
+    for part in path:
+        data = data[part]
+    return data
+
+
+def load_scenario(path: Path | str) -> Scenario:
+    """Read, validate and resolve the scenario at `path`; raise ScenarioError on bad input."""
+    path = Path(path)
+    file = str(path)
+    try:
+        doc = read_yaml(path)
+    except SourceError as exc:
+        field = dotted(list(exc.path)) if exc.path else ""
+        raise ScenarioError(file, exc.message, exc.line, field) from None
+    return scenario_from_document(doc, file, path, path.read_text(encoding="utf-8"))
+
+
+def scenario_from_document(doc: YamlDocument, file: str, path: Path | None, text: str) -> Scenario:
+    """Validate parsed YAML as a scenario (the part of `load_scenario` after parsing)."""
+    data = doc.data
+    if not isinstance(data, dict):
+        raise ScenarioError(file, f"a scenario must be a mapping of keys, not {type_name(data)}", 1)
+    try:
+        spec = ScenarioSpec.model_validate(data)
+    except ValidationError as exc:
+        _raise_validation(file, doc, exc)
+    _check_registered(file, doc, "plant", spec.plant, PLANTS.names())
+    # the controller and its own parameters
+    from btsmc.controllers import resolve_controller
+
+    try:
+        params_cls = resolve_controller(spec.controller.type).Params
+    except UnknownName as exc:
+        _check_registered(file, doc, "controller.type", exc.name, exc.choices)
+        raise
+    except (KeyError, ImportError, TypeError, AttributeError) as exc:
+        message = exc.args[0] if exc.args else type(exc).__name__
+        line = doc.line_of(("controller", "type"))
+        raise ScenarioError(file, str(message), line, "controller.type") from None
+    params = validate_params(params_cls, spec.controller.params, file, doc)
+    _check_timing(file, doc, spec)
+    scenario = Scenario(spec, path, text, params, data)
+    _check_model(file, doc, scenario)
+    return scenario
+
+
+def validate_params(
+    params_cls: type[ControllerParams],
+    raw: dict[str, Any],
+    file: str,
+    doc: YamlDocument | None = None,
+) -> ControllerParams:
+    """The controller's parameters from the file's `controller.params`, or a ScenarioError.
+
+    A field typed by an Enum takes the enum's value as written in YAML (strict validation alone
+    would accept only an Enum instance, which a file cannot hold)."""
+    doc = doc if doc is not None else YamlDocument({"controller": {"params": raw}})
+    data = dict(raw)
+    for name, info in params_cls.model_fields.items():
+        name = info.alias or name
+        kind, value = info.annotation, data.get(name)
+        if isinstance(kind, type) and issubclass(kind, Enum) and isinstance(value, str):
+            choices = [str(m.value) for m in kind]
+            if value not in choices:
+                field = ("controller", "params", name)
+                raise ScenarioError(
+                    file,
+                    f"{value!r} is not one of: {', '.join(repr(c) for c in choices)}",
+                    doc.line_of(field),
+                    dotted(list(field)),
+                )
+            data[name] = kind(value)
+    try:
+        return params_cls.model_validate(data)
+    except ValidationError as exc:
+        _raise_validation(file, doc, exc, ("controller", "params"))
+    raise AssertionError("unreachable")
+
+
+def log_dir_problem(path: Path) -> str | None:
+    """Why logs cannot be written under `path` (an existing file in the way, a parent that is
+    not a directory, no write permission), or None. Nothing is created."""
+    if path.exists():
+        if not path.is_dir():
+            return f"{str(path)!r} exists and is not a directory"
+        return None if os.access(path, os.W_OK | os.X_OK) else f"{str(path)!r} is not writable"
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                return f"{str(parent)!r}, on the way to {str(path)!r}, is not a directory"
+            if not os.access(parent, os.W_OK | os.X_OK):
+                return f"{str(path)!r} cannot be created: {str(parent)!r} is not writable"
+            return None
+    return None
+
+
+def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
+    def fail(field: tuple, message: str) -> None:
+        raise ScenarioError(file, message, doc.line_of(field), dotted(list(field)))
+
+    if spec.timestep > spec.duration:
+        fail(
+            ("timestep",),
+            f"the time step ({spec.timestep} s) is longer than the run ({spec.duration} s)",
+        )
+    if spec.duration / spec.timestep > MAX_STEPS:
+        fail(
+            ("timestep",),
+            f"{spec.duration / spec.timestep:.3g} steps is over the limit of {MAX_STEPS}",
+        )
+    period = spec.control_period
+    if period is not None:
+        ratio = period / spec.timestep
+        if ratio < 1 - TIME_TOLERANCE or abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio):
+            fail(
+                ("control_period",),
+                (
+                    f"must be a whole multiple of the time step {spec.timestep} s, not {period} s"
+                    f" ({ratio:.6g} steps)"
+                ),
+            )
+    if spec.log.dir is not None:
+        problem = log_dir_problem(Path(file).parent / spec.log.dir)
+        if problem:
+            fail(("log", "dir"), problem)
+    control_rate = 1.0 / (period or spec.timestep)
+    if spec.log.rate is not None and spec.log.rate > control_rate * (1 + TIME_TOLERANCE):
+        fail(
+            ("log", "rate"),
+            f"{spec.log.rate} Hz is faster than the control rate {control_rate:g} Hz",
+        )
+    for i, d in enumerate(spec.disturbances):
+        if d.start >= spec.duration:
+            fail(
+                ("disturbances", i, "start"),
+                f"starts at {d.start} s, after the run ends ({spec.duration} s)",
+            )
+        if d.end is not None and d.end <= d.start:
+            fail(("disturbances", i, "end"), f"end ({d.end}) must come after start ({d.start})")
+
+
+def _check_model(file: str, doc: YamlDocument, scenario: Scenario) -> None:
+    if scenario.spec.model is None:
+        return
+    path = scenario.model_path
+    line = doc.line_of(("model",))
+    if path.is_dir():
+        raise ScenarioError(file, f"model {str(path)!r} is a directory, not a file", line, "model")
+    if not path.is_file():
+        raise ScenarioError(file, f"model file {str(path)!r} does not exist", line, "model")
+    from btsmc.vehicle import load_model, vehicle_from_model
+
+    try:
+        model = load_model(path)
+        vehicle_from_model(model, path)
+    except (ValueError, KeyError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise ScenarioError(file, f"MuJoCo rejects {path.name}: {first}", line, "model") from None
+
+
+def _check_registered(
+    file: str, doc: YamlDocument, field: str, name: str, choices: tuple[str, ...]
+) -> None:
+    if name not in choices:
+        listed = ", ".join(repr(c) for c in choices)
+        line = doc.line_of(tuple(field.split(".")))
+        raise ScenarioError(file, f"{name!r} is not one of: {listed}", line, field)

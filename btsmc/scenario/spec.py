@@ -1,0 +1,190 @@
+"""The scenario file format (version 1) as pydantic models: every key, type, range and unit.
+
+docs/scenarios.md is the reader's reference for the same format. Validation is strict (unknown keys
+are errors, no type coercion, no NaN or infinity): `btsmc.errors.STRICT`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, Field
+
+from btsmc.errors import STRICT
+from btsmc.plants.base import InitialState
+from btsmc.signals import Constant, Ramp, Signal, Sine, Step
+
+Positive = Annotated[float, Field(gt=0.0)]
+NonNegative = Annotated[float, Field(ge=0.0)]
+Finite = float
+
+# --- references --------------------------------------------------------------------------------
+
+
+class StepRef(BaseModel):
+    """`from` before `start` [s], `value` from then on (rad or m)."""
+
+    model_config = STRICT
+    type: Literal["step"]
+    value: Finite
+    start: NonNegative = 0.0
+    from_: Finite = Field(0.0, alias="from")
+
+    def signal(self) -> Signal:
+        return Step(self.value, self.start, self.from_)
+
+
+class SineRef(BaseModel):
+    """amplitude * sin(omega t + phase) + offset; omega [rad/s], phase [rad]."""
+
+    model_config = STRICT
+    type: Literal["sine"]
+    amplitude: Finite
+    omega: Finite
+    phase: Finite = 0.0
+    offset: Finite = 0.0
+
+    def signal(self) -> Signal:
+        return Sine(self.amplitude, self.omega, self.phase, self.offset)
+
+
+class RampRef(BaseModel):
+    """offset + slope (t - start) after start [slope in rad/s or m/s]."""
+
+    model_config = STRICT
+    type: Literal["ramp"]
+    slope: Finite
+    start: NonNegative = 0.0
+    offset: Finite = 0.0
+
+    def signal(self) -> Signal:
+        return Ramp(self.slope, self.start, self.offset)
+
+
+class ConstantRef(BaseModel):
+    model_config = STRICT
+    type: Literal["constant"]
+    value: Finite
+
+    def signal(self) -> Signal:
+        return Constant(self.value)
+
+
+ReferenceSpec = Annotated[StepRef | SineRef | RampRef | ConstantRef, Field(discriminator="type")]
+REFERENCE_TYPES = ("constant", "ramp", "sine", "step")
+
+
+class References(BaseModel):
+    model_config = STRICT
+    phi: ReferenceSpec
+    theta: ReferenceSpec
+    psi: ReferenceSpec
+    z: ReferenceSpec
+
+
+# --- disturbances ------------------------------------------------------------------------------
+
+Channel = Literal["phi", "theta", "psi", "z"]
+
+
+class _Dist(BaseModel):
+    model_config = STRICT
+    channel: Channel
+    start: NonNegative = 0.0
+    end: Positive | None = None
+    """end of the disturbance [s]; none: to the end of the run (end > start, checked at load)"""
+
+
+class StepDist(_Dist):
+    """`magnitude` from `start` on: N m (attitude channels, body torque) or N (z, world force)."""
+
+    type: Literal["step"]
+    magnitude: Finite
+
+
+class PulseDist(_Dist):
+    type: Literal["pulse"]
+    magnitude: Finite
+    end: Positive
+
+
+class SineDist(_Dist):
+    """amplitude sin(omega (t - start) + phase) from `start` on."""
+
+    type: Literal["sine"]
+    amplitude: Finite
+    omega: Finite
+    phase: Finite = 0.0
+
+
+class NoiseDist(_Dist):
+    """white noise of standard deviation `std` per physics step, from the scenario's seed."""
+
+    type: Literal["noise"]
+    std: NonNegative
+
+
+DisturbanceSpec = Annotated[
+    StepDist | PulseDist | SineDist | NoiseDist, Field(discriminator="type")
+]
+DISTURBANCE_TYPES = ("noise", "pulse", "sine", "step")
+
+
+# --- the rest ----------------------------------------------------------------------------------
+
+
+class ControllerSpec(BaseModel):
+    model_config = STRICT
+    type: str
+    """a registered controller name (btsmc.registry.CONTROLLERS), checked at load"""
+    params: dict[str, Any] = Field(default_factory=dict)
+
+
+class InitialStateSpec(BaseModel):
+    """Angles [rad], Euler rates [rad/s], z [m], z_rate [m/s]; anything left out is 0."""
+
+    model_config = STRICT
+    phi: Finite = 0.0
+    theta: Finite = 0.0
+    psi: Finite = 0.0
+    phi_rate: Finite = 0.0
+    theta_rate: Finite = 0.0
+    psi_rate: Finite = 0.0
+    z: Finite = 0.0
+    z_rate: Finite = 0.0
+
+    def value(self) -> InitialState:
+        return InitialState(**self.model_dump())
+
+
+class LogSpec(BaseModel):
+    model_config = STRICT
+    dir: str | None = None
+    """log directory, relative to the scenario file"""
+    rate: Positive | None = None
+    """numeric channels' rate [Hz], at most the control rate"""
+    compression: Literal["none", "lz4", "zstd"] = "none"
+    """the MCAP chunks' compression: `none` (default; the fastest to write), `lz4`
+    (about 30 % smaller) or `zstd` (about 45 % smaller, the slowest)"""
+
+
+class ScenarioSpec(BaseModel):
+    """The whole file (docs/scenarios.md); `actuation` is ours: the paper flew ideal actuators."""
+
+    model_config = STRICT
+    version: Literal[1]
+    name: str = Field(pattern=r"^[A-Za-z0-9_-]{1,100}$")
+    description: str = ""
+    duration: Positive
+    timestep: Positive = 0.001
+    control_period: Positive | None = None
+    seed: int = Field(0, ge=0, le=2**63 - 1)
+    plant: str = "mujoco"
+    """a registered plant name (btsmc.registry.PLANTS), checked at load"""
+    actuation: Literal["rotors", "ideal"] = "rotors"
+    model: str | None = None
+    controller: ControllerSpec
+    initial_state: InitialStateSpec = Field(default_factory=InitialStateSpec)
+    references: References
+    disturbances: list[DisturbanceSpec] = Field(default_factory=list)
+    log: LogSpec = Field(default_factory=LogSpec)
