@@ -28,9 +28,10 @@ to the model's initial state, and a bad control (BADCTRL) is set to zero, both s
 from a printed warning. Either would let the run go on from a state it never reached, so any of
 the four ends the run like a runaway, naming the quantity (qpos, qvel, qacc, ctrl) and the
 degree of freedom or actuator. `install_mujoco_warning_handler()` routes MuJoCo's warning text
-here (instead of stdout and a MUJOCO_LOG.TXT file in the working directory); the MuJoCo plant
-makes one cheap test per step, `MUJOCO_WARNINGS.count != self._warnings_seen`, and calls
-`mujoco_fault()` only when a warning came. Other warnings (inertia, contact or constraint
+here (instead of stdout and a MUJOCO_LOG.TXT file in the working directory); each MuJoCo plant
+has a `WarningWatch` on its own MjData, makes one cheap test per step (`pending()`: did any
+warning come?) and only then reads its own counters (`check()`), so that two plants in one
+process never take each other's warnings. Other warnings (inertia, contact or constraint
 buffers full) do not end the run: each becomes one line on stderr.
 
 The analytic plant's RK4 cannot reset itself: a stage that overflows (math.cos(inf) raises) is
@@ -95,8 +96,12 @@ def _explain(s: State) -> None:
 # --- MuJoCo's warnings -------------------------------------------------------------------------
 
 
-class _MujocoWarnings:
-    """Every warning MuJoCo raised in this process: `count` of them and the latest texts."""
+class _MujocoWarningText:
+    """The process-wide end of MuJoCo's warning callback: how many came, and their texts.
+
+    MuJoCo has one warning callback per process (`mujoco.set_mju_user_warning`); it only tells
+    each plant that some MjData warned. Which one, and what, each plant reads from its own
+    `data.warning` counters (`WarningWatch`), as dm_control's Physics does."""
 
     __slots__ = ("count", "installed", "texts")
 
@@ -106,7 +111,7 @@ class _MujocoWarnings:
         self.installed = False
 
 
-MUJOCO_WARNINGS = _MujocoWarnings()
+MUJOCO_WARNINGS = _MujocoWarningText()
 _KEEP_TEXTS = 100
 
 # the warnings that end a run, and the quantity each names
@@ -122,7 +127,7 @@ def _on_mujoco_warning(text: str) -> None:
 
 def install_mujoco_warning_handler() -> int:
     """Route MuJoCo's warnings to `MUJOCO_WARNINGS` (process-wide; idempotent) instead of
-    stdout and MUJOCO_LOG.TXT; return the warning count so far, a plant's starting point."""
+    stdout and MUJOCO_LOG.TXT; return the warning count so far."""
     if not MUJOCO_WARNINGS.installed:
         import mujoco
 
@@ -131,33 +136,63 @@ def install_mujoco_warning_handler() -> int:
     return MUJOCO_WARNINGS.count
 
 
-def mujoco_fault(model: Any, data: Any, t: float, seen: int) -> int:
-    """Called by the MuJoCo plant after a step in which MuJoCo warned (the count moved past
-    `seen`): raise HealthError if `data` shows a numeric fault (bad qpos, qvel, qacc or ctrl) at
-    simulated time `t` [s]; otherwise print each new warning as one line on stderr and return
-    the new count, for the run to go on."""
-    import mujoco
+class WarningWatch:
+    """The warning counters of one MjData (`data.warning[i].number`), checked after a step.
 
-    warn = data.warning
-    for enum_name, quantity in _FATAL.items():
-        stat = warn[int(getattr(mujoco.mjtWarning, enum_name))]
-        if stat.number:
-            where = _dof_name(model, int(stat.lastinfo))
+    `pending()` is the cheap per-step test (did MuJoCo warn anywhere in this process since the
+    last check?); `check(t)` then reads this instance's own counters: a fatal warning raises
+    HealthError, any other new one of this instance becomes one line on stderr, and warnings of
+    other MjData instances are left to them."""
+
+    __slots__ = ("_data", "_global_seen", "_model", "_seen")
+
+    def __init__(self, model: Any, data: Any) -> None:
+        self._model = model
+        self._data = data
+        self._global_seen = install_mujoco_warning_handler()
+        self._seen = [int(n) for n in data.warning.number]
+
+    def reset(self) -> None:
+        """Take the counters as they are now (after mj_resetData, say) as the new start."""
+        self._global_seen = MUJOCO_WARNINGS.count
+        self._seen = [int(n) for n in self._data.warning.number]
+
+    def pending(self) -> bool:
+        return MUJOCO_WARNINGS.count != self._global_seen
+
+    def check(self, t: float) -> None:
+        """Raise HealthError if this instance's data shows a numeric fault (bad qpos, qvel, qacc
+        or ctrl) at simulated time `t` [s]; print its other new warnings; else nothing."""
+        import mujoco
+
+        self._global_seen = MUJOCO_WARNINGS.count
+        model, warn = self._model, self._data.warning
+        numbers = [int(n) for n in warn.number]
+        new = [i for i, n in enumerate(numbers) if n > self._seen[i]]
+        self._seen = numbers
+        for enum_name, quantity in _FATAL.items():
+            stat = warn[int(getattr(mujoco.mjtWarning, enum_name))]
+            if int(getattr(mujoco.mjtWarning, enum_name)) in new:
+                where = _dof_name(model, int(stat.lastinfo))
+                raise HealthError(
+                    f"t={t:.6f} s: {quantity}: MuJoCo found a NaN, infinite or huge (> 1e10) "
+                    f"value at {where} and reset its data ({enum_name})"
+                )
+        bad_ctrl = int(mujoco.mjtWarning.mjWARN_BADCTRL)
+        if bad_ctrl in new:
+            info = int(warn[bad_ctrl].lastinfo)
+            actuator = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, info)
             raise HealthError(
-                f"t={t:.6f} s: {quantity}: MuJoCo found a NaN, infinite or huge (> 1e10) value "
-                f"at {where} and reset its data ({enum_name})"
+                f"t={t:.6f} s: ctrl: the command of actuator {actuator or info} is NaN, "
+                "infinite or huge (> 1e10); MuJoCo zeroed it (mjWARN_BADCTRL)"
             )
-    stat = warn[int(mujoco.mjtWarning.mjWARN_BADCTRL)]
-    if stat.number:
-        actuator = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, int(stat.lastinfo))
-        raise HealthError(
-            f"t={t:.6f} s: ctrl: the command of actuator {actuator or int(stat.lastinfo)} is NaN, "
-            "infinite or huge (> 1e10); MuJoCo zeroed it (mjWARN_BADCTRL)"
-        )
-    w = MUJOCO_WARNINGS
-    for text in w.texts[max(0, len(w.texts) - (w.count - seen)) :]:
-        print(f"btsmc: MuJoCo warning at t={t:.6f} s: {text}", file=sys.stderr, flush=True)
-    return w.count
+        for i in new:
+            name = mujoco.mjtWarning(i).name
+            print(
+                f"btsmc: MuJoCo warning at t={t:.6f} s: {name} (info {int(warn[i].lastinfo)})",
+                file=sys.stderr,
+                flush=True,
+            )
 
 
 def _dof_name(model: Any, dof: int) -> str:

@@ -286,3 +286,17 @@ def test_analytic_overflow_is_a_fault(vehicle) -> None:  # type: ignore[no-untyp
     plant.reset(InitialState(), (hover,) * 4)
     with pytest.raises(HealthError, match=r"^t=0\.001000 s: theta_rate"):
         check_state(plant.step((hover**2,) * 4, Disturbance((0.0, 1e300, 0.0), 0.0)))
+
+
+def test_mujoco_warnings_are_each_instances_own(capfd: pytest.CaptureFixture[str]) -> None:
+    """A fault in one MjData ends that plant's run only: the other plant in the same process
+    (compare flies two) reads its own counters and goes on, quietly."""
+    sick, w2 = _mujoco_plant()
+    well, _ = _mujoco_plant()
+    still = Disturbance((0.0, 0.0, 0.0), 0.0)
+    with pytest.raises(HealthError, match=r"ctrl: .*actuator rotor2"):
+        sick.step((w2, math.nan, w2, w2), still)
+    for _ in range(3):
+        well.step((w2, w2, w2, w2), still)  # no HealthError, nothing printed
+    assert capfd.readouterr() == ("", "")
+    assert math.isfinite(well.state.z)

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import mujoco
 
-from btsmc.health import MUJOCO_WARNINGS, install_mujoco_warning_handler, mujoco_fault
+from btsmc.health import WarningWatch
 from btsmc.plants.base import InitialState
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
 from btsmc.state import Disturbance, State, Vec4
@@ -90,7 +90,7 @@ class MujocoPlant:
         self._qfrc = memoryview(d.qfrc_applied)
         self._qpos7 = d.qpos[self._qpos0 : self._qpos0 + 7]
         self._qvel = d.qvel
-        self._warnings_seen = install_mujoco_warning_handler()
+        self._warnings = WarningWatch(model, self.data)
         self._psi = 0.0
         self._state: State | None = None
 
@@ -114,6 +114,7 @@ class MujocoPlant:
             d.qvel[dof] = sgn * rotor_speeds[i] if self.spin_rotors else 0.0
             d.ctrl[self._spin_ids[i]] = sgn * rotor_speeds[i]
         mujoco.mj_forward(m, d)
+        self._warnings.reset()  # mj_resetData cleared the counters
         self._psi = initial.psi
         self._state = self._read()
         return self._state
@@ -147,10 +148,8 @@ class MujocoPlant:
         frc[v0 + 4] = -kfa[1] * q * abs(q) + ty
         frc[v0 + 5] = -kfa[2] * r * abs(r) + tz
         mujoco.mj_step(self.model, d)
-        if MUJOCO_WARNINGS.count != self._warnings_seen:  # MuJoCo warned: btsmc/health.py
-            self._warnings_seen = mujoco_fault(
-                self.model, d, st.t + self.timestep_s, self._warnings_seen
-            )
+        if self._warnings.pending():  # MuJoCo warned somewhere: btsmc/health.py
+            self._warnings.check(st.t + self.timestep_s)
         self._state = self._read()
         return self._state
 
