@@ -1,4 +1,4 @@
-"""`btsmc compare` (issue 5): the divergence numbers, the amplitude sweep, the CLI contract."""
+"""`btsmc compare`, the analytic model against MuJoCo: the divergence numbers, the amplitude sweep, the CLI contract."""
 
 from __future__ import annotations
 
@@ -8,8 +8,15 @@ import math
 import numpy as np
 import pytest
 
-from btsmc.amplitude_sweep import NoSineReference, Sweep, SweepRow, with_attitude_amplitude
-from btsmc.compare import DIVERGENCE_CHANNELS, divergence, rmse_relative_difference
+from btsmc.compare import (
+    DIVERGENCE_CHANNELS,
+    NoSineReference,
+    Sweep,
+    SweepRow,
+    divergence,
+    rmse_relative_difference,
+    with_attitude_amplitude,
+)
 from btsmc.scenario import SineRef, load_scenario
 from tests.conftest import run_cli, write_scenario
 
@@ -228,11 +235,11 @@ def test_compare_layout_is_the_single_layout_doubled_and_resolves_on_a_compare_l
     from mcap.reader import make_reader
     from mcap_ros1.decoder import DecoderFactory
 
-    from btsmc.compare_layout import COMPARE_LAYOUT, SINGLE_LAYOUT, compare_layout
+    from btsmc.compare.layout import COMPARE_LAYOUT, SINGLE_LAYOUT, compare_layout
 
     single = json.loads(SINGLE_LAYOUT.read_text(encoding="utf-8"))
     committed = json.loads(COMPARE_LAYOUT.read_text(encoding="utf-8"))
-    assert committed == compare_layout(single)  # regenerate: python -m btsmc.compare_layout
+    assert committed == compare_layout(single)  # regenerate: python -m btsmc.compare.layout
     paths = [
         p["value"]
         for pid, cfg in committed["configById"].items()

@@ -1,4 +1,4 @@
-"""Open-loop agreement of the two plants (issue 5): the same recorded command sequence, replayed.
+"""Open-loop agreement of the two plants: the same recorded command sequence, replayed.
 
 The closed-loop run on one plant records the w_i^2 it applied; the other plant replays exactly
 that sequence open loop. For small motions the plants must agree within the tolerances below; at
@@ -30,8 +30,7 @@ import math
 import numpy as np
 import pytest
 
-from btsmc.amplitude_sweep import with_attitude_amplitude
-from btsmc.compare import build_plant, compare, measure_effects, replay
+from btsmc.compare import build_plant, compare, measure_effects, replay, with_attitude_amplitude
 from btsmc.scenario import load_scenario
 from tests.conftest import run_cli
 

@@ -1,10 +1,10 @@
 """The Foxglove / Lichtblick layout for a `btsmc compare` log: foxglove/layout.json, doubled.
 
 A compare log holds two runs under topic prefixes ('/mujoco/quad/tracking', '/analytic/...';
-frames 'mujoco/base_link', ...; btsmc/compare_logs.py). This module derives
+frames 'mujoco/base_link', ...; btsmc/compare/log.py). This module derives
 foxglove/compare-layout.json from the single-run layout: every plot series appears once per
 plant (labelled by plant; the reference only once), and the 3-D panel shows both vehicles,
-following the MuJoCo one. Regenerate with `python -m btsmc.compare_layout` after the single-run
+following the MuJoCo one. Regenerate with `python -m btsmc.compare.layout` after the single-run
 layout changes.
 """
 

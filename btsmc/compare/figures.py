@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -15,16 +16,21 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from btsmc import CHANNELS
-from btsmc.compare import (
-    DIVERGENCE_CHANNELS,
-    Comparison,
-    EffectResult,
-    figure_path,
-)
+from btsmc.compare.core import DIVERGENCE_CHANNELS, Comparison
+from btsmc.compare.effects import EffectResult
+from btsmc.scenario import Scenario
+
+if TYPE_CHECKING:
+    from btsmc.compare.amplitude import Sweep
 
 DPI = 100
 UNITS = {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m", "x": "m", "y": "m"}
 COLOURS = {"analytic": "tab:blue", "mujoco": "tab:orange"}
+
+
+def figure_path(directory: Path, scenario: Scenario, what: str) -> Path:
+    """docs/figures-style name: compare-<scenario>-<what>.png."""
+    return directory / f"compare-{scenario.name}-{what}.png"
 
 
 def _save(fig: plt.Figure, path: Path) -> Path:
@@ -184,3 +190,26 @@ def sweep_figure(
         ax.legend(fontsize=6, ncol=2)
     fig.suptitle(f"{scenario_name}: where the two models part")
     return _save(fig, directory / f"compare-{scenario_name}-amplitude-sweep.png")
+
+
+def comparison_figures(
+    comp: Comparison, effects: Sequence[EffectResult], directory: Path
+) -> list[Path]:
+    """The figures of one comparison: open loop, closed loop, x-y drift, then one per effect."""
+    paths = [
+        open_loop_figure(comp, directory),
+        closed_loop_figure(comp, directory),
+        xy_figure(comp, directory),
+    ]
+    return paths + [effect_figure(r, comp.scenario.name, directory) for r in effects]
+
+
+def sweep_outputs(sweep: Sweep, directory: Path, threshold: float) -> list[Path]:
+    """The amplitude sweep's figure and its Markdown table (compare-<scenario>-amplitude-sweep
+    .png and .md)."""
+    name = sweep.scenario.name
+    rmse, rel, ol = sweep.arrays()
+    figure = sweep_figure(name, sweep.amplitudes, rmse, rel, ol, directory, sweep.limit, threshold)
+    table = directory / f"compare-{name}-amplitude-sweep.md"
+    table.write_text(sweep.table() + "\n", encoding="utf-8")
+    return [figure, table]

@@ -1,8 +1,8 @@
-"""The attitude-amplitude sweep of `btsmc compare --amplitudes` (issue 5): where the models part.
+"""The attitude-amplitude sweep of `btsmc compare --amplitudes`: where the models part.
 
 For each amplitude A [rad], every sine reference on an attitude channel (phi, theta, psi) of the
 scenario gets amplitude A (its omega, phase and offset kept; z and non-sine references are left
-alone), and the scenario is compared on both plants (btsmc.compare.compare: closed loop, and
+alone), and the scenario is compared on both plants (btsmc.compare.core.compare: closed loop, and
 open-loop replay each way). The table holds, per amplitude and channel, the closed-loop RMSE of
 each plant, their relative difference |RMSE_mujoco - RMSE_analytic| / RMSE_analytic, and the
 largest open-loop difference. `first_divergent_amplitude` is the smallest amplitude at which the
@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from btsmc import CHANNELS
-from btsmc.compare import DEFAULT_THRESHOLD, Comparison, compare
+from btsmc.compare.core import DEFAULT_THRESHOLD, Comparison, compare
 from btsmc.scenario import Scenario, SineRef
 
 DEFAULT_AMPLITUDES = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
@@ -27,6 +27,25 @@ DEFAULT_AMPLITUDES = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
 DEFAULT_LIMIT = 0.10
 """relative closed-loop RMSE difference at which the models are said to part"""
 ATTITUDE = ("phi", "theta", "psi")
+
+
+def parse_amplitudes(text: str) -> list[float]:
+    """'0.05,0.1,...' -> [0.05, 0.1, ...] [rad]; 'default' -> DEFAULT_AMPLITUDES. A ValueError
+    names the part that is not a positive finite number (as the --amplitudes option)."""
+    if text == "default":
+        return list(DEFAULT_AMPLITUDES)
+    out = []
+    for part in text.split(","):
+        try:
+            value = float(part)
+        except ValueError:
+            raise ValueError(
+                f"--amplitudes: {part!r} is not a number (expected e.g. 0.05,0.1,0.5)"
+            ) from None
+        if not 0.0 < value < math.inf:
+            raise ValueError(f"--amplitudes: {part!r} must be a positive amplitude [rad]")
+        out.append(value)
+    return out
 
 
 class NoSineReference(ValueError):
@@ -68,10 +87,6 @@ class SweepRow:
     @property
     def relative(self) -> dict[str, float]:
         return self.comparison.rmse_relative_difference()
-
-    def open_loop_max(self, target: str = "analytic") -> dict[str, float]:
-        div = self.comparison.open_loop[target].divergence()
-        return {c: float(div[c]["max_abs"]) for c in CHANNELS}  # type: ignore[arg-type]
 
     def open_loop_first(self, target: str = "analytic") -> dict[str, float]:
         """First time [s] the open-loop difference passes the threshold (NaN: never)."""

@@ -1,6 +1,6 @@
 """The MCAP log of `btsmc compare`: both closed-loop runs in one file, topics prefixed by plant.
 
-One `McapLog` (btsmc/recorders/mcap.py) holds the MuJoCo run under `/mujoco/...` and the
+One `McapLog` (btsmc.recorders.mcap) holds the MuJoCo run under `/mujoco/...` and the
 analytic run under `/analytic/...` (frames 'mujoco/base_link', 'analytic/base_link'), each with
 its own `btsmc.run` and `btsmc.summary` metadata. The file is named
 `<scenario>_<controller>_compare[_ideal]_<UTC yyyymmddThhmmss>.mcap`.
