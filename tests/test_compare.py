@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 
 from btsmc.compare import (
     DIVERGENCE_CHANNELS,
@@ -81,6 +82,9 @@ def test_amplitude_is_set_on_attitude_sines_only(tmp_path):
     assert refs.z == s.spec.references.z
     assert t.name == "cmp-sine-a0p05"
     assert t.references()(0.0).value[1] == pytest.approx(0.05)  # theta = 0.05 cos(0)
+    text = yaml.safe_load(t.text)  # the text describes the changed scenario
+    assert text["name"] == "cmp-sine-a0p05" and text["references"]["psi"]["amplitude"] == 0.05
+    assert text["references"]["z"] == {"type": "ramp", "slope": 0.2}
     step = load_scenario(write_scenario(tmp_path))
     with pytest.raises(NoSineReference):
         with_attitude_amplitude(step, 0.1)
@@ -215,15 +219,19 @@ def test_one_mcap_holds_both_runs_under_plant_prefixes(tmp_path):
     path = sine_file(tmp_path, duration=0.3)
     path.write_text(path.read_text() + "log: {rate: 100}\n")  # every 10th control step
     logs = tmp_path / "logs"
-    proc = run_cli("compare", str(path), "--json", "--log-dir", str(logs))
+    proc = run_cli("compare", str(path), "--json", "--log-dir", str(logs), "--controller", "smc")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     files = sorted(logs.glob("*.mcap"))
     assert [str(f) for f in files] == [out["log"]]
-    assert files[0].name.startswith("cmp-sine_pid_compare_ideal_")
+    assert files[0].name.startswith("cmp-sine_smc_compare_ideal_")
     assert run_prefixes(files[0]) == ["/mujoco", "/analytic"]  # PLANTS order
     for run in read_logs(files[0]):
         plant = run.prefix[1:]
+        # the metadata describes the run as logged: its plant, the --controller, the log rate
+        text = yaml.safe_load(run.info.scenario_text)
+        assert text["plant"] == plant and text["controller"]["type"] == "smc"
+        assert text["log"]["rate"] == 100 and run.info.sample_period_s == pytest.approx(0.01)
         assert len(run.data.t) == 30  # 300 control steps, logged at 100 Hz
         assert run.data.t[1] == pytest.approx(0.01)
         logged = run.summary_metrics["rmse"]
@@ -281,7 +289,8 @@ def _channels(path):
 
 
 def test_noisy_disturbances_replay_draw_for_draw(tmp_path):
-    from btsmc.compare import build_plant, compare, replay
+    from btsmc.compare import compare, replay
+    from btsmc.plants import make_plant
 
     path = sine_file(tmp_path, duration=0.3)
     path.write_text(
@@ -293,7 +302,7 @@ def test_noisy_disturbances_replay_draw_for_draw(tmp_path):
     for name in ("analytic", "mujoco"):
         rec = comp.recordings[name]
         assert np.abs(rec.disturbance[:, 1]).max() > 0.0  # the noise is there
-        r = replay(s, build_plant(name, s), rec.omega_sq)
+        r = replay(s, make_plant(s, name=name), rec.omega_sq)
         np.testing.assert_array_equal(r.outputs, rec.outputs())
 
 

@@ -26,6 +26,7 @@ from btsmc.compare.amplitude import (
 from btsmc.compare.core import (
     DEFAULT_THRESHOLD,
     DIVERGENCE_CHANNELS,
+    PLANTS,
     Comparison,
     OpenLoop,
     compare,
@@ -43,7 +44,7 @@ from btsmc.compare.effects import (
     study,
 )
 from btsmc.compare.log import CompareLog, compare_log_name
-from btsmc.compare.replay import Replay, ReplayRecorder, build_plant, every_control_step, replay
+from btsmc.compare.replay import Replay, ReplayRecorder, every_control_step, replay
 
 __all__ = [
     "DEFAULT_AMPLITUDES",
@@ -51,6 +52,7 @@ __all__ = [
     "DEFAULT_THRESHOLD",
     "DIVERGENCE_CHANNELS",
     "EFFECTS",
+    "PLANTS",
     "CompareLog",
     "Comparison",
     "Effect",
@@ -62,7 +64,6 @@ __all__ = [
     "Sweep",
     "SweepRow",
     "amplitude_sweep",
-    "build_plant",
     "compare",
     "compare_log_name",
     "divergence",

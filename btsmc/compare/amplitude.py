@@ -66,13 +66,9 @@ def with_attitude_amplitude(scenario: Scenario, amplitude: float) -> Scenario:
         raise NoSineReference(
             f"{scenario.path}: references: no attitude channel has a sine reference to sweep"
         )
-    refs = scenario.spec.references
-    update = {c: getattr(refs, c).model_copy(update={"amplitude": amplitude}) for c in channels}
     tag = f"{amplitude:g}".replace(".", "p").replace("-", "m")
-    spec = scenario.spec.model_copy(
-        update={"references": refs.model_copy(update=update), "name": f"{scenario.name}-a{tag}"}
-    )
-    return Scenario(spec, scenario.path, scenario.text, scenario.controller_params)
+    changes: dict[str, Any] = {f"references.{c}.amplitude": amplitude for c in channels}
+    return scenario.derive(name=f"{scenario.name}-a{tag}", **changes)
 
 
 @dataclass

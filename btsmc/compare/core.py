@@ -21,8 +21,8 @@ from typing import Any
 import numpy as np
 
 from btsmc import CHANNELS
-from btsmc.compare.replay import ReplayRecorder, build_plant, every_control_step, replay
-from btsmc.plants import PLANTS
+from btsmc.compare.replay import ReplayRecorder, every_control_step, replay
+from btsmc.plants import make_plant
 from btsmc.recorders.base import Recorder
 from btsmc.scenario import Scenario
 from btsmc.sim import RunResult, simulate
@@ -31,6 +31,8 @@ DIVERGENCE_CHANNELS = ("phi", "theta", "psi", "z", "x", "y")
 """Compared outputs: the controlled channels [rad, rad, rad, m] and the uncontrolled x, y [m]."""
 DEFAULT_THRESHOLD = 0.01
 """|difference| whose first crossing is reported [rad on angles, m on z, x, y]"""
+PLANTS = ("mujoco", "analytic")
+"""the two compared plants, in the order they run (and appear in the compare log)"""
 
 
 def other_plant(name: str) -> str:
@@ -215,7 +217,7 @@ def compare(
     for target in PLANTS if len(closed) == len(PLANTS) else ():
         source = other_plant(target)
         rec = recordings[source]
-        plant = build_plant(target, base)
+        plant = make_plant(base, name=target)
         r = replay(base, plant, rec.omega_sq, should_stop)
         open_loop[target] = OpenLoop(
             source=source,

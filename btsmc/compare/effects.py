@@ -18,14 +18,15 @@ import numpy as np
 
 from btsmc.compare.core import (
     DEFAULT_THRESHOLD,
+    PLANTS,
     Comparison,
     compare,
     divergence,
     finite,
     rmse_relative_difference,
 )
-from btsmc.compare.replay import Replay, ReplayRecorder, build_plant, every_control_step, replay
-from btsmc.plants import PLANTS
+from btsmc.compare.replay import Replay, ReplayRecorder, every_control_step, replay
+from btsmc.plants import make_plant
 from btsmc.recorders.memory import MemoryRecorder
 from btsmc.scenario import Scenario
 from btsmc.sim import simulate
@@ -126,7 +127,7 @@ def measure_effects(
     def run(variant: tuple[str, tuple[tuple[str, Any], ...]]) -> Replay:
         if variant not in cache:
             name, options = variant
-            plant = build_plant(name, base, **dict(options))
+            plant = make_plant(base, name=name, **dict(options))
             cache[variant] = replay(base, plant, omega_sq, should_stop)
         return cache[variant]
 

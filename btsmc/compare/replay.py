@@ -2,29 +2,26 @@
 
 The closed-loop run of a scenario on one plant records the w_i^2 [rad^2/s^2] it applied at every
 control step (under `ideal` actuation these are (u1..u4) through Eq. 10, one to one, negative
-values included); a plant is then stepped with exactly that sequence, held over each control
-period as the simulation loop holds it (ZOH), with the scenario's disturbances, from the same
-initial state and hover rotor speeds as the loop starts a run.
+values included); a plant is then stepped with exactly that sequence by the same loop
+(`btsmc.loop.run` with a `RecordedCommand`): held over each control period (ZOH), with the
+scenario's disturbances, from the same initial state and hover rotor speeds.
 
-Disturbances replay exactly, noise included: the replay draws the scenario's DisturbanceSet once
-per physics step from the same seed, as the loop does.
+Disturbances replay exactly, noise included: the loop draws the scenario's DisturbanceSet once
+per physics step from the same seed.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-from btsmc.health import HealthError, check_state
-from btsmc.plants import PLANTS, AnalyticPlant, MujocoPlant, Plant
+from btsmc.loop import RecordedCommand, build, run
+from btsmc.plants import Plant
 from btsmc.recorders.base import RunInfo, RunSummary, Sample
 from btsmc.recorders.memory import MemoryRecorder
-from btsmc.scenario import LogSpec, Scenario
-from btsmc.sim import CHUNK_STEPS
-from btsmc.vehicle import load_model, vehicle_from_model
+from btsmc.scenario import Scenario
 
 
 class ReplayRecorder(MemoryRecorder):
@@ -50,24 +47,9 @@ class ReplayRecorder(MemoryRecorder):
 
 
 def every_control_step(scenario: Scenario) -> Scenario:
-    """The scenario with its log rate lifted, so that every control step is recorded (the
-    replay needs each applied command)."""
-    spec = scenario.spec.model_copy(update={"log": LogSpec(dir=scenario.spec.log.dir)})
-    return Scenario(spec, scenario.path, scenario.text, scenario.controller_params)
-
-
-def build_plant(name: str, scenario: Scenario, **options: Any) -> Plant:
-    """The plant `name` for the scenario's model, time step and actuation, with keyword options
-    of AnalyticPlant (gyro_sign, friction, euler_as_body_rates) or MujocoPlant (spin_rotors)."""
-    model = load_model(scenario.model_path)
-    if name == "mujoco":
-        return MujocoPlant(
-            model, scenario.timestep_s, ideal=scenario.actuation == "ideal", **options
-        )
-    if name == "analytic":
-        vehicle = vehicle_from_model(model, scenario.model_path)
-        return AnalyticPlant(vehicle, scenario.timestep_s, **options)
-    raise ValueError(f"unknown plant {name!r} (expected one of: {', '.join(PLANTS)})")
+    """The scenario with its log rate lifted (`log.rate` removed), so that every control step is
+    recorded (the replay needs each applied command)."""
+    return scenario.derive(**{"log.rate": None})
 
 
 @dataclass
@@ -89,35 +71,14 @@ def replay(
 ) -> Replay:
     """Step `plant` through the recorded w_i^2 (one row per control step) open loop.
 
-    A runaway (non-finite or past health.py's bounds) ends the replay early with status
+    A runaway (non-finite or past btsmc.health's bounds) ends the replay early with status
     'failed', `should_stop()` (checked every CHUNK_STEPS steps) with 'interrupted'; what was
     replayed up to then is kept."""
-    disturbances = scenario.disturbances()
-    hover = plant.vehicle.hover_speed_rad_s
-    state = plant.reset(scenario.initial_state(), (hover, hover, hover, hover))
-    dt = scenario.timestep_s
-    sub = scenario.control_substeps
-    commands = [tuple(row) for row in np.asarray(omega_sq, dtype=float).tolist()]
-    n_steps = min(scenario.n_steps, len(commands) * sub)
-    out = np.zeros((len(commands), 6))
-    t_out = np.zeros(len(commands))
-    status, message, k = "ok", "", 0
-    w = commands[0] if commands else (0.0, 0.0, 0.0, 0.0)
-    try:
-        for n in range(n_steps):
-            t = n * dt
-            if n % sub == 0:
-                k = n // sub
-                t_out[k] = t
-                px, py, _ = state.position
-                out[k] = (state.phi, state.theta, state.psi, state.z, px, py)
-                w = commands[k]
-                k += 1
-            state = plant.step(w, disturbances(t))  # type: ignore[arg-type]
-            check_state(state)
-            if should_stop is not None and n % CHUNK_STEPS == 0 and should_stop():
-                status, message = "interrupted", "stopped by a signal"
-                break
-    except HealthError as exc:
-        status, message = "failed", str(exc)
-    return Replay(t_out[:k], out[:k], status, message)
+    rig = build(
+        every_control_step(scenario),
+        plant=plant,
+        command=RecordedCommand(np.asarray(omega_sq, dtype=float)),
+    )
+    rec = ReplayRecorder()
+    result = run(rig, [rec], should_stop=should_stop)
+    return Replay(rec.t, rec.outputs(), result.status, result.message)
