@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -312,3 +313,30 @@ def test_cli_log_dir_that_is_a_file_is_bad_input(tmp_path):
     proc = run_cli("compare", str(sine_file(tmp_path)), "--log-dir", str(blocker))
     assert proc.returncode == 2 and proc.stdout == ""
     assert "--log-dir" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_study_is_the_whole_command_effects_figures_and_log(tmp_path):
+    from btsmc.compare import EFFECTS, study
+
+    scenario = load_scenario(sine_file(tmp_path, duration=0.15))
+    figs, logs = tmp_path / "figs", tmp_path / "logs"
+    counts: list[int] = []
+    comp = study(scenario, log_dir=logs, effects=True, figures=figs, progress=counts.append)
+    assert comp.status == "ok" and comp.stopped == ""
+    assert counts[-1] == 2 * scenario.n_steps  # one count over both closed-loop runs
+    assert list(comp.extra["effects"]) == [e.key for e in EFFECTS]
+    assert set(comp.extra["rotor_limits"]) == {"analytic", "mujoco"}
+    assert comp.extra["rotor_spin_closed_loop"]["status"] == "ok"
+    assert len(comp.extra["figures"]) == 3 + len(EFFECTS)
+    assert all(Path(f).is_file() for f in comp.extra["figures"])
+    assert comp.logs == [str(p) for p in logs.glob("*.mcap")] and comp.log == comp.logs[0]
+
+
+def test_a_study_stopped_in_the_comparison_says_so_and_keeps_its_log(tmp_path):
+    from btsmc.compare import study
+
+    scenario = load_scenario(sine_file(tmp_path, duration=0.15))
+    comp = study(scenario, log_dir=tmp_path, effects=True, should_stop=lambda: True)
+    assert comp.status == "interrupted" and comp.stopped == "comparison"
+    assert "effects" not in comp.extra and comp.open_loop == {}
+    assert len(comp.logs) == 1 and Path(comp.logs[0]).is_file()

@@ -199,17 +199,20 @@ def compare(
     the other plant.
 
     `log_recorders(plant)` gives the extra recorders (an MCAP writer) for that plant's run.
+    `progress(n)` hears of the physics steps of both closed-loop runs, counted together (up to
+    2 n_steps).
     `should_stop()` ends the comparison early (status 'interrupted', parts missing).
     """
     wall0 = time.perf_counter()
     base = every_control_step(scenario)
     closed: dict[str, RunResult] = {}
     recordings: dict[str, ReplayRecorder] = {}
-    for name in PLANTS:
+    for i, name in enumerate(PLANTS):
         s = base.with_overrides(plant=name)
         rec = ReplayRecorder()
         extra = list(log_recorders(name)) if log_recorders is not None else []
-        closed[name] = simulate(s, [rec, *extra], progress=progress, should_stop=should_stop)
+        counted = _offset(progress, i * base.n_steps) if progress is not None else None
+        closed[name] = simulate(s, [rec, *extra], progress=counted, should_stop=should_stop)
         recordings[name] = rec
         if closed[name].status == "interrupted":
             break
@@ -237,3 +240,8 @@ def compare(
         open_loop=open_loop,
         wall_s=time.perf_counter() - wall0,
     )
+
+
+def _offset(progress: Callable[[int], None], steps: int) -> Callable[[int], None]:
+    """`progress` told of `steps` more physics steps than it hears of (the runs before)."""
+    return lambda done: progress(steps + done)

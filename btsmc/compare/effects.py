@@ -228,8 +228,7 @@ def study(
     spinning rotors (`extra['effects']`, `['rotor_limits']`, `['rotor_spin_closed_loop']`),
     then write the figures into `figures` if given (`extra['figures']`).
 
-    `progress(n)` hears of the physics steps of both closed-loop runs, counted together
-    (0 to 2 n_steps). The study stops early, with what it has, when the comparison is interrupted or
+    `progress(n)`: as for `compare`. The study stops early, with what it has, when the comparison is interrupted or
     `should_stop()` holds after it (no effects then), or after the effects (no figures then).
     """
     from btsmc.compare.log import CompareLog
@@ -240,7 +239,7 @@ def study(
             scenario,
             log_recorders=compare_log.recorders if compare_log is not None else None,
             threshold=threshold,
-            progress=_both_runs(progress, scenario.n_steps) if progress is not None else None,
+            progress=progress,
             should_stop=should_stop,
         )
     finally:
@@ -267,16 +266,3 @@ def study(
 
         comp.extra["figures"] = [str(p) for p in comparison_figures(comp, results, figures)]
     return comp
-
-
-def _both_runs(progress: Callable[[int], None], n_steps: int) -> Callable[[int], None]:
-    """One count over both closed-loop runs: the second run's counts follow the first's."""
-    state = {"offset": 0, "last": 0}
-
-    def update(done: int) -> None:
-        if done < state["last"]:
-            state["offset"] += state["last"]
-        state["last"] = done
-        progress(min(state["offset"] + done, 2 * n_steps))
-
-    return update
