@@ -1,15 +1,24 @@
-"""`btsmc compare` (issue 5): the divergence numbers, the amplitude sweep, the CLI contract."""
+"""`btsmc compare`, the analytic model against MuJoCo: the divergence numbers, the amplitude sweep, the CLI contract."""
 
 from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
-from btsmc.amplitude_sweep import NoSineReference, Sweep, SweepRow, with_attitude_amplitude
-from btsmc.compare import DIVERGENCE_CHANNELS, divergence, rmse_relative_difference
+from btsmc.compare import (
+    DIVERGENCE_CHANNELS,
+    NoSineReference,
+    Sweep,
+    SweepRow,
+    divergence,
+    rmse_relative_difference,
+    with_attitude_amplitude,
+)
 from btsmc.scenario import SineRef, load_scenario
 from tests.conftest import run_cli, write_scenario
 
@@ -74,6 +83,9 @@ def test_amplitude_is_set_on_attitude_sines_only(tmp_path):
     assert refs.z == s.spec.references.z
     assert t.name == "cmp-sine-a0p05"
     assert t.references()(0.0).value[1] == pytest.approx(0.05)  # theta = 0.05 cos(0)
+    text = yaml.safe_load(t.text)  # the text describes the changed scenario
+    assert text["name"] == "cmp-sine-a0p05" and text["references"]["psi"]["amplitude"] == 0.05
+    assert text["references"]["z"] == {"type": "ramp", "slope": 0.2}
     step = load_scenario(write_scenario(tmp_path))
     with pytest.raises(NoSineReference):
         with_attitude_amplitude(step, 0.1)
@@ -208,15 +220,19 @@ def test_one_mcap_holds_both_runs_under_plant_prefixes(tmp_path):
     path = sine_file(tmp_path, duration=0.3)
     path.write_text(path.read_text() + "log: {rate: 100}\n")  # every 10th control step
     logs = tmp_path / "logs"
-    proc = run_cli("compare", str(path), "--json", "--log-dir", str(logs))
+    proc = run_cli("compare", str(path), "--json", "--log-dir", str(logs), "--controller", "smc")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     files = sorted(logs.glob("*.mcap"))
     assert [str(f) for f in files] == [out["log"]]
-    assert files[0].name.startswith("cmp-sine_pid_compare_ideal_")
+    assert files[0].name.startswith("cmp-sine_smc_compare_ideal_")
     assert run_prefixes(files[0]) == ["/mujoco", "/analytic"]  # PLANTS order
     for run in read_logs(files[0]):
         plant = run.prefix[1:]
+        # the metadata describes the run as logged: its plant, the --controller, the log rate
+        text = yaml.safe_load(run.info.scenario_text)
+        assert text["plant"] == plant and text["controller"]["type"] == "smc"
+        assert text["log"]["rate"] == 100 and run.info.sample_period_s == pytest.approx(0.01)
         assert len(run.data.t) == 30  # 300 control steps, logged at 100 Hz
         assert run.data.t[1] == pytest.approx(0.01)
         logged = run.summary_metrics["rmse"]
@@ -228,11 +244,11 @@ def test_compare_layout_is_the_single_layout_doubled_and_resolves_on_a_compare_l
     from mcap.reader import make_reader
     from mcap_ros1.decoder import DecoderFactory
 
-    from btsmc.compare_layout import COMPARE_LAYOUT, SINGLE_LAYOUT, compare_layout
+    from btsmc.compare.layout import COMPARE_LAYOUT, SINGLE_LAYOUT, compare_layout
 
     single = json.loads(SINGLE_LAYOUT.read_text(encoding="utf-8"))
     committed = json.loads(COMPARE_LAYOUT.read_text(encoding="utf-8"))
-    assert committed == compare_layout(single)  # regenerate: python -m btsmc.compare_layout
+    assert committed == compare_layout(single)  # regenerate: python -m btsmc.compare.layout
     paths = [
         p["value"]
         for pid, cfg in committed["configById"].items()
@@ -274,7 +290,8 @@ def _channels(path):
 
 
 def test_noisy_disturbances_replay_draw_for_draw(tmp_path):
-    from btsmc.compare import build_plant, compare, replay
+    from btsmc.compare import compare, replay
+    from btsmc.plants import make_plant
 
     path = sine_file(tmp_path, duration=0.3)
     path.write_text(
@@ -286,7 +303,7 @@ def test_noisy_disturbances_replay_draw_for_draw(tmp_path):
     for name in ("analytic", "mujoco"):
         rec = comp.recordings[name]
         assert np.abs(rec.disturbance[:, 1]).max() > 0.0  # the noise is there
-        r = replay(s, build_plant(name, s), rec.omega_sq)
+        r = replay(s, make_plant(s, name=name), rec.omega_sq)
         np.testing.assert_array_equal(r.outputs, rec.outputs())
 
 
@@ -296,3 +313,30 @@ def test_cli_log_dir_that_is_a_file_is_bad_input(tmp_path):
     proc = run_cli("compare", str(sine_file(tmp_path)), "--log-dir", str(blocker))
     assert proc.returncode == 2 and proc.stdout == ""
     assert "--log-dir" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_study_is_the_whole_command_effects_figures_and_log(tmp_path):
+    from btsmc.compare import EFFECTS, study
+
+    scenario = load_scenario(sine_file(tmp_path, duration=0.15))
+    figs, logs = tmp_path / "figs", tmp_path / "logs"
+    counts: list[int] = []
+    comp = study(scenario, log_dir=logs, effects=True, figures=figs, progress=counts.append)
+    assert comp.status == "ok" and comp.stopped == ""
+    assert counts[-1] == 2 * scenario.n_steps  # one count over both closed-loop runs
+    assert list(comp.extra["effects"]) == [e.key for e in EFFECTS]
+    assert set(comp.extra["rotor_limits"]) == {"analytic", "mujoco"}
+    assert comp.extra["rotor_spin_closed_loop"]["status"] == "ok"
+    assert len(comp.extra["figures"]) == 3 + len(EFFECTS)
+    assert all(Path(f).is_file() for f in comp.extra["figures"])
+    assert comp.logs == [str(p) for p in logs.glob("*.mcap")] and comp.log == comp.logs[0]
+
+
+def test_a_study_stopped_in_the_comparison_says_so_and_keeps_its_log(tmp_path):
+    from btsmc.compare import study
+
+    scenario = load_scenario(sine_file(tmp_path, duration=0.15))
+    comp = study(scenario, log_dir=tmp_path, effects=True, should_stop=lambda: True)
+    assert comp.status == "interrupted" and comp.stopped == "comparison"
+    assert "effects" not in comp.extra and comp.open_loop == {}
+    assert len(comp.logs) == 1 and Path(comp.logs[0]).is_file()
