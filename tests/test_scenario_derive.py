@@ -25,6 +25,11 @@ def test_derive_changes_revalidates_and_rewrites_the_text() -> None:
     assert text["duration"] == 0.5
     assert text["controller"]["params"]["k"] == 10.0
     assert derived.text.startswith(f"# derived from {STEP}")
+    twice = derived.derive(duration=0.25)
+    assert twice.text.splitlines()[:2] == [
+        derived.text.splitlines()[0],
+        f"# derived from {STEP}: duration=0.25",
+    ]
     # the base is untouched, and no change gives the same object
     assert base.duration_s == 20.0 and "k" not in base.data["controller"].get("params", {})
     assert base.derive() is base

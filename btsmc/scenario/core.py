@@ -69,7 +69,10 @@ class Scenario:
 
         origin = str(self.path) if self.path is not None else self.name
         said = ", ".join(f"{k}={v!r}" for k, v in changes.items())
-        text = f"# derived from {origin}: {said}\n" + yaml.safe_dump(data, sort_keys=False)
+        # a scenario derived from a derived one keeps the earlier changes' lines
+        earlier = [ln for ln in self.text.splitlines() if ln.startswith("# derived from ")]
+        header = "".join(f"{ln}\n" for ln in earlier) + f"# derived from {origin}: {said}\n"
+        text = header + yaml.safe_dump(data, sort_keys=False)
         return scenario_from_document(YamlDocument(data), origin, self.path, text)
 
     def with_overrides(
