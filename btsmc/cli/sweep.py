@@ -1,10 +1,11 @@
 """`btsmc sweep SWEEP.yaml`: run a Monte Carlo sweep in parallel, write its table and box plots.
 
 The same sweep file runs on the local process pool (all cores by default, `--jobs N`) or on Dask
-distributed (`--engine dask` starts a LocalCluster; `--cluster ADDRESS` uses an existing
-scheduler), and gives the same table. Outputs go to `--out DIR` (default logs/sweeps/NAME/):
-NAME.csv, one row per case sorted by case id, and NAME_rmse.png; with --mcap, one MCAP log per
-case under --log-dir (default DIR/mcap).
+distributed (`--engine dask` starts a LocalCluster on 127.0.0.1; `--cluster ADDRESS` uses an
+existing scheduler), and gives the same table. Outputs go to `--out DIR` (default
+logs/sweeps/NAME/): NAME.csv, one row per case sorted by case id, and NAME_rmse.png; with --mcap,
+one MCAP log per case under --log-dir (default DIR/mcap). Every finished case is written at once
+to DIR/results.jsonl; `--resume` runs only the cases missing there.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
 from btsmc.cli import common, signals
 from btsmc.scenario import ScenarioError
@@ -25,9 +27,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--engine",
-        choices=("pool", "dask"),
-        default="pool",
-        help="local process pool (default) or Dask distributed (a LocalCluster of --jobs workers)",
+        default=None,
+        metavar="ENGINE",
+        help="pool: local process pool (the default); dask: Dask distributed (a LocalCluster "
+        "of --jobs workers on 127.0.0.1, or --cluster); batch, where installed",
     )
     p.add_argument(
         "--cluster",
@@ -35,6 +38,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --engine dask)",
     )
     p.add_argument("--out", type=Path, help="output directory (default: logs/sweeps/NAME/)")
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="run only the cases missing from OUT/results.jsonl (an interrupted run of the "
+        "same sweep), then write the whole table",
+    )
     p.add_argument("--mcap", action="store_true", help="write one MCAP log per case")
     p.add_argument(
         "--log-dir",
@@ -54,10 +63,26 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from btsmc.sweep import default_out_dir, load_sweep, plot_rmse, run_sweep, write_table
+    from btsmc.sweep import (
+        Results,
+        ResumeError,
+        default_out_dir,
+        engine_names,
+        load_sweep,
+        plot_rmse,
+        run_sweep,
+        write_table,
+    )
 
     if args.jobs is not None and args.jobs < 1:
         raise common.BadInput([f"--jobs: must be >= 1, not {args.jobs}"])
+    engine = args.engine or ("dask" if args.cluster else "pool")
+    if engine not in engine_names():
+        raise common.BadInput(
+            [f"--engine: unknown engine {engine!r} (expected one of: {', '.join(engine_names())})"]
+        )
+    if engine == "pool" and args.cluster:
+        raise common.BadInput(["--cluster: runs on Dask, not with --engine pool"])
     try:
         sweep = load_sweep(Path(args.file))
     except ScenarioError as exc:
@@ -66,23 +91,56 @@ def main(args: argparse.Namespace) -> int:
         return _dry_run(sweep, args.json)
     out = args.out if args.out is not None else default_out_dir(sweep)
     mcap_dir = (args.log_dir or out / "mcap") if args.mcap or args.log_dir else None
+    results = Results(out)
+    try:
+        done = results.start(sweep, resume=args.resume)
+    except ResumeError as exc:
+        raise common.BadInput([str(exc)]) from None
+    if args.resume:
+        common.error(
+            f"{sweep.name}: resuming: {len(done)} of {len(sweep.tasks)} cases already in "
+            f"{results.path}, running {len(sweep.tasks) - len(done)}"
+        )
     bar = None
     if common.show_progress(args.json):
         from tqdm import tqdm
 
-        bar = tqdm(total=len(sweep.tasks), desc=sweep.name, unit="case", file=sys.stderr)
+        bar = tqdm(
+            total=len(sweep.tasks),
+            initial=len(done),
+            desc=sweep.name,
+            unit="case",
+            file=sys.stderr,
+        )
 
-    def on_row(row: dict) -> None:
+    def notice(line: str) -> None:
+        if bar is not None:
+            bar.write(f"{sweep.name}: {line}", file=sys.stderr)
+        else:
+            common.error(f"{sweep.name}: {line}")
+
+    def on_row(row: dict[str, Any]) -> None:
         if bar is not None:
             bar.update(1)
         if args.json:
             common.emit_json(row["_json"])
 
-    engine = "dask" if args.cluster else args.engine
     try:
         with signals.handled() as stop:
-            result = run_sweep(sweep, args.jobs, engine, args.cluster, mcap_dir, on_row, stop)
+            result = run_sweep(
+                sweep,
+                args.jobs,
+                engine,
+                args.cluster,
+                mcap_dir,
+                on_row,
+                stop,
+                results=results,
+                done=done,
+                notice=notice,
+            )
     finally:
+        results.close()
         if bar is not None:
             bar.close()
     write_table(result, out / f"{sweep.name}.csv")
@@ -92,8 +150,9 @@ def main(args: argparse.Namespace) -> int:
     if args.json:
         common.emit_json(summary)
     else:
+        resumed = f", {summary['resumed']} resumed" if summary["resumed"] else ""
         print(
-            f"{sweep.name}: {summary['cases']} cases ({summary['failed']} failed) on "
+            f"{sweep.name}: {summary['cases']} cases ({summary['failed']} failed{resumed}) on "
             f"{summary['engine']} with {summary['workers']} workers in {summary['wall_s']:.2f} s: "
             f"{summary['cases_per_min']:.1f} cases/min, {summary['steps_per_s']:.0f} steps/s",
             flush=True,
@@ -101,6 +160,9 @@ def main(args: argparse.Namespace) -> int:
         print(f"table: {summary['table']}")
         if summary["plot"]:
             print(f"plot: {summary['plot']}")
+    if result.retried:
+        shown = ", ".join(f"{c} ({n}x)" for c, n in sorted(result.retried.items()))
+        common.error(f"{args.file}: re-ran after their worker died: case {shown}")
     for row in result.rows:
         if row["status"] != "ok":
             common.error(f"{args.file}: case {row['case']} {row['status']}: {row['message']}")
@@ -112,7 +174,7 @@ def main(args: argparse.Namespace) -> int:
     return common.EXIT_RUN_FAILED if result.failed else common.EXIT_OK
 
 
-def _dry_run(sweep, json_mode: bool) -> int:  # type: ignore[no-untyped-def]
+def _dry_run(sweep: Any, json_mode: bool) -> int:
     if json_mode:
         for t in sweep.tasks:
             common.emit_json({"case": t.case, "params": t.values})

@@ -1,0 +1,151 @@
+"""A sweep's outcome: its rows, the table's columns, the CSV and the RMSE box plots.
+
+The table is sorted by case id and holds nothing that depends on the machine (no wall times), so
+the same file gives the same table, on any engine and after any number of resumes.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from btsmc import CHANNELS
+from btsmc.sweep.cases import Sweep, show_value
+from btsmc.vehicle import PROJECT_ROOT
+
+RESOLVED_COLUMNS = (
+    "scenario",
+    "plant",
+    "actuation",
+    "controller",
+    "seed",
+    "mass_kg",
+    "inertia_x_kgm2",
+    "inertia_y_kgm2",
+    "inertia_z_kgm2",
+    "translational_drag_z",
+    "rotational_drag_z",
+    "status",
+    "steps",
+    "message",
+)
+
+
+@dataclass
+class SweepResult:
+    """The outcome of a sweep: rows in case order and where the outputs went."""
+
+    name: str
+    rows: list[dict[str, Any]]
+    columns: list[str]
+    wall_s: float
+    engine: str
+    workers: int
+    table: Path | None = None
+    plot: Path | None = None
+    resumed: frozenset[int] = frozenset()
+    """case ids whose rows come from an earlier, interrupted run of the sweep (`--resume`)"""
+    retried: dict[int, int] = field(default_factory=dict)
+    """case id -> how many times its worker process died running it (it was run again)"""
+    dashboard: str | None = None
+    """the Dask dashboard's address, when the sweep started a local cluster that has one"""
+
+    @property
+    def steps(self) -> int:
+        return sum(int(r["steps"]) for r in self.rows)
+
+    @property
+    def failed(self) -> int:
+        return sum(1 for r in self.rows if r["status"] != "ok")
+
+    def summary(self) -> dict[str, Any]:
+        """The --json summary. Rates count only the cases this run ran (not the resumed ones)."""
+        wall = max(self.wall_s, 1e-9)
+        ran = [r for r in self.rows if r["case"] not in self.resumed]
+        ran_steps = sum(int(r["steps"]) for r in ran)
+        return {
+            "sweep": self.name,
+            "cases": len(self.rows),
+            "failed": self.failed,
+            "engine": self.engine,
+            "workers": self.workers,
+            "steps": self.steps,
+            "wall_s": round(self.wall_s, 3),
+            "cases_per_min": round(60.0 * len(ran) / wall, 3),
+            "steps_per_s": round(ran_steps / wall, 1),
+            "table": str(self.table) if self.table else None,
+            "plot": str(self.plot) if self.plot else None,
+            "resumed": len(self.resumed),
+            "retried": [{"case": c, "worker_deaths": n} for c, n in sorted(self.retried.items())],
+        }
+
+
+def table_columns(sweep: Sweep, rows: Sequence[dict[str, Any]]) -> list[str]:
+    """case, the varied parameters, the resolved case, status, then every metric (`rmse.phi`,
+    ...) that any row has, in the order the metrics give them (rows in case order)."""
+    fixed = ["case", *sweep.keys, *(c for c in RESOLVED_COLUMNS if c not in sweep.keys)]
+    metrics: dict[str, None] = {}
+    for row in rows:
+        for key in row:
+            if key not in metrics and key not in fixed and not key.startswith("_"):
+                metrics[key] = None
+    return [*fixed, *metrics]
+
+
+def write_table(result: SweepResult, path: Path) -> Path:
+    """The table as CSV: one row per case, sorted by case id; floats at full precision."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(result.columns)
+        for row in result.rows:
+            w.writerow([show_value(row.get(c)) for c in result.columns])
+    result.table = path
+    return path
+
+
+def read_table(path: Path) -> list[dict[str, str]]:
+    """The CSV table back as rows of strings."""
+    with path.open(encoding="utf-8", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def plot_rmse(result: SweepResult, path: Path) -> Path | None:
+    """Box plots of RMSE per channel, one box per controller (per plant/actuation when varied)."""
+    ok = [r for r in result.rows if r["status"] == "ok"]
+    if not ok:
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    varied = [k for k in ("plant", "actuation") if len({r[k] for r in ok}) > 1]
+
+    def group(r: dict[str, Any]) -> str:
+        return "/".join([r["controller"], *(r[k] for k in varied)])
+
+    groups = sorted({group(r) for r in ok})
+    units = {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m"}
+    fig, axes = plt.subplots(1, 4, figsize=(4 + 2.2 * len(groups) * 1.2, 3.6), squeeze=False)
+    for ax, c in zip(axes[0], CHANNELS, strict=True):
+        data = [[r[f"rmse.{c}"] for r in ok if group(r) == g] for g in groups]
+        ax.boxplot(data)
+        ax.set_xticks(range(1, len(groups) + 1), groups, rotation=30 if len(groups) > 3 else 0)
+        ax.set_title(f"RMSE {c} [{units[c]}]")
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.suptitle(f"{result.name}: {len(ok)} cases")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    result.plot = path
+    return path
+
+
+def default_out_dir(sweep: Sweep) -> Path:
+    """logs/sweeps/<name>/ of the project."""
+    return PROJECT_ROOT / "logs" / "sweeps" / sweep.name

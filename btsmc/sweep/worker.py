@@ -1,0 +1,98 @@
+"""Running one case, wherever it runs (this process, a pool worker, a Dask worker): its table row.
+
+A row is a flat mapping: `case`, the varied parameters, the resolved case, `status`, `steps`,
+`message`, then every metric as `metric.channel`. Keys starting with `_` are not columns:
+`_json` is the case's `--json` object and `_wall_s` its wall time.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from btsmc.sweep.cases import CaseTask, case_scenario
+from btsmc.variants import make_variant
+
+
+@lru_cache(maxsize=8)
+def _nominal_vehicle(model_path: str) -> Any:
+    return make_variant(model_path, {}).vehicle
+
+
+def error_row(task: CaseTask, message: str) -> dict[str, Any]:
+    """The row of a case that did not run to a result: status 'error' and why."""
+    return {
+        "case": task.case,
+        **task.values,
+        "status": "error",
+        "steps": 0,
+        "message": message,
+        "_json": {
+            "case": task.case,
+            "params": task.values,
+            "status": "error",
+            "message": message,
+        },
+        "_wall_s": 0.0,
+    }
+
+
+def run_case(task: CaseTask) -> dict[str, Any]:
+    """Run one case; the table row: case, parameters, resolved vehicle, status, metrics.
+
+    A case that raises (a bug, not a numeric fault: those end as status 'failed') becomes a row
+    with status 'error' and the exception as its message, so one bad case never loses the rest.
+    """
+    try:
+        return _run_case(task)
+    except Exception as exc:  # reported in the row and by the CLI (exit 1)
+        return error_row(task, f"{type(exc).__name__}: {exc}".splitlines()[0])
+
+
+def _run_case(task: CaseTask) -> dict[str, Any]:
+    from btsmc.sim import simulate
+
+    scenario = case_scenario(task.scenario_data, task.label, Path(task.base_path))
+    variant = make_variant(scenario.model_path, task.vehicle)
+    nominal = (
+        _nominal_vehicle(str(scenario.model_path)) if task.controller_model == "nominal" else None
+    )
+    recorders = []
+    log = None
+    if task.mcap_dir is not None:
+        from btsmc.recorders.mcap import McapRecorder, log_file_name
+
+        log_path = Path(task.mcap_dir) / log_file_name(scenario)
+        log_path.parent.mkdir(parents=True, exist_ok=True)
+        recorders.append(McapRecorder(log_path, compression=scenario.log_compression))
+        log = str(log_path)
+    result = simulate(scenario, recorders, model=variant.model, controller_vehicle=nominal)
+    result.log = str(recorders[0].path) if recorders else log  # the name taken (maybe '-1')
+    v = variant.vehicle
+    row: dict[str, Any] = {"case": task.case}
+    row.update(task.values)
+    row.update(
+        {
+            "scenario": scenario.name,
+            "plant": scenario.plant,
+            "actuation": scenario.actuation,
+            "controller": scenario.controller,
+            "seed": scenario.seed,
+            "mass_kg": v.mass_kg,
+            "inertia_x_kgm2": v.inertia_kgm2[0],
+            "inertia_y_kgm2": v.inertia_kgm2[1],
+            "inertia_z_kgm2": v.inertia_kgm2[2],
+            "translational_drag_z": v.translational_drag[2],
+            "rotational_drag_z": v.rotational_drag[2],
+            "status": result.status,
+            "steps": result.steps,
+            "message": result.message,
+        }
+    )
+    for metric, values in result.metrics.items():
+        for key, value in values.items():
+            row[f"{metric}.{key}"] = value
+    row["_json"] = {**result.as_json(), "case": task.case, "params": task.values}
+    row["_wall_s"] = result.wall_s
+    return row
