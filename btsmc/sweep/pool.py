@@ -39,11 +39,11 @@ def _watch_parent(parent_pid: int) -> None:
             os._exit(0)
 
 
-def serve(conn: Connection, parent_pid: int) -> None:
+def serve(conn: Connection) -> None:
     """A worker's life: receive a case, send its row back, until told to stop (None) or the
     parent is gone. Never prints a traceback: a case that raises is an error row already."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True).start()
+    threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
     from btsmc.sweep.worker import run_case
 
     try:
@@ -73,14 +73,15 @@ class _Worker:
 
     def __init__(self, ctx: Any) -> None:
         self.conn, child = ctx.Pipe(duplex=True)
-        self.process = ctx.Process(target=serve, args=(child, os.getpid()), daemon=True)
+        self.process = ctx.Process(target=serve, args=(child,), daemon=True)
         self.process.start()
         child.close()
         self.task: CaseTask | None = None
 
     def give(self, task: CaseTask) -> None:
         self.task = task
-        self.conn.send(task)
+        with contextlib.suppress(OSError):  # died just now: its sentinel tells, the case re-runs
+            self.conn.send(task)
 
     def stop(self) -> None:
         with contextlib.suppress(OSError):
@@ -115,9 +116,14 @@ def run_pool(
         while True:
             if queue and not should_stop():
                 for i, w in enumerate(slots):
-                    if queue and (w is None or w.task is None):
-                        if w is None:
-                            w = slots[i] = _Worker(ctx)
+                    if not queue:
+                        break
+                    if w is not None and w.task is None and not w.process.is_alive():
+                        w.kill()  # died between cases: nothing lost
+                        w = slots[i] = None
+                    if w is None:
+                        w = slots[i] = _Worker(ctx)
+                    if w.task is None:
                         w.give(queue.popleft())
             busy = [w for w in slots if w is not None and w.task is not None]
             if not busy:
