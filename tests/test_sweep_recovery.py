@@ -128,3 +128,26 @@ def test_resume_of_a_changed_sweep_is_refused(tmp_path):
     assert len(lines) == 1, lines
     assert lines[0].startswith(f"{sweep}: --resume:") and "has changed" in lines[0]
     assert len(read_table(tmp_path / "o" / "r.csv")) == 2  # the earlier table is untouched
+
+
+def die_on_case_1(task):  # type: ignore[no-untyped-def]
+    """What a worker runs in the next test: case 1 kills its own process, as a crash would."""
+    if task.case == 1:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return {"case": task.case, "status": "ok", "steps": 0, "message": ""}
+
+
+def test_a_case_that_kills_its_worker_every_time_becomes_an_error_row(tmp_path):
+    from btsmc.sweep import load_sweep
+    from btsmc.sweep.pool import MAX_ATTEMPTS, run_pool
+
+    tasks = load_sweep(write(tmp_path, SWEEP.replace(f"samples: {CASES}", "samples: 4"))).tasks
+    rows, notices = [], []
+    deaths = run_pool(tasks, 2, rows.append, lambda: False, notices.append, run=die_on_case_1)
+    assert deaths == {1: MAX_ATTEMPTS}
+    by_case = {r["case"]: r for r in rows}
+    assert sorted(by_case) == [0, 1, 2, 3] and len(rows) == 4
+    assert by_case[1]["status"] == "error"
+    assert by_case[1]["message"] == f"worker process died {MAX_ATTEMPTS} times (killed by SIGKILL)"
+    assert [by_case[c]["status"] for c in (0, 2, 3)] == ["ok"] * 3
+    assert len(notices) == MAX_ATTEMPTS

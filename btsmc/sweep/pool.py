@@ -19,12 +19,14 @@ import os
 import signal
 import threading
 import time
+import warnings
 from collections import deque
 from collections.abc import Callable, Sequence
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
 from btsmc.sweep.cases import CaseTask
+from btsmc.sweep.worker import run_case
 
 MAX_ATTEMPTS = 3
 """a case whose worker process dies this many times becomes an `error` row"""
@@ -39,19 +41,17 @@ def _watch_parent(parent_pid: int) -> None:
             os._exit(0)
 
 
-def serve(conn: Connection) -> None:
+def serve(conn: Connection, run: Callable[[CaseTask], dict[str, Any]]) -> None:
     """A worker's life: receive a case, send its row back, until told to stop (None) or the
     parent is gone. Never prints a traceback: a case that raises is an error row already."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
-    from btsmc.sweep.worker import run_case
-
     try:
         while True:
             task = conn.recv()
             if task is None:
                 return
-            conn.send(run_case(task))
+            conn.send(run(task))
     except (EOFError, OSError):
         return  # the parent closed the pipe or went away
 
@@ -71,9 +71,9 @@ def how_it_ended(exitcode: int | None) -> str:
 class _Worker:
     """One worker process, its end of the pipe and the case it is running."""
 
-    def __init__(self, ctx: Any) -> None:
+    def __init__(self, ctx: Any, run: Callable[[CaseTask], dict[str, Any]]) -> None:
         self.conn, child = ctx.Pipe(duplex=True)
-        self.process = ctx.Process(target=serve, args=(child,), daemon=True)
+        self.process = ctx.Process(target=serve, args=(child, run), daemon=True)
         self.process.start()
         child.close()
         self.task: CaseTask | None = None
@@ -100,14 +100,32 @@ def run_pool(
     on_result: Callable[[dict[str, Any]], None],
     should_stop: Callable[[], bool],
     notice: Callable[[str], None],
+    run: Callable[[CaseTask], dict[str, Any]] = run_case,
 ) -> dict[int, int]:
     """Run `tasks` on `jobs` worker processes, calling `on_result(row)` as each case finishes.
 
+    `run` is what a worker calls on each case (a module-level function: workers import it).
     Once `should_stop()` is true no further case starts; the running ones finish. Returns the
     cases that were run again after their worker died: case id -> worker deaths."""
+    ctx = mp.get_context("spawn")
+    with warnings.catch_warnings():
+        # a killed resource tracker is relaunched with a warning: the pool registers nothing
+        # with it (pipes, no named semaphores), so nothing can leak
+        warnings.filterwarnings("ignore", "resource_tracker: process died", UserWarning)
+        return _run(ctx, tasks, jobs, on_result, should_stop, notice, run)
+
+
+def _run(
+    ctx: Any,
+    tasks: Sequence[CaseTask],
+    jobs: int,
+    on_result: Callable[[dict[str, Any]], None],
+    should_stop: Callable[[], bool],
+    notice: Callable[[str], None],
+    run: Callable[[CaseTask], dict[str, Any]],
+) -> dict[int, int]:
     from btsmc.sweep.worker import error_row
 
-    ctx = mp.get_context("spawn")
     queue = deque(tasks)
     slots: list[_Worker | None] = [None] * min(jobs, len(tasks))
     deaths: dict[int, int] = {}
@@ -122,7 +140,7 @@ def run_pool(
                         w.kill()  # died between cases: nothing lost
                         w = slots[i] = None
                     if w is None:
-                        w = slots[i] = _Worker(ctx)
+                        w = slots[i] = _Worker(ctx, run)
                     if w.task is None:
                         w.give(queue.popleft())
             busy = [w for w in slots if w is not None and w.task is not None]
