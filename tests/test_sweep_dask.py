@@ -6,6 +6,8 @@ this test starts) and must give the very table the local process pool gives.
 
 from __future__ import annotations
 
+import importlib.util
+
 import pytest
 
 from btsmc.sweep import load_sweep, run_sweep, write_table
@@ -34,7 +36,11 @@ seed: 3
 @pytest.fixture(scope="module")
 def cluster():
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address="127.0.0.1:0",
     ) as c:
         yield c
 
@@ -71,3 +77,58 @@ def test_engine_dask_starts_its_own_local_cluster(tmp_path):
     write_table(in_process, tmp_path / "b.csv")
     assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()
     assert [r["status"] for r in on_dask.rows] == ["ok"] * 4
+
+
+def test_local_cluster_listens_on_loopback_and_survives_a_killed_worker(tmp_path):
+    """Scheduler, nannies, workers and dashboard bind 127.0.0.1 only; a worker killed with
+    SIGKILL mid-sweep costs no case, and the sweep says which cases ran again."""
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    import psutil
+
+    cases = 40
+    sweep = tmp_path / "d.yaml"
+    sweep.write_text(
+        SWEEP.replace("duration: 1.0", "duration: 0.2")
+        .replace("samples: 2", f"samples: {cases // 2}")
+        .replace("plant: [mujoco, analytic]", "plant: [analytic, mujoco]")
+    )
+    args = ["sweep", str(sweep), "--engine", "dask", "--jobs", "2", "--json", "--no-plot"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "btsmc", *args, "--out", str(tmp_path / "o")],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={k: v for k, v in os.environ.items() if k != "BTSMC_DEBUG"},
+    )
+    first = json.loads(proc.stdout.readline())  # a case has finished: the cluster is up
+    tree = [psutil.Process(proc.pid), *psutil.Process(proc.pid).children(recursive=True)]
+    listening = [
+        c.laddr
+        for p in tree
+        for c in p.net_connections(kind="inet")
+        if c.status == psutil.CONN_LISTEN
+    ]
+    assert len(listening) >= 4  # scheduler, dashboard, two workers at least
+    assert {a.ip for a in listening} == {"127.0.0.1"}, listening
+    workers = [p for p in tree[1:] if any("spawn_main" in x for x in p.cmdline())]
+    assert len(workers) == 2
+    workers[0].send_signal(signal.SIGKILL)
+    rest, err = proc.stdout.read(), proc.stderr.read()
+    assert proc.wait(timeout=300) == 0, err
+    summary = json.loads(rest.splitlines()[-1])
+    assert summary["cases"] == cases and summary["failed"] == 0 and "case" in first
+    assert summary["retried"], err
+    assert "re-ran after their worker died" in err
+    dashboard = [x for x in err.splitlines() if "dask dashboard: " in x]
+    if importlib.util.find_spec("bokeh") is not None:
+        assert len(dashboard) == 1 and "dask dashboard: http://127.0.0.1:" in dashboard[0]
+        port = int(dashboard[0].rsplit(":", 1)[1].split("/")[0])
+        assert port in {a.port for a in listening}
+    assert "Traceback" not in err
+    assert len((tmp_path / "o" / "d.csv").read_text().splitlines()) == 1 + cases

@@ -189,7 +189,7 @@ class DaskEngine:
                     break
             self.retried = _suspicious(client, task_of)
             for case, n in sorted(self.retried.items()):
-                self.notice(f"case {case}: its dask worker died {n} times; the scheduler re-ran it")
+                self.notice(f"case {case}: was on a dask worker that died ({n}x); it ran again")
         finally:
             client.close()
             if local is not None:
