@@ -126,7 +126,7 @@ def test_resume_of_a_changed_sweep_is_refused(tmp_path):
     assert again.returncode == 2, again.stdout + again.stderr
     lines = again.stderr.strip().splitlines()
     assert len(lines) == 1, lines
-    assert lines[0].startswith(f"{sweep}: --resume:") and "has changed" in lines[0]
+    assert lines[0].startswith(f"{sweep}: --resume:") and "has changed since" in lines[0]
     assert len(read_table(tmp_path / "o" / "r.csv")) == 2  # the earlier table is untouched
 
 

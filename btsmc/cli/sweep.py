@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 from btsmc.cli import common, signals
-from btsmc.scenario import ScenarioError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -65,7 +64,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def main(args: argparse.Namespace) -> int:
     from btsmc.sweep import (
         Results,
-        ResumeError,
         default_out_dir,
         engine_names,
         load_sweep,
@@ -83,19 +81,13 @@ def main(args: argparse.Namespace) -> int:
         )
     if engine == "pool" and args.cluster:
         raise common.BadInput(["--cluster: runs on Dask, not with --engine pool"])
-    try:
-        sweep = load_sweep(Path(args.file))
-    except ScenarioError as exc:
-        raise common.BadInput([str(exc)]) from None
+    sweep = load_sweep(Path(args.file))  # bad input: InputError, one line, exit 2
     if args.dry_run:
         return _dry_run(sweep, args.json)
     out = args.out if args.out is not None else default_out_dir(sweep)
     mcap_dir = (args.log_dir or out / "mcap") if args.mcap or args.log_dir else None
     results = Results(out)
-    try:
-        done = results.start(sweep, resume=args.resume)
-    except ResumeError as exc:
-        raise common.BadInput([str(exc)]) from None
+    done = results.start(sweep, resume=args.resume)  # ResumeError: another sweep's results
     if args.resume:
         common.error(
             f"{sweep.name}: resuming: {len(done)} of {len(sweep.tasks)} cases already in "

@@ -9,6 +9,7 @@ The table is sorted by case id and nothing in it depends on the machine (no wall
 same file gives the same table on any engine, on one core or many, resumed or not.
 """
 
+from btsmc.scenario import parse_path, set_path
 from btsmc.sweep.cases import (
     CaseKeyError,
     CaseTask,
@@ -18,12 +19,11 @@ from btsmc.sweep.cases import (
     load_sweep,
     scale_disturbances,
     scenario_with,
-    set_path,
 )
 from btsmc.sweep.engines import ENGINES, Engine, engine_names, get_engine, register_engine
 from btsmc.sweep.results import Results, ResumeError, read_results
 from btsmc.sweep.run import run_sweep
-from btsmc.sweep.spec import DISTRIBUTIONS, MAX_CASES, SweepSpec, parse_path
+from btsmc.sweep.spec import DISTRIBUTIONS, MAX_CASES, SweepSpec
 from btsmc.sweep.table import (
     RESOLVED_COLUMNS,
     SweepResult,

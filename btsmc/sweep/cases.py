@@ -19,17 +19,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from btsmc import CHANNELS
-from btsmc.controllers import CONTROLLERS
-from btsmc.scenario import Scenario, ScenarioError, scenario_from_document
-from btsmc.sweep.spec import (
-    DISTURBANCE_SCALE,
-    VEHICLE_PREFIX,
-    SweepSpec,
-    parse_path,
-    read_spec,
-    varied_keys,
-)
+from btsmc.registry import CONTROLLERS
+from btsmc.scenario import Scenario, ScenarioError, scenario_from_document, set_path
+from btsmc.sweep.spec import DISTURBANCE_SCALE, VEHICLE_PREFIX, SweepSpec, read_spec, varied_keys
 from btsmc.variants import VariantError, make_variant
 from btsmc.yaml_source import YamlDocument, read_yaml
 
@@ -96,42 +88,6 @@ class CaseKeyError(ValueError):
     def __init__(self, key: str, message: str) -> None:
         super().__init__(message)
         self.key = key
-
-
-def set_path(data: dict[str, Any], key: str, value: Any) -> None:
-    """Set the scenario field at dotted `key` in the raw scenario mapping `data`.
-
-    Missing mappings on the way are created. A per-channel controller parameter written as a
-    plain number in the base (`k: 100`) becomes a mapping when one channel is set (`k.phi`)."""
-    parts = parse_path(key)
-    node: Any = data
-    for i, part in enumerate(parts[:-1]):
-        nxt = parts[i + 1]
-        if isinstance(part, int):
-            if not isinstance(node, list) or part >= len(node):
-                size = len(node) if isinstance(node, list) else 0
-                raise ValueError(f"{key}: the base has {size} entries there, no [{part}]")
-            child = node[part]
-        else:
-            if not isinstance(node, dict):
-                raise ValueError(f"{key}: {part!r} is not inside a mapping")
-            child = node.get(part)
-            if child is None:
-                child = [] if isinstance(nxt, int) else {}
-                node[part] = child
-        if isinstance(nxt, str) and nxt in CHANNELS and isinstance(child, int | float):
-            child = {c: child for c in CHANNELS}
-            node[part] = child
-        node = child
-    last = parts[-1]
-    if isinstance(last, int):
-        if not isinstance(node, list) or last >= len(node):
-            raise ValueError(f"{key}: the base has no entry [{last}] there")
-        node[last] = value
-    else:
-        if not isinstance(node, dict):
-            raise ValueError(f"{key}: the field above {last!r} is not a mapping")
-        node[last] = value
 
 
 def scale_disturbances(data: dict[str, Any], factor: float) -> None:
@@ -274,10 +230,9 @@ def _case_error(
 
 
 def scenario_with(path: Path | str, changes: Mapping[str, Any]) -> Scenario:
-    """The scenario file at `path` with scenario fields changed by dotted path (validated)."""
-    path = Path(path).resolve()
-    data = read_yaml(path).data
-    for key, value in changes.items():
-        set_path(data, key, value)
-    text = yaml.safe_dump(data, sort_keys=False)
-    return scenario_from_document(YamlDocument(data), str(path), path, text)
+    """The scenario file at `path` with scenario fields changed by dotted path (validated).
+
+    Built with `Scenario.derive`, so its text (a log's metadata) describes the changed run."""
+    from btsmc.scenario import load_scenario
+
+    return load_scenario(Path(path).resolve()).derive(**changes)

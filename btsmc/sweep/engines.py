@@ -27,6 +27,7 @@ import os
 from collections.abc import Callable, Sequence
 from typing import Any, Protocol
 
+from btsmc.registry import Registry, UnknownName
 from btsmc.sweep.cases import CaseTask
 from btsmc.sweep.pool import MAX_ATTEMPTS, run_pool
 from btsmc.sweep.worker import error_row, run_case
@@ -49,7 +50,7 @@ class Engine(Protocol):
 
 
 EngineFactory = Callable[..., Engine]
-ENGINES: dict[str, EngineFactory] = {}
+ENGINES: Registry[EngineFactory] = Registry("engine")
 PLUGINS = {"batch": "btsmc.batch"}
 """engine name -> the module that registers it (imported on first use)"""
 
@@ -57,11 +58,7 @@ PLUGINS = {"batch": "btsmc.batch"}
 def register_engine(name: str) -> Callable[[EngineFactory], EngineFactory]:
     """Class decorator: make an engine available to `get_engine` and `--engine` by name."""
 
-    def add(factory: EngineFactory) -> EngineFactory:
-        ENGINES[name] = factory
-        return factory
-
-    return add
+    return ENGINES.add(name)
 
 
 def engine_names() -> tuple[str, ...]:
@@ -82,8 +79,8 @@ def get_engine(name: str) -> EngineFactory:
     if name not in ENGINES and name in PLUGINS and _installed(PLUGINS[name]):
         importlib.import_module(PLUGINS[name])
     if name not in ENGINES:
-        raise KeyError(f"unknown engine {name!r} (expected one of: {', '.join(engine_names())})")
-    return ENGINES[name]
+        raise UnknownName("engine", name, engine_names())
+    return ENGINES.get(name)
 
 
 def _quiet(message: str) -> None:

@@ -20,13 +20,14 @@ import os
 from pathlib import Path
 from typing import IO, Any
 
+from btsmc.errors import InputError
 from btsmc.sweep.cases import Sweep
 
 RESULTS_FILE = "results.jsonl"
 STATE_FILE = "sweep.json"
 
 
-class ResumeError(ValueError):
+class ResumeError(InputError):
     """`--resume` of results that belong to another sweep (bad input: one line, exit 2)."""
 
 
@@ -82,12 +83,13 @@ class Results:
             except (OSError, ValueError):
                 stored = {}
             if not isinstance(stored, dict) or stored.get("fingerprint") != mark:
+                was = stored if isinstance(stored, dict) else {}
                 raise ResumeError(
-                    f"{sweep.path}: --resume: {self.state} records a different sweep "
-                    f"({stored.get('file', '?') if isinstance(stored, dict) else '?'}, "
-                    f"{stored.get('cases', '?') if isinstance(stored, dict) else '?'} cases): "
-                    "the sweep or its base scenario has changed since; run without --resume "
-                    "to start again, or use another --out"
+                    str(sweep.path),
+                    f"{self.state} records another sweep ({was.get('file', '?')}, "
+                    f"{was.get('cases', '?')} cases): the sweep or its base scenario has changed "
+                    "since; run without --resume to start again, or use another --out",
+                    field="--resume",
                 )
             done = {c: r for c, r in read_results(self.path).items() if c < len(sweep.tasks)}
         state = {

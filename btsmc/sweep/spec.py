@@ -9,19 +9,18 @@ from __future__ import annotations
 
 import copy
 import math
-import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
-from btsmc.controllers import CONTROLLERS
-from btsmc.scenario import ScenarioError, _describe, _dotted
+from btsmc.errors import STRICT
+from btsmc.registry import CONTROLLERS
+from btsmc.scenario import ScenarioError, describe_error, dotted, parse_path
 from btsmc.variants import VEHICLE_PARAMETERS
 from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
 
-STRICT = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
 MAX_CASES = 1_000_000
 VEHICLE_PREFIX = "vehicle."
 DISTURBANCE_SCALE = "disturbance_scale"
@@ -142,14 +141,14 @@ def read_spec(path: Path) -> tuple[SweepSpec, YamlDocument]:
     try:
         doc = read_yaml(path)
     except SourceError as exc:
-        raise ScenarioError(file, exc.message, exc.line, _dotted(list(exc.path))) from None
+        raise ScenarioError(file, exc.message, exc.line, dotted(list(exc.path))) from None
     if not isinstance(doc.data, dict):
         raise ScenarioError(file, "a sweep file must be a mapping of keys", 1)
     try:
         spec = SweepSpec.model_validate(doc.data)
     except ValidationError as exc:
         err = exc.errors(include_url=False)[0]
-        where, message = _describe(err, doc.data)
+        where, message = describe_error(err, doc.data)
         if err["type"] == "union_tag_invalid":
             message = (
                 f"unknown distribution {err.get('ctx', {}).get('tag')!r} "
@@ -158,7 +157,7 @@ def read_spec(path: Path) -> tuple[SweepSpec, YamlDocument]:
             where = [*where[:-1], "distribution"]
         elif err["type"] == "union_tag_not_found":
             where, message = [*where[:-1], "distribution"], "missing required key 'distribution'"
-        raise ScenarioError(file, message, doc.line_of(tuple(where)), _dotted(where)) from None
+        raise ScenarioError(file, message, doc.line_of(tuple(where)), dotted(where)) from None
     return spec, doc
 
 
@@ -189,28 +188,7 @@ def varied_keys(spec: SweepSpec, doc: YamlDocument, file: str, base_controller: 
     return keys
 
 
-# --- parameter paths ---------------------------------------------------------------------------
-
-_TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
-
-
-def parse_path(key: str) -> list[str | int]:
-    """`disturbances[0].magnitude` -> ['disturbances', 0, 'magnitude']; ValueError if malformed."""
-    parts: list[str | int] = []
-    pos = 0
-    while pos < len(key):
-        if parts and key[pos] == ".":
-            pos += 1
-        m = _TOKEN.match(key, pos)
-        if m is None or (m.group(1) is not None and parts and key[pos - 1] != "."):
-            raise ValueError(
-                f"{key!r} is not a parameter path (like controller.params.k or disturbances[0].magnitude)"
-            )
-        parts.append(m.group(1) if m.group(1) is not None else int(m.group(2)))
-        pos = m.end()
-    if not parts or not isinstance(parts[0], str):
-        raise ValueError(f"{key!r} is not a parameter path")
-    return parts
+# --- parameter names ---------------------------------------------------------------------------
 
 
 def check_key(key: str, spec: SweepSpec, base_type: str) -> str | None:
