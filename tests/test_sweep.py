@@ -10,6 +10,7 @@ import math
 from pathlib import Path
 
 import pytest
+import yaml
 from mcap.reader import make_reader
 
 from btsmc.plants import plant_from_model
@@ -78,6 +79,13 @@ def test_a_case_without_changes_reproduces_the_single_run(tmp_path):
         )
         for c in ("phi", "theta", "psi", "z"):
             assert row[f"rmse.{c}"] == alone.metrics["rmse"][c]
+        said = yaml.safe_load(alone_text(row["plant"]))
+        assert said["duration"] == 1.0 and said["plant"] == row["plant"]
+
+
+def alone_text(plant: str) -> str:
+    """The scenario text a changed scenario carries into its log's metadata."""
+    return scenario_with(PID_STEP, {"duration": 1.0, "timestep": 0.001, "plant": plant}).text
 
 
 def test_vehicle_variant_scales_the_composite_and_reaches_both_plants():
@@ -175,7 +183,12 @@ def test_json_lines_and_per_case_mcap(tmp_path):
             topics = {ch.topic for ch in reader.get_summary().channels.values()}
             assert "/quad/tracking" in topics
             n = sum(1 for _ in reader.iter_messages(topics=["/quad/tracking"]))
+            run = next(m for m in reader.iter_metadata() if m.name == "btsmc.run")
         assert n == 1000
+        # the log describes the case that ran (its duration, seed and name), not the base file
+        text = yaml.safe_load(run.metadata["scenario_text"])
+        assert text["duration"] == 1.0 and text["timestep"] == 0.001
+        assert text["seed"] == c["params"]["seed"] and text["name"] == f"s-{c['case']:05d}"
 
 
 @pytest.mark.parametrize(
