@@ -151,6 +151,7 @@ class DaskEngine:
         settings = {
             "distributed.worker.profile.enabled": False,
             "distributed.scheduler.allowed-failures": MAX_ATTEMPTS - 1,
+            "distributed.worker.preload": ["btsmc.sweep.dask_worker"],  # Ctrl-C: the parent's
         }
         with dask.config.set(settings):
             local = LocalCluster(

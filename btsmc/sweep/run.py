@@ -63,7 +63,8 @@ def run_sweep(
             on_row(row)
 
     wall0 = time.perf_counter()
-    runner.run(tasks, on_result, should_stop or _never)
+    if tasks:  # (none left: a resume of a sweep that had finished)
+        runner.run(tasks, on_result, should_stop or _never)
     wall = time.perf_counter() - wall0
     rows.sort(key=lambda r: r["case"])
     return SweepResult(
