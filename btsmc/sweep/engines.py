@@ -8,7 +8,8 @@ An engine is built with `factory(jobs=..., cluster=..., notice=...)` and has
     dashboard: str | None          # an address a user can open to watch the run, or None
     def run(self, tasks, on_result, should_stop) -> None
 
-`run` calls `on_result(row)` (btsmc/sweep/worker.py) once for every case it finishes, in
+`run` calls `on_result(row)` (a row as `btsmc.sweep.worker.case_row` builds it, the same for
+every engine, so that every engine gives the same table) once for every case it finishes, in
 completion order, as soon as it finishes (the sweep writes it to its results file at once), and
 starts no further case once `should_stop()` is true. It must not lose a case: a case whose
 worker dies runs again, and one that cannot be run ends as an `error` row (`error_row`).

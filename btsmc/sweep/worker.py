@@ -9,10 +9,15 @@ from __future__ import annotations
 
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from btsmc.sweep.cases import CaseTask, case_scenario
 from btsmc.variants import make_variant
+
+if TYPE_CHECKING:
+    from btsmc.loop import RunResult
+    from btsmc.scenario import Scenario
+    from btsmc.vehicle import Vehicle
 
 
 @lru_cache(maxsize=8)
@@ -69,7 +74,11 @@ def _run_case(task: CaseTask) -> dict[str, Any]:
         log = str(log_path)
     result = simulate(scenario, recorders, model=variant.model, controller_vehicle=nominal)
     result.log = str(recorders[0].path) if recorders else log  # the name taken (maybe '-1')
-    v = variant.vehicle
+    return case_row(task, scenario, variant.vehicle, result)
+
+
+def case_row(task: CaseTask, scenario: Scenario, v: Vehicle, result: RunResult) -> dict[str, Any]:
+    """The table row of a case that ran: what any engine reports to `on_result` for it."""
     row: dict[str, Any] = {"case": task.case}
     row.update(task.values)
     row.update(
