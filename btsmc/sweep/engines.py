@@ -28,6 +28,7 @@ import os
 from collections.abc import Callable, Sequence
 from typing import Any, Protocol
 
+from btsmc.errors import InputError
 from btsmc.registry import Registry, UnknownName
 from btsmc.sweep.cases import CaseTask
 from btsmc.sweep.pool import MAX_ATTEMPTS, run_pool
@@ -145,7 +146,11 @@ class DaskEngine:
         from dask.distributed import Client, LocalCluster
 
         if self.cluster is not None:
-            return Client(self.cluster), None
+            try:
+                return Client(self.cluster), None
+            except (OSError, TypeError, ValueError) as exc:  # unreachable, refused, TLS unset
+                message = f"cannot connect to the Dask scheduler: {type(exc).__name__}: {exc}"
+                raise InputError(self.cluster, message.splitlines()[0], field="--cluster") from None
         # the workers' statistical profiler samples the running case every 10 ms (GIL-bound):
         # off, it costs the cases about 5 % (a scheduler you start yourself: set
         # DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False for its workers)
