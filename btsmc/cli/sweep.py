@@ -158,8 +158,8 @@ def main(args: argparse.Namespace) -> int:
     for row in result.rows:
         if row["status"] != "ok":
             common.error(f"{args.file}: case {row['case']} {row['status']}: {row['message']}")
-    if stop.requested():  # the finished cases are in the table
-        signals.report(stop)
+    if stop.requested():  # the finished cases are in the table and in results.jsonl
+        signals.report(stop, f"the other cases run with --resume --out {out}")
         return stop.exit_code
     if any(row["status"] == "error" for row in result.rows):
         return common.EXIT_INTERNAL
