@@ -26,7 +26,7 @@ from multiprocessing.connection import Connection, wait
 from typing import Any
 
 from btsmc.sweep.cases import CaseTask
-from btsmc.sweep.worker import run_case
+from btsmc.sweep.worker import error_row, run_case
 
 MAX_ATTEMPTS = 3
 """a case whose worker process dies this many times becomes an `error` row"""
@@ -51,7 +51,14 @@ def serve(conn: Connection, run: Callable[[CaseTask], dict[str, Any]]) -> None:
             task = conn.recv()
             if task is None:
                 return
-            conn.send(run(task))
+            row = run(task)
+            try:
+                conn.send(row)
+            except (EOFError, OSError):
+                raise
+            except Exception as exc:  # a row that does not pickle: a bug, reported in its row
+                why = f"the row did not pickle: {type(exc).__name__}: {exc}".splitlines()[0]
+                conn.send(error_row(task, why))
     except (EOFError, OSError):
         return  # the parent closed the pipe or went away
 
@@ -124,8 +131,6 @@ def _run(
     notice: Callable[[str], None],
     run: Callable[[CaseTask], dict[str, Any]],
 ) -> dict[int, int]:
-    from btsmc.sweep.worker import error_row
-
     queue = deque(tasks)
     slots: list[_Worker | None] = [None] * min(jobs, len(tasks))
     deaths: dict[int, int] = {}
