@@ -37,8 +37,6 @@ from btsmc.scenario.spec import (
     StepRef,
 )
 
-_describe, _dotted = describe_error, dotted  # the old private names, until the sweep moves
-
 __all__ = [
     "DISTURBANCE_TYPES",
     "MAX_STEPS",
