@@ -27,7 +27,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from btsmc.recorders.recover import default_output, recover
+    from btsmc.recorders.mcap.recover import default_output, recover
 
     paths = [Path(f) for f in args.files]
     problems = []

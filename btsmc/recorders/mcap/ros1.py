@@ -87,7 +87,7 @@ class Ros1Message:
         return "".join(parts)
 
 
-# --- reading the definition back (btsmc.logread) ------------------------------------------------
+# --- reading the definition back (reader.py, stream.py) ------------------------------------------
 
 _READ_TYPES = {
     "float64": "d",

@@ -1,6 +1,6 @@
 """Rebuild an indexed MCAP from what a killed run left in `<name>.mcap.partial`.
 
-The SDK writer (btsmc/recorders/mcap.py) finishes a chunk and pushes it to disk at least every
+The SDK writer (btsmc/recorders/mcap/writer.py) finishes a chunk and pushes it to disk at least every
 half second of wall time, so a kill -9 leaves the header, the metadata records and every flushed
 chunk intact, then at most one unfinished chunk. `recover` streams the records in order
 (mcap's StreamReader, which checks each chunk's CRC), stops at the first record that is cut
@@ -19,7 +19,7 @@ from mcap.records import Attachment, Channel, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
-from btsmc.recorders.mcap import PARTIAL_SUFFIX
+from btsmc.recorders.mcap.writer import PARTIAL_SUFFIX
 
 RECOVERED_METADATA = "btsmc.recovered"
 
