@@ -1,15 +1,22 @@
 """Metrics and figures from MCAP logs alone: the library side of `btsmc report`.
 
 A log carries the scenario file's text and the run's plant, actuation and controller
-(btsmc/recorders/mcap.py), so the report rebuilds the scenario from it and replays every logged
-sample through the same `RunMetrics` the run used, with the same values (float64 in the log,
-t = n * timestep rebuilt exactly). With the default log rate (every control step) the numbers
-equal the run's to the last bit; `matches_run` says whether they do. A log written at a lower
-`log.rate` holds only every k-th control step: its metrics are then those of the logged samples,
-and the report says so.
+(btsmc/recorders/mcap/metadata.py), so the report rebuilds the scenario from it and replays every
+logged sample through the same `RunMetrics` the run used, with the same values (float64 in the
+log, t = n * timestep rebuilt exactly). With the default log rate (every control step) the
+numbers equal the run's to the last bit; `matches_run` says whether they do. A log written at a
+lower `log.rate` holds only every k-th control step: its metrics are then those of the logged
+samples, and the report says so.
 
-Figures: the tracking, error and input figures of btsmc/figures.py, plus the sliding surfaces
-and switching (adaptive) gain when the controller logs them ('<channel>.surface',
+`report_log(path, prefix)` reads the log once, front to back (btsmc/recorders/mcap/stream.py):
+each batch of samples goes through the metrics and into a min/max envelope of at most
+`max_points` points per series (btsmc/recorders/envelope.py), which the figures are drawn from,
+so its memory does not grow with the log. `report_run(run)` reports a run already read whole
+(`btsmc.logread.read_log`) through the same steps.
+
+Figures: the tracking, error and input figures of btsmc/figures.py (the tracking figure also
+zoomed on its first `ZOOM_S`, from an envelope of its own), plus the sliding surfaces and
+switching (adaptive) gain when the controller logs them ('<channel>.surface',
 '<channel>.switching_gain').
 """
 
@@ -20,11 +27,32 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from btsmc import CHANNELS
-from btsmc.logread import LoggedRun, read_logs
 from btsmc.metrics import RunMetrics
+from btsmc.recorders.envelope import MAX_POINTS, Envelope
+from btsmc.recorders.mcap.reader import (
+    OMEGA,
+    REF,
+    STATE,
+    U_CMD,
+    U_REAL,
+    LoggedRun,
+    RunHeader,
+    columns,
+    sample_times,
+    times_of,
+)
+from btsmc.recorders.mcap.stream import LogStream
+from btsmc.recorders.mcap.topics import diagnostics_message
 from btsmc.scenario import Scenario, ScenarioError, scenario_from_document
 from btsmc.yaml_source import parse_yaml
+
+ZOOM_S = 3.0
+"""the zoomed tracking figure shows the run's first this many seconds [s]"""
+_SERIES = (STATE, REF, U_CMD, U_REAL, OMEGA)
+"""the tracking fields behind Recording.x, ref, u_cmd, u_real, omega, in that order"""
 
 
 @dataclass
@@ -79,7 +107,7 @@ def _equal(a: Any, b: Any) -> bool:
     return a == b
 
 
-def scenario_of(run: LoggedRun) -> Scenario:
+def scenario_of(run: RunHeader) -> Scenario:
     """The run's scenario, rebuilt from the text in the log, with the run's overrides applied."""
     text = run.info.scenario_text
     where = f"{run.path} (btsmc.run scenario_text)"
@@ -95,77 +123,175 @@ def scenario_of(run: LoggedRun) -> Scenario:
     return scenario.with_overrides(run.info.plant, run.info.actuation, run.info.controller)
 
 
-def replay_metrics(run: LoggedRun, scenario: Scenario | None = None) -> dict[str, dict[str, Any]]:
-    """Every logged sample through RunMetrics, in order: the run's metrics from the log alone."""
-    metrics = RunMetrics(scenario if scenario is not None else scenario_of(run))
-    data = run.data
-    t = data.t.tolist()
-    x = data.x.tolist()
-    ref = data.ref.tolist()
-    u = data.u_cmd.tolist()
-    sat = data.saturated.tolist()
-    add = metrics.add
-    for i in range(len(t)):
-        add(t[i], tuple(x[i]), tuple(ref[i]), tuple(u[i]), sat[i])
-    return metrics.result()
+@dataclass
+class Recording:
+    """A run's series for figures, as figures.py takes them (the MemoryRecorder attributes):
+    t [s]; x, ref (p, 4) in CHANNELS order; u_cmd, u_real (p, 4) as (u1..u4); omega (p, 4)
+    [rad/s]; diagnostics (q, k) named by diagnostic_names, at diagnostics_t [s]. Envelopes of
+    the logged samples, so p, q <= the report's max_points."""
+
+    t: np.ndarray
+    x: np.ndarray
+    ref: np.ndarray
+    u_cmd: np.ndarray
+    u_real: np.ndarray
+    omega: np.ndarray
+    diagnostic_names: tuple[str, ...]
+    diagnostics_t: np.ndarray
+    diagnostics: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return len(self.t)
 
 
-def report_run(run: LoggedRun, out_dir: Path | None = None, figures: bool = True) -> LogReport:
-    """Recompute the metrics of one logged run; draw its figures into `out_dir`."""
-    scenario = scenario_of(run)
-    metrics = replay_metrics(run, scenario)
-    info = run.info
+class _Replay:
+    """Takes the run's tracking and diagnostics batches in log-time order: the metrics sample by
+    sample, the envelopes for the figures (the whole run, and its first ZOOM_S)."""
+
+    def __init__(self, header: RunHeader, figures: bool, max_points: int) -> None:
+        self.metrics = RunMetrics(scenario_of(header))
+        self.samples = 0
+        self.figures = figures
+        names = header.info.diagnostic_names
+        self.names = names
+        info = header.info
+        n, width = info.n_samples, 4 * len(_SERIES)
+        in_zoom = min(n, math.floor(ZOOM_S / info.sample_period_s) + 1)
+        self.whole = Envelope(width, max_points, expected=n)
+        self.zoom = Envelope(width, max_points, expected=in_zoom)
+        self.diag = Envelope(len(names), max_points, expected=n)
+        self.zoom_full = False
+        self.diag_paths: list[str] = []
+        if names:
+            message, order = diagnostics_message(header.info.controller, names)
+            by_name = dict(zip(order, message.field_paths, strict=True))
+            self.diag_paths = [by_name[k] for k in range(len(names))]  # in names' order
+
+    def tracking(self, t: np.ndarray, rows: np.ndarray) -> None:
+        n = len(t)
+        x = columns(rows, STATE, n)
+        ref = columns(rows, REF, n)
+        u = columns(rows, U_CMD, n)
+        add = self.metrics.add
+        for ti, xi, ri, ui, si in zip(
+            t.tolist(),
+            x.tolist(),
+            ref.tolist(),
+            u.tolist(),
+            np.asarray(rows["saturated"], dtype=bool).tolist(),
+            strict=True,
+        ):
+            add(ti, tuple(xi), tuple(ri), tuple(ui), si)
+        self.samples += n
+        if not self.figures:
+            return
+        values = np.hstack((x, ref, u, columns(rows, U_REAL, n), columns(rows, OMEGA, n)))
+        self.whole.add(t, values)
+        if not self.zoom_full:
+            k = int(np.searchsorted(t, ZOOM_S, side="right"))
+            self.zoom.add(t[:k], values[:k])
+            self.zoom_full = k < n
+
+    def diagnostics(self, t: np.ndarray, rows: np.ndarray) -> None:
+        if self.figures and self.diag_paths:
+            self.diag.add(t, columns(rows, self.diag_paths, len(t)))
+
+    def recording(self, envelope: Envelope) -> Recording:
+        t, v = envelope.points()
+        x, ref, u_cmd, u_real, omega = (v[:, 4 * k : 4 * k + 4] for k in range(len(_SERIES)))
+        dt, dv = self.diag.points()
+        return Recording(t, x, ref, u_cmd, u_real, omega, self.names, dt, dv)
+
+
+def report_log(
+    path: Path | str,
+    prefix: str | None = None,
+    out_dir: Path | None = None,
+    figures: bool = True,
+    max_points: int = MAX_POINTS,
+) -> LogReport:
+    """Recompute the metrics of the run under `prefix` in one pass over the log, and draw its
+    figures (from envelopes of at most `max_points` points per series) into `out_dir`."""
+    with LogStream(path, prefix) as stream:
+        replay = _Replay(stream.header, figures, max_points)
+        names = ("tracking", "diagnostics") if figures and replay.names else ("tracking",)
+        for batch in stream.batches(names):
+            if batch.topic == "tracking":
+                replay.tracking(batch.t, batch.rows)
+            else:
+                replay.diagnostics(batch.t, batch.rows)
+    return _report(stream.header, replay, out_dir)
+
+
+def report_run(
+    run: LoggedRun,
+    out_dir: Path | None = None,
+    figures: bool = True,
+    max_points: int = MAX_POINTS,
+) -> LogReport:
+    """`report_log` for a run already read whole (`btsmc.logread.read_log`)."""
+    replay = _Replay(run, figures, max_points)
+    tracking = run.topics.get("tracking")
+    if tracking is not None:
+        replay.tracking(sample_times(run), tracking)
+    diag = run.topics.get("diagnostics")
+    if diag is not None:
+        replay.diagnostics(times_of(run.log_times["diagnostics"], run.info.timestep_s), diag)
+    return _report(run, replay, out_dir)
+
+
+def _report(header: RunHeader, replay: _Replay, out_dir: Path | None) -> LogReport:
+    info = header.info
     every = math.isclose(info.sample_period_s, info.control_period_s, rel_tol=1e-9)
-    status = run.summary["status"] if run.summary else "unclosed"
+    status = header.summary["status"] if header.summary else "unclosed"
     note = ""
     if not every:
         k = round(info.sample_period_s / info.control_period_s)
         note = f"logged every {k} control steps: metrics are those of the logged samples"
-    if run.summary is None:
+    if header.summary is None:
         note = (note + "; " if note else "") + "no summary record (a recovered log)"
     report = LogReport(
-        log=str(run.path),
-        prefix=run.prefix,
+        log=str(header.path),
+        prefix=header.prefix,
         scenario=info.scenario,
         plant=info.plant,
         actuation=info.actuation,
         controller=info.controller,
         status=status,
-        samples=run.data.n,
-        metrics=metrics,
-        run_metrics=run.summary_metrics,
+        samples=replay.samples,
+        metrics=replay.metrics.result(),
+        run_metrics=header.summary_metrics,
         every_control_step=every,
         note=note,
     )
-    if figures and run.data.n:
-        directory = out_dir if out_dir is not None else run.path.parent
-        report.figures = [str(p) for p in draw_figures(run, directory)]
+    if replay.figures and replay.samples:
+        directory = out_dir if out_dir is not None else header.path.parent
+        whole, zoom = replay.recording(replay.whole), replay.recording(replay.zoom)
+        report.figures = [str(p) for p in draw_figures(header, whole, zoom, directory)]
     return report
 
 
-def report_logs(
-    paths: list[Path], out_dir: Path | None = None, figures: bool = True
-) -> list[LogReport]:
-    """One LogReport per run of every log, in order."""
-    return [report_run(run, out_dir, figures) for path in paths for run in read_logs(path)]
-
-
-def figure_stem(run: LoggedRun) -> str:
+def figure_stem(run: RunHeader) -> str:
     stem = run.path.name.removesuffix(".mcap")
     return f"{stem}{run.prefix.replace('/', '_')}" if run.prefix else stem
 
 
-def draw_figures(run: LoggedRun, directory: Path) -> list[Path]:
-    """The figures of btsmc/figures.py for this run, and its sliding surfaces and gains."""
+def draw_figures(run: RunHeader, whole: Recording, zoom: Recording, directory: Path) -> list[Path]:
+    """The figures of btsmc/figures.py for this run, its zoom, and its sliding surfaces and
+    gains; `zoom` holds the run's first ZOOM_S."""
     from btsmc import figures
 
     stem = figure_stem(run)
-    recordings = {run.info.controller: run.data}
-    setting = f"{run.info.plant}/{run.info.actuation}"
-    paths = figures.experiment_figures(recordings, stem, directory, setting)
     info = run.info
+    setting = f"{info.plant}/{info.actuation}"
+    paths = figures.experiment_figures({info.controller: whole}, stem, directory, setting, None)
+    fig = figures.tracking_figure(
+        {info.controller: zoom}, f"{stem}: tracking, first {ZOOM_S:g} s ({setting})", ZOOM_S
+    )
+    paths.append(figures.save(fig, directory / f"{stem}_tracking_zoom.png"))
     surfaces = surface_figure(
-        run, f"{info.scenario}: {info.controller} on {setting}, sliding surfaces and gains"
+        whole, f"{info.scenario}: {info.controller} on {setting}, sliding surfaces and gains"
     )
     if surfaces is not None:
         paths.append(figures.save(surfaces, directory / f"{stem}_surface.png"))
@@ -175,17 +301,16 @@ def draw_figures(run: LoggedRun, directory: Path) -> list[Path]:
 _SYMBOLS = {"phi": r"\phi", "theta": r"\theta", "psi": r"\psi", "z": "z"}
 
 
-def surface_figure(run: LoggedRun, title: str) -> Any:
+def surface_figure(data: Recording, title: str) -> Any:
     """s_i (Eq. 18) and the switching gain varpi_i (Eq. 24-25) per channel, when logged:
     one row per channel, the surface on the left, the gain on the right."""
-    names = run.data.diagnostic_names
+    names = data.diagnostic_names
     if not any(n.endswith(".surface") for n in names):
         return None
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex=True, squeeze=False)
     fig.suptitle(title, fontsize=10)
-    data = run.data
     for k, c in enumerate(CHANNELS):
         symbol = _SYMBOLS[c]
         for col, (what, label) in enumerate(
@@ -194,7 +319,7 @@ def surface_figure(run: LoggedRun, title: str) -> Any:
             ax = axes[k, col]
             name = f"{c}.{what}"
             if name in names:
-                ax.plot(data.t, data.diagnostics[:, names.index(name)], lw=0.7)
+                ax.plot(data.diagnostics_t, data.diagnostics[:, names.index(name)], lw=0.7)
             ax.set_ylabel(label)
             ax.grid(True, alpha=0.3)
     axes[0, 0].set_title("sliding surface s (Eq. 18)", fontsize=9)

@@ -29,7 +29,7 @@ def _check(path: Path) -> str | None:
     with open(path, "rb") as f:
         if f.read(8) != b"\x89MCAP0\r\n":
             return f"{path}: LOG: not an MCAP file (no MCAP magic at its start)"
-    from btsmc.logread import LogError, run_prefixes
+    from btsmc.recorders.mcap.reader import LogError, run_prefixes
 
     try:
         if not run_prefixes(path):
@@ -74,16 +74,16 @@ def describe(report) -> str:  # type: ignore[no-untyped-def]
 
 
 def main(args: argparse.Namespace) -> int:
-    from btsmc.logread import read_logs
-    from btsmc.report import report_run
+    from btsmc.recorders.mcap.reader import run_prefixes
+    from btsmc.report import report_log
 
     paths = [Path(f) for f in args.files]
     problems = [line for line in (_check(p) for p in paths) if line]
     if problems:
         raise common.BadInput(problems)
     for path in paths:
-        for run in read_logs(path):
-            report = report_run(run, args.out, figures=not args.no_figures)
+        for prefix in run_prefixes(path):  # one pass over the log per run, in bounded memory
+            report = report_log(path, prefix, args.out, figures=not args.no_figures)
             if args.json:
                 common.emit_json(report.as_json())
             else:
