@@ -145,9 +145,12 @@ class Recording:
         return len(self.t)
 
 
-class _Replay:
+class Replay:
     """Takes the run's tracking and diagnostics batches in log-time order: the metrics sample by
-    sample, the envelopes for the figures (the whole run, and its first ZOOM_S)."""
+    sample, the envelopes for the figures (the whole run, and its first ZOOM_S).
+
+    After the last batch: `metrics.result()`, `samples`, and `recording(whole)` /
+    `recording(zoom)` for the figures (None when `figures` is False)."""
 
     def __init__(self, header: RunHeader, figures: bool, max_points: int) -> None:
         self.metrics = RunMetrics(scenario_of(header))
@@ -198,10 +201,29 @@ class _Replay:
             self.diag.add(t, columns(rows, self.diag_paths, len(t)))
 
     def recording(self, envelope: Envelope) -> Recording:
+        """The series of `envelope` (self.whole or self.zoom) and the diagnostics, for figures."""
         t, v = envelope.points()
         x, ref, u_cmd, u_real, omega = (v[:, 4 * k : 4 * k + 4] for k in range(len(_SERIES)))
         dt, dv = self.diag.points()
         return Recording(t, x, ref, u_cmd, u_real, omega, self.names, dt, dv)
+
+
+def replay_log(
+    path: Path | str,
+    prefix: str | None = None,
+    figures: bool = True,
+    max_points: int = MAX_POINTS,
+) -> tuple[RunHeader, Replay]:
+    """The run under `prefix` in one pass over its log: its metadata and its Replay."""
+    with LogStream(path, prefix) as stream:
+        replay = Replay(stream.header, figures, max_points)
+        names = ("tracking", "diagnostics") if figures and replay.names else ("tracking",)
+        for batch in stream.batches(names):
+            if batch.topic == "tracking":
+                replay.tracking(batch.t, batch.rows)
+            else:
+                replay.diagnostics(batch.t, batch.rows)
+    return stream.header, replay
 
 
 def report_log(
@@ -213,15 +235,8 @@ def report_log(
 ) -> LogReport:
     """Recompute the metrics of the run under `prefix` in one pass over the log, and draw its
     figures (from envelopes of at most `max_points` points per series) into `out_dir`."""
-    with LogStream(path, prefix) as stream:
-        replay = _Replay(stream.header, figures, max_points)
-        names = ("tracking", "diagnostics") if figures and replay.names else ("tracking",)
-        for batch in stream.batches(names):
-            if batch.topic == "tracking":
-                replay.tracking(batch.t, batch.rows)
-            else:
-                replay.diagnostics(batch.t, batch.rows)
-    return _report(stream.header, replay, out_dir)
+    header, replay = replay_log(path, prefix, figures, max_points)
+    return _report(header, replay, out_dir)
 
 
 def report_run(
@@ -231,7 +246,7 @@ def report_run(
     max_points: int = MAX_POINTS,
 ) -> LogReport:
     """`report_log` for a run already read whole (`btsmc.logread.read_log`)."""
-    replay = _Replay(run, figures, max_points)
+    replay = Replay(run, figures, max_points)
     tracking = run.topics.get("tracking")
     if tracking is not None:
         replay.tracking(sample_times(run), tracking)
@@ -241,7 +256,7 @@ def report_run(
     return _report(run, replay, out_dir)
 
 
-def _report(header: RunHeader, replay: _Replay, out_dir: Path | None) -> LogReport:
+def _report(header: RunHeader, replay: Replay, out_dir: Path | None) -> LogReport:
     info = header.info
     every = math.isclose(info.sample_period_s, info.control_period_s, rel_tol=1e-9)
     status = header.summary["status"] if header.summary else "unclosed"

@@ -16,7 +16,7 @@ from mcap.records import Message
 from mcap.stream_reader import StreamReader
 
 from btsmc.logread import read_log
-from btsmc.report import report_run
+from btsmc.report import report_log, report_run
 from tests.conftest import ROOT, run_cli, write_scenario
 
 
@@ -79,6 +79,9 @@ def test_kill_9_file_is_recovered(tmp_path: Path) -> None:
     report = report_run(run, figures=False)
     assert report.matches_run is None and report.samples == n
     assert report.metrics["max_abs_error"]["phi"] == 0.18
+    streamed = report_log(recovered, out_dir=tmp_path / "fig")  # one pass, figures too
+    assert streamed.samples == n and streamed.metrics == report.metrics
+    assert len(streamed.figures) == 4
 
 
 def test_recover_refuses_bad_input(tmp_path: Path) -> None:
