@@ -60,7 +60,7 @@ def test_classic_layout_format(layout: dict) -> None:
     assert three_d[0]["topics"]["/quad/scene"]["visible"] is True
 
 
-def test_layout_plots_what_the_issue_asks(layout: dict) -> None:
+def test_layout_plots_tracking_diagnostics_and_inputs(layout: dict) -> None:
     paths = set(_plot_paths(layout))
     for c in CHANNELS:
         assert {f"/quad/tracking.{c}.reference", f"/quad/tracking.{c}.state"} <= paths

@@ -1,4 +1,4 @@
-"""The MCAP log with the real Foxglove SDK writer and the real mcap readers (issue 4).
+"""The MCAP log with the real Foxglove SDK writer and the real mcap readers.
 
 Runs are short (0.2 to 1 s of simulated time) on real MuJoCo; the logs are read back with the
 mcap library's indexed reader, its ROS 1 decoder (mcap-ros1-support) and protobuf.

@@ -1,8 +1,8 @@
-"""The recorder interface (ARCHITECTURE.md): start(info), record(sample) per sample, close(summary).
+"""The recorder interface (docs/architecture.md): start(info), record(sample), close(summary).
 
 The loop hands every recorder the same `Sample` at each logged control step, and reuses that one
 object for the whole run, overwriting its fields at the next logged step (making a new one cost
-half a microsecond a step, issue 7). Its `diagnostics` list is the controller's own, overwritten
+half a microsecond a step, against a logging budget of about 12 us a sample). Its `diagnostics` list is the controller's own, overwritten
 on the next step too. A recorder that keeps anything past `record` must copy it (the values of
 the other fields are immutable tuples, so keeping those is safe).
 """

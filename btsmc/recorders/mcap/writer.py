@@ -237,9 +237,6 @@ class McapRecorder:
     def topic(self, name: str) -> str:
         return topic_name(self.prefix, name)
 
-    def frame(self, name: str) -> str:
-        return name if name == "world" else self.frame_prefix + name
-
     # --- Recorder interface -------------------------------------------------------------------
 
     def start(self, info: RunInfo) -> None:
