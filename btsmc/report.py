@@ -150,15 +150,15 @@ class Replay:
     sample, the envelopes for the figures (the whole run, and its first ZOOM_S).
 
     After the last batch: `metrics.result()`, `samples`, and `recording(whole)` /
-    `recording(zoom)` for the figures (None when `figures` is False)."""
+    `recording(zoom)` for the figures (empty when `figures` is False)."""
 
     def __init__(self, header: RunHeader, figures: bool, max_points: int) -> None:
         self.metrics = RunMetrics(scenario_of(header))
         self.samples = 0
         self.figures = figures
-        names = header.info.diagnostic_names
-        self.names = names
         info = header.info
+        names = info.diagnostic_names
+        self.names = names
         n, width = info.n_samples, 4 * len(_SERIES)
         in_zoom = min(n, math.floor(ZOOM_S / info.sample_period_s) + 1)
         self.whole = Envelope(width, max_points, expected=n)
@@ -167,7 +167,7 @@ class Replay:
         self.zoom_full = False
         self.diag_paths: list[str] = []
         if names:
-            message, order = diagnostics_message(header.info.controller, names)
+            message, order = diagnostics_message(info.controller, names)
             by_name = dict(zip(order, message.field_paths, strict=True))
             self.diag_paths = [by_name[k] for k in range(len(names))]  # in names' order
 
