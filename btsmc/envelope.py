@@ -29,7 +29,7 @@ from typing import Annotated
 
 from pydantic import BaseModel, Field
 
-from btsmc.controllers.params import STRICT  # btsmc.errors.STRICT once it lands
+from btsmc.errors import STRICT
 from btsmc.state import Reference, State
 
 Positive = Annotated[float, Field(gt=0.0)]

@@ -25,9 +25,10 @@ import math
 from typing import Literal, NamedTuple
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel
 
 from btsmc.dynamics import YawConvention
+from btsmc.errors import STRICT
 from btsmc.state import Vec4
 from btsmc.vehicle import Vehicle
 
@@ -241,7 +242,7 @@ class Mixer:
 class MixerSpec(BaseModel):
     """The scenario's `mixer:` block (docs/scenarios.md, docs/allocation.md)."""
 
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+    model_config = STRICT
 
     allocation: Allocation = "priority"
     """the rule for a command past the rotor limits: `priority` or `clip` (unused under `ideal`)"""

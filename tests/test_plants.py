@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from btsmc.mixer import Mixer
-from btsmc.plants import InitialState, make_plant
+from btsmc.plants import InitialState, plant_from_model
 from btsmc.state import NO_DISTURBANCE, Disturbance
 from btsmc.variants import make_variant
 from btsmc.vehicle import DEFAULT_MODEL, load_vehicle, motor_lag_factor
@@ -20,7 +20,8 @@ def _plant(name: str, dt: float, ideal: bool = False, motor_time_constant_s: flo
     """The plant at hover. The rotors' lag is off by default (motor_time_constant_s = 0): these
     tests hold the plants to Eq. 12, whose rotors act at once; the lag has its own tests."""
     model = make_variant(DEFAULT_MODEL, {"motor_time_constant_s": motor_time_constant_s}).model
-    plant = make_plant(name, str(DEFAULT_MODEL), dt, ideal, model=model)
+    actuation = "ideal" if ideal else "rotors"
+    plant = plant_from_model(name, DEFAULT_MODEL, dt, actuation, model=model)
     w = plant.vehicle.hover_speed_rad_s
     plant.reset(InitialState(), (w, w, w, w))
     return plant
