@@ -129,7 +129,10 @@ def test_summary_index_and_metadata_present(btsmc_run) -> None:
     run = meta["btsmc.run"]
     assert run["scenario_text"] == scenario.text
     assert json.loads(run["controller_params"]) == json.loads(
-        json.dumps(scenario.controller_params.resolved(), default=str)
+        # the parameters as flown: the tuning resolved for the actuation
+        json.dumps(
+            scenario.controller_params.for_actuation(scenario.actuation).resolved(), default=str
+        )
     )
     assert json.loads(run["vehicle"])["mass_kg"] == pytest.approx(1.4)
     assert run["seed"] == "0" and run["plant"] == "mujoco" and run["controller"] == "btsmc"
@@ -264,6 +267,8 @@ def test_a_failed_run_still_closes_its_log(tmp_path: Path) -> None:
         path.read_text().replace(
             "  type: pid\n", "  type: pid\n  params: {kp: 100000, kd: 100000}\n"
         )
+        # the flight envelope off: this run is about the numeric health check behind it
+        + "limits: {tilt_deg: null, attitude_error: null, z_error: null, speed: null, rate: null}\n"
     )
     result = run_scenario(load_scenario(path), tmp_path / "logs")
     assert result.status == "failed" and result.exit_code == 3
