@@ -9,7 +9,8 @@ import pytest
 
 from btsmc.dynamics import ModelCoefficients, YawConvention
 from btsmc.plants import AnalyticPlant
-from btsmc.vehicle import DEFAULT_MODEL, load_model
+from btsmc.variants import VariantError, make_variant
+from btsmc.vehicle import DEFAULT_MODEL, load_model, load_vehicle
 
 # Table 1 of the paper (SPEC.md B§1.6): the expected values, not a second source
 TABLE_1 = {
@@ -101,3 +102,15 @@ def test_model_opens_in_mujoco():
     data = mujoco.MjData(model)
     mujoco.mj_step(model, data)
     assert model.nu == 8 and model.nbody == 6
+
+
+def test_the_motor_time_constant_is_read_from_the_mjcf_and_sweepable():
+    """motor_time_constant_s comes from the MJCF's <custom><numeric>; a variant sets it (0 is
+    allowed: instantaneous), a negative one is refused."""
+    assert load_vehicle(DEFAULT_MODEL).motor_time_constant_s == 0.01
+    for tau in (0.0, 0.03):
+        variant = make_variant(DEFAULT_MODEL, {"motor_time_constant_s": tau})
+        assert variant.vehicle.motor_time_constant_s == tau
+        assert variant.vehicle.mass_kg == load_vehicle(DEFAULT_MODEL).mass_kg
+    with pytest.raises(VariantError, match=">= 0"):
+        make_variant(DEFAULT_MODEL, {"motor_time_constant_s": -0.01})
