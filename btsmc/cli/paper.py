@@ -76,7 +76,7 @@ def main(args: argparse.Namespace) -> int:
     def on_run(run: PaperRun) -> None:
         if args.json:
             common.emit_json(run.result.as_json())
-        if run.result.status in ("failed", "lost"):  # wiring: a lost vehicle, exit 3
+        if run.result.status in ("failed", "lost"):  # a lost vehicle is exit 3 too
             failed.append(run)
             what = "vehicle lost" if run.result.status == "lost" else "run failed"
             common.error(

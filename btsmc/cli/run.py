@@ -104,7 +104,7 @@ def main(args: argparse.Namespace) -> int:
             if result.status == "failed":
                 common.error(f"{scenario.path}: run failed: {result.message}")
                 status = max(status, common.EXIT_RUN_FAILED)
-            elif result.status == "lost":  # wiring: the flight envelope, exit 3
+            elif result.status == "lost":  # the flight envelope (btsmc/envelope.py), exit 3
                 common.error(f"{scenario.path}: vehicle lost: {result.message}")
                 status = max(status, common.EXIT_RUN_FAILED)
             elif result.status == "interrupted":
