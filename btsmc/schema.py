@@ -90,8 +90,8 @@ DESCRIPTIONS: dict[str, str] = {
     "SineDist.amplitude": "amplitude [N m on phi, theta, psi; N on z]",
     "PulseDist.end": "end time [s]",
 }
-"""descriptions of the fields whose model has no attribute docstring: `Class.field`, or `field`
-for every class"""
+"""descriptions for a reader of scenario files: `Class.field` wins over the model's attribute
+docstring, which wins over a bare `field` (every class)"""
 
 _DOCS = r"(?:SPEC|SCENARIOS|ARCHITECTURE|STYLE)\.md"
 _CITATION = re.compile(
@@ -113,6 +113,11 @@ def scenario_schema() -> dict[str, Any]:
         if name in classes:
             _describe_properties(node, classes[name])
     _describe_properties(raw, ScenarioSpec)
+    plant = raw["properties"].get("plant")
+    if plant is not None:  # a registered name, checked at load: the registry's names
+        from btsmc.plants import PLANTS
+
+        plant["enum"] = list(PLANTS.names())
     if "ControllerSpec" in defs:
         defs.update(_controller_defs(defs["ControllerSpec"]))
     raw.pop("title", None)
@@ -177,12 +182,9 @@ def _one_line(text: str) -> str:
 
 def _builtin_controllers() -> dict[str, type]:
     """The built-in controllers by name, in their registration order."""
-    from btsmc import controllers
+    from btsmc.controllers import CONTROLLERS
 
-    table = controllers.CONTROLLERS
-    names = table.names() if hasattr(table, "names") else tuple(table)
-    get = table.get if hasattr(table, "names") else table.__getitem__
-    return {name: get(name) for name in names}
+    return {name: CONTROLLERS.get(name) for name in CONTROLLERS.names()}
 
 
 def _controller_defs(spec: dict[str, Any]) -> dict[str, Any]:
@@ -280,7 +282,7 @@ def _describe_properties(node: dict[str, Any], cls: type[BaseModel]) -> None:
     by_alias = {(f.alias or n): n for n, f in cls.model_fields.items()}
     for key, prop in node.get("properties", {}).items():
         name = by_alias.get(key, key)
-        text = docs.get(name) or DESCRIPTIONS.get(f"{cls.__name__}.{key}") or DESCRIPTIONS.get(key)
+        text = DESCRIPTIONS.get(f"{cls.__name__}.{key}") or docs.get(name) or DESCRIPTIONS.get(key)
         for base in cls.__mro__[1:]:
             if text:
                 break
