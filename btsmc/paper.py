@@ -168,6 +168,16 @@ def _by_controller(runs: Sequence[PaperRun], experiment: str) -> dict[str, Paper
     return {r.controller: r for r in runs if r.experiment == experiment}
 
 
+def _order(by: dict[str, PaperRun]) -> list[str]:
+    """The paper's controllers in their order, then any user controller (`--controller-extra`)
+    in the order it ran."""
+    return [c for c in CONTROLLER_ORDER if c in by] + [c for c in by if c not in CONTROLLER_ORDER]
+
+
+def _label(controller: str) -> str:
+    return CONTROLLER_LABELS.get(controller, controller)
+
+
 def ratio(ours: float, paper: float) -> float:
     """ours / paper (inf when the paper's value is 0)."""
     return ours / paper if paper else math.inf
@@ -177,21 +187,21 @@ def rmse_table(runs: Sequence[PaperRun], experiment: str) -> str:
     """RMSE per channel and controller; for paper-step and paper-sine each cell also holds the
     paper's value (Table 2 or 3) and the ratio ours/paper."""
     by = _by_controller(runs, experiment)
-    controllers = [c for c in CONTROLLER_ORDER if c in by]
+    controllers = _order(by)
     title, paper = PAPER_TABLES.get(experiment, ("", None))
     head = f"RMSE, {experiment}" + (
         f" (paper's {title}: ours [paper, ours/paper])" if title else ""
     )
-    width = 30 if paper else 12
+    width = max([30 if paper else 12] + [len(_label(c)) + 2 for c in controllers])
     lines = [
         head,
-        f"{'channel':<8}" + "".join(f"{CONTROLLER_LABELS[c]:>{width}}" for c in controllers),
+        f"{'channel':<8}" + "".join(f"{_label(c):>{width}}" for c in controllers),
     ]
     for ch in CHANNELS:
         cells = []
         for c in controllers:
             ours = by[c].result.metrics["rmse"][ch]
-            if paper:
+            if paper and c in paper:  # a user controller has no paper value
                 p = paper[c][ch]
                 cells.append(f"{ours:.5f} [{p:.5f}, x{ratio(ours, p):.2f}]".rjust(width))
             else:
@@ -239,13 +249,11 @@ def further_metrics_table(runs: Sequence[PaperRun], experiment: str) -> str:
         f"{'':<14}{'max|e|':>11}{'overshoot%':>12}{'settle[s]':>11}{'effort':>13}{'chatter/s':>13}"
     )
     lines = [f"further metrics, {experiment}", head]
-    for c in CONTROLLER_ORDER:
-        if c not in by:
-            continue
+    for c in _order(by):
         m = by[c].result.metrics
         for ch in CHANNELS:
             lines.append(
-                f"{CONTROLLER_LABELS[c] + ' ' + ch:<14}"
+                f"{_label(c) + ' ' + ch:<14}"
                 f"{_fmt(m['max_abs_error'][ch], '.4g'):>11}"
                 f"{_fmt(m['overshoot'].get(ch), '.3g'):>12}"
                 f"{_fmt(m['settling_time'].get(ch), '.3g'):>11}"
@@ -255,7 +263,7 @@ def further_metrics_table(runs: Sequence[PaperRun], experiment: str) -> str:
         share = m["saturation_share"]["any_rotor"]
         status = by[c].result.status
         lines.append(
-            f"{CONTROLLER_LABELS[c] + ' rotors':<14} saturated {100.0 * share:.1f} % of the time"
+            f"{_label(c) + ' rotors':<14} saturated {100.0 * share:.1f} % of the time"
             + (f"; run {status}: {by[c].result.message}" if status != "ok" else "")
         )
     return "\n".join(lines)

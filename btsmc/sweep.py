@@ -34,7 +34,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from btsmc import CHANNELS
-from btsmc.controllers import CONTROLLERS
+from btsmc.controllers import resolve_controller
 from btsmc.scenario import (
     Scenario,
     ScenarioError,
@@ -314,12 +314,8 @@ def build_case(
         scale_disturbances(data, scale)
     # a controller keeps only the parameters it has (as `btsmc run --controller` does)
     ctl = data.get("controller")
-    if (
-        isinstance(ctl, dict)
-        and ctl.get("type") in CONTROLLERS
-        and isinstance(ctl.get("params"), dict)
-    ):
-        fields = CONTROLLERS[ctl["type"]].Params.model_fields
+    fields = _param_fields(ctl.get("type")) if isinstance(ctl, dict) else None
+    if fields is not None and isinstance(ctl.get("params"), dict):
         ctl["params"] = {k: v for k, v in ctl["params"].items() if k in fields}
     return data, vehicle
 
@@ -341,11 +337,21 @@ def _check_key(key: str, spec: SweepSpec, base_type: str) -> str | None:
         return f"{parts[0]!r} cannot be varied (the sweep names its cases)"
     if parts[:2] == ["controller", "params"] and len(parts) >= 3:
         types = _controller_types(spec, base_type)
-        if not any(
-            parts[2] in CONTROLLERS[t].Params.model_fields for t in types if t in CONTROLLERS
-        ):
+        if not any(parts[2] in (_param_fields(t) or ()) for t in types):
             return f"no controller of this sweep ({', '.join(types)}) has a parameter {parts[2]!r}"
     return None
+
+
+def _param_fields(controller_type: Any) -> Any:
+    """The parameter names of the controller a `controller.type` names (a built-in, an entry
+    point or `package.module:ClassName`), or None when it does not resolve (the scenario loader
+    then reports it)."""
+    if not isinstance(controller_type, str):
+        return None
+    try:
+        return resolve_controller(controller_type).Params.model_fields
+    except (KeyError, ImportError, TypeError):
+        return None
 
 
 def _controller_types(spec: SweepSpec, base_type: str) -> list[str]:

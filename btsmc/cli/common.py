@@ -99,6 +99,19 @@ def metrics_table(metrics: dict[str, dict[str, float]], names: Iterable[str] | N
     return "\n".join(rows)
 
 
+def controller_type(name: str) -> str:
+    """An argparse type: `name` if it resolves to a controller (docs/controllers.md)."""
+    import argparse
+
+    from btsmc.controllers import resolve_controller
+
+    try:
+        resolve_controller(name)
+    except (KeyError, ImportError, TypeError) as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return name
+
+
 def add_run_options(parser: Any, plant: bool = True) -> None:
     """--plant, --actuation, --controller, --log-dir, --no-log and --json."""
     from btsmc.controllers import CONTROLLERS
@@ -110,7 +123,11 @@ def add_run_options(parser: Any, plant: bool = True) -> None:
         "--actuation", choices=("rotors", "ideal"), help="override the file's actuation"
     )
     parser.add_argument(
-        "--controller", choices=CONTROLLERS.names(), help="override the file's controller"
+        "--controller",
+        type=controller_type,
+        metavar="TYPE",
+        help="override the file's controller: "
+        f"{', '.join(CONTROLLERS.names())}, an entry point or package.module:ClassName",
     )
     parser.add_argument(
         "--log-dir",

@@ -12,7 +12,7 @@ import argparse
 from pathlib import Path
 
 from btsmc.cli import common, signals
-from btsmc.paper import PaperRun, report, run_paper
+from btsmc.paper import CONTROLLER_ORDER, PaperRun, report, run_paper
 from btsmc.registry import PLANTS
 from btsmc.scenario import ScenarioError
 
@@ -44,6 +44,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         type=float,
         metavar="S",
         help="another physics and control step [s] (a quick look; the default is 1e-4 s)",
+    )
+    p.add_argument(
+        "--controller-extra",
+        action="append",
+        default=[],
+        type=common.controller_type,
+        metavar="TYPE",
+        help="also fly a user controller (an entry point or package.module:ClassName) in every "
+        "experiment and add it to the tables; repeatable",
     )
     p.set_defaults(handler=main)
 
@@ -97,6 +106,7 @@ def main(args: argparse.Namespace) -> int:
                 on_run=on_run,
                 progress=progress,
                 should_stop=stop,
+                controllers=(*CONTROLLER_ORDER, *args.controller_extra),
             )
     except ScenarioError as exc:
         raise common.BadInput([str(exc)]) from None

@@ -21,8 +21,11 @@ CONTROLLERS.add("pid")(PIDController)
 
 
 def resolve_controller(name: str) -> type[Controller]:
-    """The controller class a scenario's `controller.type` names (KeyError lists the choices)."""
-    return CONTROLLERS.get(name)
+    """The controller class a scenario's `controller.type` names: a built-in, an entry point or
+    `package.module:ClassName` (btsmc/controllers/discovery.py; KeyError lists the choices)."""
+    from btsmc.controllers.discovery import resolve
+
+    return resolve(name)
 
 
 def make_controller(

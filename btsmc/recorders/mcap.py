@@ -181,14 +181,16 @@ _ROTOR_SPIN = (-1.0, 1.0, -1.0, 1.0)
 
 
 def log_file_name(scenario: Any, when: datetime | None = None) -> str:
-    """`<scenario>_<controller>_<plant>[_ideal]_<UTC yyyymmddThhmmss>.mcap`.
+    """`<scenario>_<controller>_<plant>[_ideal]_<UTC yyyymmddThhmmss>.mcap`; a character of the
+    controller's name other than a letter, a digit, '_', '.' or '-' becomes '-'.
 
     Two runs in the same second get '-1', '-2', ... from `reserve_path`, so none overwrites
     another.
     """
     stamp = (when or datetime.now(UTC)).strftime("%Y%m%dT%H%M%S")
     actuation = "_ideal" if getattr(scenario, "actuation", "rotors") == "ideal" else ""
-    return f"{scenario.name}_{scenario.controller}_{scenario.plant}{actuation}_{stamp}.mcap"
+    controller = re.sub(r"[^A-Za-z0-9_.-]", "-", scenario.controller)  # `pkg.mod:Class` too
+    return f"{scenario.name}_{controller}_{scenario.plant}{actuation}_{stamp}.mcap"
 
 
 def partial_path(path: Path) -> Path:

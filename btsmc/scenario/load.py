@@ -18,7 +18,7 @@ from pydantic import ValidationError
 
 from btsmc.controllers.params import ControllerParams
 from btsmc.errors import InputError
-from btsmc.registry import PLANTS, UnknownName
+from btsmc.registry import CONTROLLERS, PLANTS, UnknownName
 from btsmc.scenario.core import Scenario
 from btsmc.scenario.describe import describe_error, dotted, type_name
 from btsmc.scenario.spec import ScenarioSpec
@@ -86,6 +86,14 @@ def scenario_from_document(doc: YamlDocument, file: str, path: Path | None, text
     _check_timing(file, doc, spec)
     scenario = Scenario(spec, path, text, params, data)
     _check_model(file, doc, scenario)
+    if spec.controller.type not in CONTROLLERS:  # a user controller: its first call, once
+        from btsmc.controllers.discovery import probe
+
+        try:
+            probe(spec.controller.type, params, scenario.model_path, scenario.control_period_s)
+        except TypeError as exc:
+            line = doc.line_of(("controller", "type"))
+            raise ScenarioError(file, str(exc), line, "controller.type") from None
     return scenario
 
 
