@@ -138,16 +138,16 @@ def test_run_and_validate_by_module_path_log_its_diagnostics(tmp_path: Path) -> 
 
 
 def test_an_entry_point_of_an_installed_distribution_flies(tmp_path: Path) -> None:
-    site = install_entry_point(tmp_path / "site")
-    path = scenario_file(tmp_path, "pd")
+    site = install_entry_point(tmp_path / "site", name="example-pd")
+    path = scenario_file(tmp_path, "example-pd")
     done = cli("run", str(path), "--json", "--no-log", pythonpath=[site, EXAMPLE])
     assert done.returncode == 0, done.stderr
-    assert json.loads(done.stdout)["controller"] == "pd"
+    assert json.loads(done.stdout)["controller"] == "example-pd"
     # without the distribution the name is unknown, and the message lists the choices
     done = cli("validate", str(path), pythonpath=[EXAMPLE])
     assert done.returncode == 2
     assert done.stderr.strip().splitlines() == [
-        f"{path}:8: controller.type: 'pd' is not one of: 'btsmc', 'smc', 'pid'"
+        f"{path}:8: controller.type: 'example-pd' is not one of: 'btsmc', 'smc', 'pid'"
     ]
 
 

@@ -18,9 +18,8 @@ from btsmc.scenario import ScenarioError, load_scenario
 from btsmc.schema import DIALECT, check_file, scenario_schema, schema_text
 
 ROOT = Path(__file__).resolve().parent.parent
-BUNDLED = sorted((ROOT / "scenarios").glob("*.yaml")) + sorted(
-    (ROOT / "examples").glob("**/*.yaml")
-)
+EXAMPLES = sorted(p for p in (ROOT / "examples").glob("**/*.yaml") if "sweep" not in p.name)
+BUNDLED = sorted((ROOT / "scenarios").glob("*.yaml")) + EXAMPLES
 BAD = ROOT / "tests" / "data" / "bad_scenarios"
 
 SCHEMA_CANNOT_TELL = {
@@ -59,7 +58,10 @@ def test_the_schema_is_a_valid_draft_2020_12_document(schema: dict) -> None:
 
 
 @pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
-def test_every_bundled_scenario_matches(path: Path, schema: dict) -> None:
+def test_every_bundled_scenario_matches(
+    path: Path, schema: dict, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.syspath_prepend(str(path.parent))  # an example's own controller package
     load_scenario(path)  # the loader accepts it
     assert check_file(path, schema) == []
 
