@@ -323,3 +323,35 @@ def test_a_bad_controller_override_is_exit_2(tmp_path: Path) -> None:
     done = cli("run", str(path), "--controller", "no_such_module:X", "--no-log", pythonpath=[])
     assert done.returncode == 2
     assert "cannot import 'no_such_module'" in done.stderr.strip().splitlines()[-1]
+
+
+def test_dask_workers_resolve_the_type_themselves(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    distributed = pytest.importorskip("dask.distributed")
+    site = install_entry_point(tmp_path / "site")
+    # the workers are processes of their own, started with this process's sys.path: the
+    # example is importable there as on a cluster where the package is installed; the command
+    # that submits the cases only sends them (the workers load each case and resolve its type)
+    monkeypatch.syspath_prepend(str(EXAMPLE))
+    monkeypatch.syspath_prepend(str(site))
+    base = scenario_file(tmp_path, PD_PATH, duration=0.3)
+    sweep = tmp_path / "dask.yaml"
+    sweep.write_text(
+        f"version: 1\nname: plugin-dask\nbase: {base}\n"
+        f"grid:\n  controller.type: ['{PD_PATH}', pd]\n",
+        encoding="utf-8",
+    )
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0"
+    ) as cluster:
+        done = cli(
+            "sweep", str(sweep), "--cluster", cluster.scheduler_address,
+            "--out", str(tmp_path / "out"), pythonpath=[site, EXAMPLE],
+        )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "on dask" in done.stdout
+    with (tmp_path / "out" / "plugin-dask.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [(r["controller"], r["status"]) for r in rows] == [(PD_PATH, "ok"), ("pd", "ok")]
+    assert rows[0]["rmse.phi"] == rows[1]["rmse.phi"]
