@@ -29,7 +29,6 @@ import json
 import re
 import textwrap
 import typing
-from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel
@@ -142,39 +141,6 @@ def schema_text() -> str:
     """`scenario_schema()` as the JSON text `btsmc schema` prints (2-space indent, a final
     newline): the committed `scenario.schema.json` is exactly this."""
     return json.dumps(scenario_schema(), indent=2, ensure_ascii=False) + "\n"
-
-
-def check_file(path: Path, schema: dict[str, Any] | None = None) -> list[str]:
-    """Problems of the scenario file at `path` against the schema, as one-line messages
-    (`file:line: field: message`); empty when the file matches. Uses `jsonschema`."""
-    import jsonschema
-
-    from btsmc.yaml_source import SourceError, read_yaml
-
-    try:
-        doc = read_yaml(path)
-    except SourceError as exc:
-        where = f"{path}:{exc.line}" if exc.line is not None else str(path)
-        return [_one_line(f"{where}: {exc.message}")]
-    validator = jsonschema.Draft202012Validator(schema or scenario_schema())
-    error = jsonschema.exceptions.best_match(validator.iter_errors(doc.data))
-    if error is None:
-        return []
-    where = tuple(error.absolute_path)
-    if error.validator == "additionalProperties" and isinstance(error.instance, dict):
-        extra = sorted(set(error.instance) - set(error.schema.get("properties", {})), key=str)
-        if len(extra) == 1:  # name the key itself, on its own line
-            where = (*where, extra[0])
-    line = doc.line_of(where)
-    field = ".".join(str(p) for p in where) or "(top level)"
-    message = error.message if len(error.message) <= 160 else error.message[:157] + "..."
-    return [
-        _one_line(f"{path}:{line}: {field}: {message}" if line else f"{path}: {field}: {message}")
-    ]
-
-
-def _one_line(text: str) -> str:
-    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 # --- controllers -------------------------------------------------------------------------------

@@ -355,3 +355,30 @@ def test_dask_workers_resolve_the_type_themselves(
         rows = list(csv.DictReader(f))
     assert [(r["controller"], r["status"]) for r in rows] == [(PD_PATH, "ok"), ("pd", "ok")]
     assert rows[0]["rmse.phi"] == rows[1]["rmse.phi"]
+
+
+def test_the_example_keeps_the_contract_the_built_ins_keep(on_path, vehicle) -> None:
+    """The checks of tests/test_controller_contract.py, on the outside class."""
+    import math
+
+    from btsmc.controllers import make_controller
+    from tests.test_controller_contract import DT, REF, _state
+
+    params = resolve_controller(PD_PATH).Params()
+    controller = make_controller(PD_PATH, params, vehicle, DT)
+    assert controller.params is params and controller.dt == DT
+    assert controller.model.mass == pytest.approx(vehicle.mass_kg)
+    assert len(controller.diagnostics) == len(controller.diagnostic_names) == 4
+
+    def fly() -> list[tuple[float, ...]]:
+        controller.reset()
+        out = []
+        for k in range(50):
+            u = controller(k * DT, _state(k * DT, 0.01 * k), REF)
+            assert len(u) == 4 and all(math.isfinite(v) for v in u)
+            out.append(tuple(u))
+        return out
+
+    first = fly()
+    assert first[0] != first[-1]
+    assert fly() == first

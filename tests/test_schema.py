@@ -15,7 +15,8 @@ import yaml
 
 from btsmc.cli.main import main
 from btsmc.scenario import ScenarioError, load_scenario
-from btsmc.schema import DIALECT, check_file, scenario_schema, schema_text
+from btsmc.schema import DIALECT, scenario_schema, schema_text
+from btsmc.schema_check import check_file
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted(p for p in (ROOT / "examples").glob("**/*.yaml") if "sweep" not in p.name)
@@ -150,3 +151,21 @@ def test_cli_prints_the_schema_and_checks_files(
     assert main(["schema", "--check", str(bad)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "controller.params" in err[0] and "kq" in err[0]
+
+
+@pytest.mark.parametrize(
+    ("name", "field", "message"),
+    [
+        ("unknown_reference_type.yaml", "references.phi.type", "'sin' is not one of: constant"),
+        ("missing_reference_type.yaml", "references.phi", "missing required key 'type'"),
+        ("unknown_nested_key.yaml", "references.phi.strat", "'strat' was unexpected"),
+        ("bool_for_number.yaml", "references.phi.value", "True is not of type 'number'"),
+        ("number_for_disturbance.yaml", "disturbances.0", "must be a mapping with a `type`"),
+        ("unknown_controller_param.yaml", "controller.params.kq", "'kq' was unexpected"),
+    ],
+)
+def test_check_names_the_field_inside_the_branch_its_type_picks(
+    schema: dict, name: str, field: str, message: str
+) -> None:
+    (line,) = check_file(BAD / name, schema)
+    assert f": {field}: " in line and message in line

@@ -43,7 +43,7 @@ def main(args: argparse.Namespace) -> int:
             except OSError as exc:
                 raise common.BadInput([f"{args.output}: --output: {exc.strerror}"]) from None
         return common.EXIT_OK
-    from btsmc.schema import check_file
+    from btsmc.schema_check import check_file
 
     schema = scenario_schema()
     status = common.EXIT_OK
