@@ -1,20 +1,23 @@
 """The MCAP log of `btsmc compare`: both closed-loop runs in one file, topics prefixed by plant.
 
-One `McapLog` (btsmc/recorders/mcap.py) holds the MuJoCo run under `/mujoco/...` and the
+One `McapLog` (btsmc.recorders.mcap) holds the MuJoCo run under `/mujoco/...` and the
 analytic run under `/analytic/...` (frames 'mujoco/base_link', 'analytic/base_link'), each with
 its own `btsmc.run` and `btsmc.summary` metadata. The file is named
 `<scenario>_<controller>_compare[_ideal]_<UTC yyyymmddThhmmss>.mcap`.
 
 The comparison records every control step (the open-loop replay needs each applied command);
-the log keeps the scenario's own `log.rate` by passing on every k-th sample only.
+the log keeps the scenario's own `log.rate` by passing on every k-th sample only, and its
+`btsmc.run` scenario text is that of the plant's run as logged: the scenario with `plant` set,
+its `log.rate` kept.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from datetime import UTC, datetime
 from pathlib import Path
 
-from btsmc.recorders.base import Recorder
+from btsmc.recorders.base import Recorder, RunInfo
 from btsmc.recorders.decimated import DecimatedRecorder
 from btsmc.scenario import Scenario
 
@@ -37,13 +40,27 @@ class CompareLog:
         self.log = McapLog(
             directory / compare_log_name(scenario), compression=scenario.log_compression
         )
+        self.scenario = scenario
         self.every = scenario.log_substeps
 
     def recorders(self, plant: str) -> list[Recorder]:
-        return [DecimatedRecorder(self.log.recorder(f"/{plant}"), self.every)]
+        text = self.scenario.with_overrides(plant=plant).text
+        return [_LoggedRun(self.log.recorder(f"/{plant}"), self.every, text)]
 
     def close(self) -> None:
         self.log.close()
 
     def paths(self) -> list[str]:
         return [str(self.log.path)] if self.log.closed and self.log.path.exists() else []
+
+
+class _LoggedRun(DecimatedRecorder):
+    """Every k-th sample to the plant's MCAP recorder, told the scenario text of the run as
+    logged (the comparison's runs record every control step; the log keeps the file's rate)."""
+
+    def __init__(self, inner: Recorder, every: int, scenario_text: str) -> None:
+        super().__init__(inner, every)
+        self.scenario_text = scenario_text
+
+    def start(self, info: RunInfo) -> None:
+        super().start(dataclasses.replace(info, scenario_text=self.scenario_text))
