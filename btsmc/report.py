@@ -10,7 +10,7 @@ samples, and the report says so.
 
 `report_log(path, prefix)` reads the log once, front to back (btsmc/recorders/mcap/stream.py):
 each batch of samples goes through the metrics and into a min/max envelope of at most
-`max_points` points per series (btsmc/recorders/envelope.py), which the figures are drawn from,
+`max_points` points per series (btsmc/recorders/minmax.py), which the figures are drawn from,
 so its memory does not grow with the log. `report_run(run)` reports a run already read whole
 (`btsmc.logread.read_log`) through the same steps.
 
@@ -31,7 +31,7 @@ import numpy as np
 
 from btsmc import CHANNELS
 from btsmc.metrics import RunMetrics
-from btsmc.recorders.envelope import MAX_POINTS, Envelope
+from btsmc.recorders.minmax import MAX_POINTS, MinMaxEnvelope
 from btsmc.recorders.mcap.reader import (
     OMEGA,
     REF,
@@ -161,9 +161,9 @@ class Replay:
         self.names = names
         n, width = info.n_samples, 4 * len(_SERIES)
         in_zoom = min(n, math.floor(ZOOM_S / info.sample_period_s) + 1)
-        self.whole = Envelope(width, max_points, expected=n)
-        self.zoom = Envelope(width, max_points, expected=in_zoom)
-        self.diag = Envelope(len(names), max_points, expected=n)
+        self.whole = MinMaxEnvelope(width, max_points, expected=n)
+        self.zoom = MinMaxEnvelope(width, max_points, expected=in_zoom)
+        self.diag = MinMaxEnvelope(len(names), max_points, expected=n)
         self.zoom_full = False
         self.diag_paths: list[str] = []
         if names:
@@ -200,7 +200,7 @@ class Replay:
         if self.figures and self.diag_paths:
             self.diag.add(t, columns(rows, self.diag_paths, len(t)))
 
-    def recording(self, envelope: Envelope) -> Recording:
+    def recording(self, envelope: MinMaxEnvelope) -> Recording:
         """The series of `envelope` (self.whole or self.zoom) and the diagnostics, for figures."""
         t, v = envelope.points()
         x, ref, u_cmd, u_real, omega = (v[:, 4 * k : 4 * k + 4] for k in range(len(_SERIES)))

@@ -1,7 +1,7 @@
 """`btsmc report`: metrics and figures from logs alone equal what the run printed.
 
 The report reads a log in one pass (btsmc/recorders/mcap/stream.py) and draws from a bounded
-envelope (btsmc/recorders/envelope.py); these tests hold its numbers to the run's own summary
+envelope (btsmc/recorders/minmax.py); these tests hold its numbers to the run's own summary
 and to the full-array reader, on real runs and real MCAP files.
 """
 
@@ -18,7 +18,7 @@ import pytest
 from btsmc.cli.report import describe as describe_report
 from btsmc.cli.run import describe
 from btsmc.logread import read_log
-from btsmc.recorders.envelope import Envelope
+from btsmc.recorders.minmax import MinMaxEnvelope
 from btsmc.recorders.mcap.stream import LogStream
 from btsmc.report import ZOOM_S, replay_log, report_log, report_run
 from btsmc.runner import run_scenario
@@ -164,7 +164,7 @@ def test_envelope_keeps_each_buckets_extremes_in_order() -> None:
     t = np.arange(n) * 0.1
     values = rng.normal(size=(n, 3))
     for expected in (0, n):
-        env = Envelope(3, max_points=100, expected=expected)
+        env = MinMaxEnvelope(3, max_points=100, expected=expected)
         start = 0
         for size in itertools.cycle((1, 7, 300, 2000, 33)):  # batches that cut buckets
             env.add(t[start : start + size], values[start : start + size])
@@ -181,7 +181,7 @@ def test_envelope_keeps_each_buckets_extremes_in_order() -> None:
                 lo, hi = seg[:, k].min(), seg[:, k].max()
                 first = (lo, hi) if seg[:, k].argmin() <= seg[:, k].argmax() else (hi, lo)
                 assert (pv[2 * b, k], pv[2 * b + 1, k]) == first
-    small = Envelope(3, max_points=100)
+    small = MinMaxEnvelope(3, max_points=100)
     small.add(t[:40], values[:40])
     st, sv = small.points()
     assert np.array_equal(st, t[:40]) and np.array_equal(sv, values[:40])

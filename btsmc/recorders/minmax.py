@@ -1,6 +1,6 @@
 """A bounded copy of a run's series for figures: the min/max envelope of buckets of samples.
 
-`Envelope(columns, max_points)` takes samples batch by batch (`add(t, values)`) and keeps, for
+`MinMaxEnvelope(columns, max_points)` takes samples batch by batch (`add(t, values)`) and keeps, for
 each bucket of `width` consecutive samples, every column's minimum and maximum and which came
 first. When the buckets fill their budget, neighbours merge pairwise and `width` doubles, so the
 copy never holds more than `max_points` points per column however long the run, and a plot of it
@@ -20,7 +20,7 @@ MAX_POINTS = 4000
 """points per series kept for a figure (an 800-pixel-wide axis: five per pixel)"""
 
 
-class Envelope:
+class MinMaxEnvelope:
     """The min/max envelope of `columns` series sampled together, in at most `max_points` points.
 
     `expected`, the number of samples to come when known, sizes the buckets so that a long run
