@@ -31,7 +31,6 @@ import numpy as np
 
 from btsmc import CHANNELS
 from btsmc.metrics import RunMetrics
-from btsmc.recorders.minmax import MAX_POINTS, MinMaxEnvelope
 from btsmc.recorders.mcap.reader import (
     OMEGA,
     REF,
@@ -46,6 +45,7 @@ from btsmc.recorders.mcap.reader import (
 )
 from btsmc.recorders.mcap.stream import LogStream
 from btsmc.recorders.mcap.topics import diagnostics_message
+from btsmc.recorders.minmax import MAX_POINTS, MinMaxEnvelope
 from btsmc.scenario import Scenario, ScenarioError, scenario_from_document
 from btsmc.yaml_source import parse_yaml
 

@@ -18,8 +18,8 @@ import pytest
 from btsmc.cli.report import describe as describe_report
 from btsmc.cli.run import describe
 from btsmc.logread import read_log
-from btsmc.recorders.minmax import MinMaxEnvelope
 from btsmc.recorders.mcap.stream import LogStream
+from btsmc.recorders.minmax import MinMaxEnvelope
 from btsmc.report import ZOOM_S, replay_log, report_log, report_run
 from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
