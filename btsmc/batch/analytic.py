@@ -1,0 +1,214 @@
+"""The analytic plant over a batch: Eq. 12 with RK4, the whole closed loop of a block of cases
+compiled into one function (`advance`), no Python per step.
+
+`advance` runs physics steps [n0, n1) of every case, in parallel over the cases (numba
+`prange`), each case through the order of btsmc/sim.py: per step n at t = n dt, the
+disturbance; every control period the reference, the controller, the mixer and the metrics
+(and the kept samples); then one RK4 step with the command held, and the health check. A case
+that fails the check stops there with its status set (the caller re-runs it per case for the
+exact message). The RK4 step and Eq. 12 are btsmc/plants/analytic.py's `step` and `derivative`
+with their default options (the paper's gyroscopic sign and friction, Euler rates as body
+rates), written in the same order.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from btsmc.batch.laws import (
+    M_COUNT,
+    MODEL_COLS,
+    disturbance,
+    healthy,
+    metrics_add,
+    mix_clip,
+    pid_law,
+    reference,
+    smc_law,
+)
+from btsmc.batch.laws import input_gains as gains_of
+from btsmc.controllers.btsmc_law import btsmc_law
+
+# plant constants per case: pc[:]
+PC_M, PC_JX, PC_JY, PC_JZ, PC_JR, PC_D, PC_KP, PC_CD = range(8)
+PC_SG = 8  # 4 yaw signs
+PC_KFD = 12  # 3 translational drag coefficients [N s/m]
+PC_KFA = 15  # 3 rotational drag coefficients [N m/(rad/s)^2]
+PC_G = 18
+PLANT_COLS = 19
+
+CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
+STATUS_RUNNING, STATUS_FAILED = 0, 1
+
+assert MODEL_COLS == 14
+
+
+@njit(cache=True)
+def derivative(
+    pc: np.ndarray,
+    x: np.ndarray,
+    out: np.ndarray,
+    u1: float,
+    tau0: float,
+    tau1: float,
+    tau2: float,
+    xi: float,
+    dist: tuple[float, float, float, float],
+) -> None:
+    """Eq. 12 at the 12-state x into `out` (AnalyticPlant.derivative)."""
+    dx, dy, dz = x[3], x[4], x[5]
+    phi, theta, psi = x[6], x[7], x[8]
+    dphi, dtheta, dpsi = x[9], x[10], x[11]
+    m, jx, jy, jz, jr = pc[PC_M], pc[PC_JX], pc[PC_JY], pc[PC_JZ], pc[PC_JR]
+    cphi, sphi = math.cos(phi), math.sin(phi)
+    cth, sth = math.cos(theta), math.sin(theta)
+    cpsi, spsi = math.cos(psi), math.sin(psi)
+    tdx, tdy, tdz, fz = dist
+    out[0] = dx
+    out[1] = dy
+    out[2] = dz
+    out[3] = (-pc[PC_KFD] * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
+    out[4] = (-pc[PC_KFD + 1] * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+    out[5] = (-pc[PC_KFD + 2] * dz + cphi * cth * u1 + fz) / m - pc[PC_G]
+    out[6] = dphi
+    out[7] = dtheta
+    out[8] = dpsi
+    out[9] = (
+        (jy - jz) * dpsi * dtheta - pc[PC_KFA] * dphi * dphi - jr * xi * dtheta + tau0 + tdx
+    ) / jx
+    out[10] = (
+        (jz - jx) * dpsi * dphi - pc[PC_KFA + 1] * dtheta * dtheta + jr * xi * dphi + tau1 + tdy
+    ) / jy
+    out[11] = ((jx - jy) * dphi * dtheta - pc[PC_KFA + 2] * dpsi * dpsi + tau2 + tdz) / jz
+
+
+@njit(cache=True)
+def rk4_step(
+    pc: np.ndarray,
+    x: np.ndarray,
+    work: np.ndarray,
+    speeds: np.ndarray,
+    w1: float,
+    w2: float,
+    w3: float,
+    w4: float,
+    dist: tuple[float, float, float, float],
+    h: float,
+) -> None:
+    """AnalyticPlant.step: one RK4 step of x in place with w_i^2 held; `speeds` gets the
+    realised rotor speeds [rad/s]; `work` is (5, 12) scratch."""
+    kp, cd, d = pc[PC_KP], pc[PC_CD], pc[PC_D]
+    u1 = kp * (w1 + w2 + w3 + w4)
+    tau0 = d * kp * (w3 - w1)
+    tau1 = d * kp * (w4 - w2)
+    tau2 = cd * (pc[PC_SG] * w1 + pc[PC_SG + 1] * w2 + pc[PC_SG + 2] * w3 + pc[PC_SG + 3] * w4)
+    s0 = math.sqrt(w1) if w1 > 0.0 else 0.0
+    s1 = math.sqrt(w2) if w2 > 0.0 else 0.0
+    s2 = math.sqrt(w3) if w3 > 0.0 else 0.0
+    s3 = math.sqrt(w4) if w4 > 0.0 else 0.0
+    xi = 1.0 * (s0 - s1 + s2 - s3)  # Xi-bar, Eq. 9, the paper's sign
+    hh = 0.5 * h
+    a, b, c, dd, tmp = work[0], work[1], work[2], work[3], work[4]
+    derivative(pc, x, a, u1, tau0, tau1, tau2, xi, dist)
+    for j in range(12):
+        tmp[j] = x[j] + hh * a[j]
+    derivative(pc, tmp, b, u1, tau0, tau1, tau2, xi, dist)
+    for j in range(12):
+        tmp[j] = x[j] + hh * b[j]
+    derivative(pc, tmp, c, u1, tau0, tau1, tau2, xi, dist)
+    for j in range(12):
+        tmp[j] = x[j] + h * c[j]
+    derivative(pc, tmp, dd, u1, tau0, tau1, tau2, xi, dist)
+    h6 = h / 6.0
+    for j in range(12):
+        x[j] = x[j] + h6 * (a[j] + 2.0 * b[j] + 2.0 * c[j] + dd[j])
+    speeds[0], speeds[1], speeds[2], speeds[3] = s0, s1, s2, s3
+
+
+@njit(cache=True, parallel=True)
+def advance(
+    n0: int,
+    n1: int,
+    dt: float,
+    control_dt: float,
+    sub: int,
+    log_sub: int,
+    ctype: int,
+    keep: bool,
+    pc: np.ndarray,
+    mix: np.ndarray,
+    model: np.ndarray,
+    gains: np.ndarray,
+    bt_params: np.ndarray,
+    bt_memory: np.ndarray,
+    integral: np.ndarray,
+    refs: np.ndarray,
+    pushes: np.ndarray,
+    draws: np.ndarray,
+    plan: np.ndarray,
+    state: np.ndarray,
+    speeds: np.ndarray,
+    omega_sq: np.ndarray,
+    work: np.ndarray,
+    acc: np.ndarray,
+    status: np.ndarray,
+    steps: np.ndarray,
+    kept_t: np.ndarray,
+    kept_x: np.ndarray,
+    kept_ref: np.ndarray,
+    kept_u: np.ndarray,
+) -> None:
+    """Physics steps [n0, n1) of every case still running (see the module docstring).
+
+    draws: (cases, n1 - n0, noise pushes) this stretch's standard normal draws, row n - n0 for
+    step n. kept_*: (cases, samples, ...) written at every log_sub-th control sample when keep.
+    """
+    for c in prange(state.shape[0]):
+        if status[c] != STATUS_RUNNING:
+            continue
+        x = state[c]
+        spd = speeds[c]
+        wsq = omega_sq[c]
+        disturbed = pushes.shape[1] > 0 and pushes[c, 0, 1] >= 0.0
+        for n in range(n0, n1):
+            t = n * dt
+            dist = (0.0, 0.0, 0.0, 0.0)
+            if disturbed:
+                dist = disturbance(pushes[c], draws[c, n - n0], t)
+            if n % sub == 0:
+                r0 = reference(refs[c, 0], t)
+                r1 = reference(refs[c, 1], t)
+                r2 = reference(refs[c, 2], t)
+                r3 = reference(refs[c, 3], t)
+                xd = (r0[0], r1[0], r2[0], r3[0])
+                dxd = (r0[1], r1[1], r2[1], r3[1])
+                ddxd = (r0[2], r1[2], r2[2], r3[2])
+                xs = (x[6], x[7], x[8], x[2])
+                dxs = (x[9], x[10], x[11], x[5])
+                if ctype == CTRL_BTSMC:
+                    g = gains_of(model[c], x[6], x[7])
+                    u = btsmc_law(t, xs, dxs, xd, dxd, ddxd, g, bt_params[c], bt_memory[c])
+                elif ctype == CTRL_SMC:
+                    sp = (spd[0], spd[1], spd[2], spd[3])
+                    u = smc_law(gains[c], model[c], xs, dxs, sp, xd, dxd, ddxd)
+                else:
+                    u = pid_law(gains[c], model[c], integral[c], control_dt, xs, dxs, xd, dxd, ddxd)
+                w1, w2, w3, w4, sat = mix_clip(mix[c], u[0], u[1], u[2], u[3])
+                wsq[0], wsq[1], wsq[2], wsq[3] = w1, w2, w3, w4
+                k = int(acc[c, M_COUNT])
+                metrics_add(acc[c], plan[c], t, xs, xd, u, sat)
+                if keep and k % log_sub == 0:
+                    j = k // log_sub
+                    kept_t[c, j] = t
+                    for i in range(4):
+                        kept_x[c, j, i] = xs[i]
+                        kept_ref[c, j, i] = xd[i]
+                        kept_u[c, j, i] = u[i]
+            rk4_step(pc[c], x, work[c], spd, wsq[0], wsq[1], wsq[2], wsq[3], dist, dt)
+            steps[c] = n + 1
+            if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
+                status[c] = STATUS_FAILED
+                break

@@ -1,0 +1,273 @@
+"""Running one packed block of cases: the analytic plant in compiled stretches of steps, the
+MuJoCo plant on `mujoco.batch.Batch` with the compiled controllers between its steps.
+
+Noise: each case draws from its own generator seeded with its scenario's seed, in blocks of
+DisturbanceSet's size (one row per physics step, whether the push is active or not), exactly as
+btsmc/signals.py does per case; the analytic plant runs one block's steps per compiled call.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from btsmc.batch.analytic import STATUS_RUNNING, advance
+from btsmc.batch.pack import Packed
+from btsmc.rotations import body_from_euler_rates, quat_from_euler
+from btsmc.signals import DisturbanceSet
+
+BLOCK_STEPS = DisturbanceSet._BLOCK
+"""physics steps per compiled stretch: one block of noise draws"""
+
+KEEP_FIELDS = ("t", "x", "ref", "u")
+
+
+@dataclass
+class BlockRun:
+    """What a block's run leaves: per case status (0 ran to the end, 1 failed), steps done, the
+    metrics' accumulator rows and the kept samples (empty unless asked for)."""
+
+    status: np.ndarray
+    steps: np.ndarray
+    acc: np.ndarray
+    kept: dict[str, np.ndarray]
+    stopped: bool = False
+
+
+class _Noise:
+    """The cases' standard normal draws, block by block, from per-case seeded generators."""
+
+    def __init__(self, packed: Packed) -> None:
+        self.counts = packed.noise_counts
+        self.width = max(1, int(self.counts.max(initial=0)))
+        self.rngs = [
+            np.random.default_rng(c.scenario.seed) if k else None
+            for c, k in zip(packed.cases, self.counts, strict=True)
+        ]
+        self.block = np.zeros((packed.size, BLOCK_STEPS, self.width))
+
+    def next_block(self) -> np.ndarray:
+        for i, rng in enumerate(self.rngs):
+            if rng is not None:
+                k = int(self.counts[i])
+                self.block[i, :, :k] = rng.standard_normal((BLOCK_STEPS, k))
+        return self.block
+
+
+def _kept(packed: Packed, keep: bool) -> dict[str, np.ndarray]:
+    n = packed.size
+    samples = 0
+    if keep:
+        samples = math.ceil(math.ceil(packed.n_steps / packed.sub) / packed.log_sub)
+    return {
+        "t": np.zeros((n, samples)),
+        "x": np.zeros((n, samples, 4)),
+        "ref": np.zeros((n, samples, 4)),
+        "u": np.zeros((n, samples, 4)),
+    }
+
+
+def run_analytic(
+    packed: Packed,
+    keep: bool = False,
+    should_stop: Callable[[], bool] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> BlockRun:
+    """Fly every case of `packed` on the analytic plant (Eq. 12, RK4) to its end."""
+    n = packed.size
+    state = np.zeros((n, 12))
+    ini = packed.initial
+    state[:, 2], state[:, 5] = ini[:, 6], ini[:, 7]
+    state[:, 6:12] = ini[:, 0:6]
+    speeds = np.repeat(packed.hover[:, None], 4, axis=1)
+    omega_sq = np.zeros((n, 4))
+    work = np.zeros((n, 5, 12))
+    status = np.zeros(n, dtype=np.int64)
+    steps = np.zeros(n, dtype=np.int64)
+    kept = _kept(packed, keep)
+    noise = _Noise(packed)
+    noisy = bool(packed.noise_counts.any())
+    stopped = False
+    for n0 in range(0, packed.n_steps, BLOCK_STEPS):
+        if should_stop is not None and should_stop():
+            stopped = True
+            break
+        n1 = min(n0 + BLOCK_STEPS, packed.n_steps)
+        draws = noise.next_block() if noisy else noise.block
+        advance(
+            n0,
+            n1,
+            packed.dt,
+            packed.control_dt,
+            packed.sub,
+            packed.log_sub,
+            packed.ctype,
+            keep,
+            packed.plant,
+            packed.mix,
+            packed.model,
+            packed.gains,
+            packed.bt_params,
+            packed.bt_memory,
+            packed.integral,
+            packed.refs,
+            packed.pushes,
+            draws,
+            packed.plan,
+            state,
+            speeds,
+            omega_sq,
+            work,
+            packed.acc,
+            status,
+            steps,
+            kept["t"],
+            kept["x"],
+            kept["ref"],
+            kept["u"],
+        )
+        if progress is not None:
+            progress(n1)
+        if not (status == STATUS_RUNNING).any():
+            break
+    return BlockRun(status, steps, packed.acc, kept, stopped)
+
+
+def run_mujoco(
+    packed: Packed,
+    threads: int,
+    keep: bool = False,
+    should_stop: Callable[[], bool] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> BlockRun:
+    """Fly every case of `packed` on MuJoCo's batch stepping of its own compiled model."""
+    import mujoco
+    from mujoco.batch import Batch, SimulationError
+
+    from btsmc.batch.mujoco_laws import LAYOUT_COLS, READ_COLS, between
+    from btsmc.vehicle import BASE_BODY, ROTOR_ACTUATORS, SPIN_ACTUATORS
+
+    n = packed.size
+    ideal = np.array([c.scenario.actuation == "ideal" for c in packed.cases])
+    models = []
+    for case, is_ideal in zip(packed.cases, ideal, strict=True):
+        m = copy.copy(case.model)
+        m.opt.timestep = packed.dt
+        if is_ideal:
+            for name in ROTOR_ACTUATORS:
+                m.actuator_ctrllimited[m.actuator(name).id] = 0
+        models.append(m)
+    m0 = models[0]
+    rotor_ids = [m0.actuator(a).id for a in ROTOR_ACTUATORS]
+    spin_ids = [m0.actuator(a).id for a in SPIN_ACTUATORS]
+    if rotor_ids != [0, 1, 2, 3] or spin_ids != [4, 5, 6, 7]:
+        raise ValueError("the model's actuators must be rotor1..rotor4 then spin1..spin4")
+    joint = m0.body(BASE_BODY).jntadr[0]
+    q0, v0 = int(m0.jnt_qposadr[joint]), int(m0.jnt_dofadr[joint])
+    spin_dofs = [int(m0.jnt_dofadr[m0.joint(f"spin{i}").id]) for i in range(1, 5)]
+    spin_dir = [-s for s in packed.cases[0].vehicle.yaw_signs]
+    lay = np.array([q0, v0, *spin_dofs, *spin_dir], dtype=float)
+    assert lay.shape == (LAYOUT_COLS,)
+    drag = np.array(
+        [[*c.vehicle.translational_drag, *c.vehicle.rotational_drag] for c in packed.cases]
+    )
+    batch = Batch(m0, n, threads)
+    batch.set_models(models)
+    batch.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
+    qpos, qvel, ctrl = batch.bind("qpos"), batch.bind("qvel"), batch.bind("ctrl")
+    qfrc = batch.bind("qfrc_applied")
+    rd = np.zeros((n, READ_COLS))
+    for i, case in enumerate(packed.cases):
+        ini = case.scenario.initial_state()
+        x, y, z, w = quat_from_euler(ini.phi, ini.theta, ini.psi)
+        qpos[i, q0 : q0 + 7] = (0.0, 0.0, ini.z, w, x, y, z)
+        qvel[i, v0 : v0 + 3] = (0.0, 0.0, ini.z_rate)
+        qvel[i, v0 + 3 : v0 + 6] = body_from_euler_rates(
+            ini.phi, ini.theta, ini.phi_rate, ini.theta_rate, ini.psi_rate
+        )
+        hover = packed.hover[i]
+        for k in range(4):
+            qvel[i, spin_dofs[k]] = spin_dir[k] * hover
+            ctrl[i, spin_ids[k]] = spin_dir[k] * hover
+        rd[i, 2] = ini.psi  # the unwrap's previous psi
+    batch.forward()
+    omega_sq = np.zeros((n, 4))
+    status = np.zeros(n, dtype=np.int64)
+    steps = np.zeros(n, dtype=np.int64)
+    kept = _kept(packed, keep)
+    noise = _Noise(packed)
+    noisy = bool(packed.noise_counts.any())
+    draws = noise.block
+    warning = batch.warning
+    stopped = False
+    ids = None
+    alive = n
+
+    def call(k: int, check: bool, setup: bool, row: np.ndarray) -> None:
+        between(
+            k,
+            check,
+            setup,
+            packed.dt,
+            packed.control_dt,
+            packed.sub,
+            packed.log_sub,
+            packed.ctype,
+            keep,
+            lay,
+            drag,
+            packed.mix,
+            packed.model,
+            packed.gains,
+            packed.bt_params,
+            packed.bt_memory,
+            packed.integral,
+            packed.refs,
+            packed.pushes,
+            row,
+            packed.plan,
+            qpos,
+            qvel,
+            ctrl,
+            qfrc,
+            warning,
+            rd,
+            omega_sq,
+            packed.acc,
+            status,
+            steps,
+            kept["t"],
+            kept["x"],
+            kept["ref"],
+            kept["u"],
+        )
+
+    for k in range(packed.n_steps):
+        if k % BLOCK_STEPS == 0:
+            if should_stop is not None and should_stop():
+                stopped = True
+                break
+            if progress is not None and k:
+                progress(k)
+            if noisy:
+                draws = noise.next_block()
+        call(k, k > 0, True, draws[:, k % BLOCK_STEPS])
+        now = int((status == STATUS_RUNNING).sum())
+        if now != alive:
+            alive = now
+            if not alive:
+                break
+            ids = np.flatnonzero(status == STATUS_RUNNING).astype(np.int32)
+        try:
+            batch.step(ids)
+        except SimulationError as exc:
+            status[exc.ids] = 1
+    else:
+        call(packed.n_steps, True, False, draws[:, 0])
+        if progress is not None:
+            progress(packed.n_steps)
+    return BlockRun(status, steps, packed.acc, kept, stopped)

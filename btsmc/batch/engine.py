@@ -1,0 +1,165 @@
+"""The sweep's batch engine: sweep tasks in, the pool engine's table rows out.
+
+`run_tasks(tasks, on_result, should_stop)` builds each task's case as the pool's worker does
+(the scenario from the task's mapping, its vehicle variant, the nominal or the case's own
+vehicle for the controller), groups the cases into batches, flies them, and hands each finished
+case's row to `on_result`: the same dict `btsmc.sweep.run_case` returns, with every metric equal
+to the pool's (docs/batch.md). A task the batch cannot take (`unsupported`) is flown on the
+per-case loop in this process; a task that raises while its case is built becomes an `error`
+row, as on the pool. Once `should_stop()` is true no further batch starts and the unfinished
+cases are not reported (as no further case starts on the pool).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from functools import lru_cache
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import yaml
+
+from btsmc.batch.api import BLOCK_SIZE, run_cases, supported
+from btsmc.batch.pack import Case
+from btsmc.scenario import Scenario, scenario_from_document
+from btsmc.sim import RunResult
+from btsmc.variants import make_variant
+from btsmc.yaml_source import YamlDocument
+
+if TYPE_CHECKING:
+    from btsmc.sweep import CaseTask
+
+
+@lru_cache(maxsize=8)
+def _nominal_vehicle(model_path: str) -> Any:
+    return make_variant(model_path, {}).vehicle
+
+
+def _scenario(task: CaseTask) -> Scenario:
+    text = yaml.safe_dump(task.scenario_data, sort_keys=False)
+    return scenario_from_document(
+        YamlDocument(task.scenario_data), task.label, Path(task.base_path), text
+    )
+
+
+def task_case(task: CaseTask) -> Case:
+    """The case a sweep task flies, built as the pool's worker builds it."""
+    scenario = _scenario(task)
+    variant = make_variant(scenario.model_path, task.vehicle)
+    nominal = (
+        _nominal_vehicle(str(scenario.model_path)) if task.controller_model == "nominal" else None
+    )
+    vehicle = variant.vehicle
+    return Case(scenario, vehicle, nominal if nominal is not None else vehicle, variant.model)
+
+
+def unsupported(task: CaseTask) -> str | None:
+    """Why the batch engine does not take `task` (the pool should), or None."""
+    if task.mcap_dir is not None:
+        return "an MCAP log per case (--mcap) is written by the per-case loop"
+    ctl = task.scenario_data.get("controller")
+    name = ctl.get("type") if isinstance(ctl, dict) else None
+    plant = task.scenario_data.get("plant", "mujoco")
+    if plant not in ("analytic", "mujoco"):
+        return f"plant {plant!r} has no batched version"
+    if name not in ("pid", "smc", "btsmc"):
+        return f"controller {name!r} has no compiled law"
+    return None
+
+
+def error_row(task: CaseTask, exc: Exception) -> dict[str, Any]:
+    """The `error` row of a task that raised (btsmc.sweep.run_case's)."""
+    message = f"{type(exc).__name__}: {exc}".splitlines()[0]
+    return {
+        "case": task.case,
+        **task.values,
+        "status": "error",
+        "steps": 0,
+        "message": message,
+        "_json": {"case": task.case, "params": task.values, "status": "error", "message": message},
+        "_wall_s": 0.0,
+    }
+
+
+def case_row(task: CaseTask, case: Case, result: RunResult) -> dict[str, Any]:
+    """The table row of a finished case (btsmc.sweep._run_case's)."""
+    sc, v = case.scenario, case.vehicle
+    row: dict[str, Any] = {"case": task.case}
+    row.update(task.values)
+    row.update(
+        {
+            "scenario": sc.name,
+            "plant": sc.plant,
+            "actuation": sc.actuation,
+            "controller": sc.controller,
+            "seed": sc.seed,
+            "mass_kg": v.mass_kg,
+            "inertia_x_kgm2": v.inertia_kgm2[0],
+            "inertia_y_kgm2": v.inertia_kgm2[1],
+            "inertia_z_kgm2": v.inertia_kgm2[2],
+            "translational_drag_z": v.translational_drag[2],
+            "rotational_drag_z": v.rotational_drag[2],
+            "status": result.status,
+            "steps": result.steps,
+            "message": result.message,
+        }
+    )
+    for metric, values in result.metrics.items():
+        for key, value in values.items():
+            row[f"{metric}.{key}"] = value
+    row["_json"] = {**result.as_json(), "case": task.case, "params": task.values}
+    row["_wall_s"] = result.wall_s
+    return row
+
+
+def _per_case(task: CaseTask) -> dict[str, Any]:
+    """A task flown on the per-case loop in this process (what the pool's worker does)."""
+    from btsmc.sweep import run_case
+
+    return run_case(task)
+
+
+def run_tasks(
+    tasks: Sequence[CaseTask],
+    on_result: Callable[[dict[str, Any]], None],
+    should_stop: Callable[[], bool] | None = None,
+    *,
+    threads: int | None = None,
+    block_size: int = BLOCK_SIZE,
+) -> None:
+    """Fly `tasks` in batches; `on_result(row)` is told of each finished case's row (in
+    completion order: a batch's rows when the batch ends)."""
+    cases: list[Case] = []
+    owners: list[CaseTask] = []
+    for task in tasks:
+        if should_stop is not None and should_stop():
+            return
+        if unsupported(task) is not None:
+            on_result(_per_case(task))
+            continue
+        try:
+            case = task_case(task)
+            why = supported(case.scenario)
+        except Exception as exc:  # the pool's error row (btsmc.sweep.run_case)
+            on_result(error_row(task, exc))
+            continue
+        if why is not None:
+            on_result(_per_case(task))
+            continue
+        cases.append(case)
+        owners.append(task)
+
+    def on_block(indices: list[int], results: list[RunResult]) -> None:
+        for i, res in zip(indices, results, strict=True):
+            if res.status != "interrupted":
+                on_result(case_row(owners[i], cases[i], res))
+
+    if cases:
+        run_cases(
+            cases,
+            threads=threads,
+            keep=(),
+            block_size=block_size,
+            should_stop=should_stop,
+            on_block=on_block,
+        )

@@ -1,0 +1,178 @@
+"""The closed loop around `mujoco.batch.Batch`, compiled: what runs between two batch steps.
+
+`between` reads each running case's state from the batch's live qpos/qvel rows as
+btsmc/plants/mujoco_plant.py `_read` does (Euler angles from the quaternion, psi unwrapped,
+Euler rates from the body rates), checks its health, and, for the next physics step n, computes
+the disturbance, at a control step the reference, the controller, the mixer and the metrics, and
+writes the rotor and spin-servo controls and the drag and disturbance forces (MujocoPlant.step).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from btsmc.batch.analytic import CTRL_BTSMC, CTRL_SMC, STATUS_FAILED, STATUS_RUNNING
+from btsmc.batch.laws import (
+    M_COUNT,
+    disturbance,
+    healthy,
+    metrics_add,
+    mix_clip,
+    pid_law,
+    reference,
+    smc_law,
+)
+from btsmc.batch.laws import input_gains as gains_of
+from btsmc.controllers.btsmc_law import btsmc_law
+
+_TWO_PI = 2.0 * math.pi
+
+# the read state per case: rd[:]
+R_PHI, R_THETA, R_PSI, R_DPHI, R_DTHETA, R_DPSI, R_Z, R_DZ = range(8)
+R_VX, R_VY, R_VZ, R_P, R_Q, R_R = range(8, 14)
+R_SPEED = 14  # 4 rotor speeds [rad/s]
+READ_COLS = 18
+
+# the model's layout: lay[:] = qpos0, dof0, spin dofs (4), spin directions (4)
+LAYOUT_COLS = 10
+
+
+@njit(cache=True)
+def read_state(qpos: np.ndarray, qvel: np.ndarray, lay: np.ndarray, rd: np.ndarray) -> None:
+    """MujocoPlant._read into `rd`; rd[R_PSI] holds the previous psi for the unwrap."""
+    q0, v0 = int(lay[0]), int(lay[1])
+    pz = qpos[q0 + 2]
+    qw, qx, qy, qz = qpos[q0 + 3], qpos[q0 + 4], qpos[q0 + 5], qpos[q0 + 6]
+    vx, vy, vz = qvel[v0], qvel[v0 + 1], qvel[v0 + 2]
+    p, q, r = qvel[v0 + 3], qvel[v0 + 4], qvel[v0 + 5]
+    phi = math.atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
+    sin_theta = 2.0 * (qw * qy - qz * qx)
+    theta = math.asin(1.0 if sin_theta > 1.0 else -1.0 if sin_theta < -1.0 else sin_theta)
+    psi = math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+    psi = psi + _TWO_PI * round((rd[R_PSI] - psi) / _TWO_PI)
+    sphi, cphi = math.sin(phi), math.cos(phi)
+    ctheta = math.cos(theta)
+    ctheta = ctheta if abs(ctheta) > 1e-9 else math.copysign(1e-9, ctheta)
+    a = q * sphi + r * cphi
+    rd[R_PHI], rd[R_THETA], rd[R_PSI] = phi, theta, psi
+    rd[R_DPHI] = p + a * math.sin(theta) / ctheta
+    rd[R_DTHETA] = q * cphi - r * sphi
+    rd[R_DPSI] = a / ctheta
+    rd[R_Z], rd[R_DZ] = pz, vz
+    rd[R_VX], rd[R_VY], rd[R_VZ] = vx, vy, vz
+    rd[R_P], rd[R_Q], rd[R_R] = p, q, r
+    for i in range(4):
+        rd[R_SPEED + i] = abs(qvel[int(lay[2 + i])])
+
+
+@njit(cache=True, parallel=True)
+def between(
+    n: int,
+    check: bool,
+    setup: bool,
+    dt: float,
+    control_dt: float,
+    sub: int,
+    log_sub: int,
+    ctype: int,
+    keep: bool,
+    lay: np.ndarray,
+    drag: np.ndarray,
+    mix: np.ndarray,
+    model: np.ndarray,
+    gains: np.ndarray,
+    bt_params: np.ndarray,
+    bt_memory: np.ndarray,
+    integral: np.ndarray,
+    refs: np.ndarray,
+    pushes: np.ndarray,
+    draws: np.ndarray,
+    plan: np.ndarray,
+    qpos: np.ndarray,
+    qvel: np.ndarray,
+    ctrl: np.ndarray,
+    qfrc: np.ndarray,
+    warning: np.ndarray,
+    rd: np.ndarray,
+    omega_sq: np.ndarray,
+    acc: np.ndarray,
+    status: np.ndarray,
+    steps: np.ndarray,
+    kept_t: np.ndarray,
+    kept_x: np.ndarray,
+    kept_ref: np.ndarray,
+    kept_u: np.ndarray,
+) -> None:
+    """Read the state (after step n - 1 when `check`: a MuJoCo warning or a failed health
+    check stops the case), then (when `setup`) set up step n of every running case.
+
+    drag: (cases, 6) K_fd then K_fa; draws: (cases, noise pushes) this step's normal draws.
+    """
+    for c in prange(qpos.shape[0]):
+        if status[c] != STATUS_RUNNING:
+            continue
+        r = rd[c]
+        read_state(qpos[c], qvel[c], lay, r)
+        if check:
+            steps[c] = n
+            warned = False
+            for w in range(warning.shape[1]):
+                if warning[c, w, 0] != 0:
+                    warned = True
+            if warned or not healthy(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]):
+                status[c] = STATUS_FAILED
+                continue
+        if not setup:
+            continue
+        t = n * dt
+        dist = (0.0, 0.0, 0.0, 0.0)
+        if pushes.shape[1] > 0 and pushes[c, 0, 1] >= 0.0:
+            dist = disturbance(pushes[c], draws[c], t)
+        wsq = omega_sq[c]
+        if n % sub == 0:
+            r0 = reference(refs[c, 0], t)
+            r1 = reference(refs[c, 1], t)
+            r2 = reference(refs[c, 2], t)
+            r3 = reference(refs[c, 3], t)
+            xd = (r0[0], r1[0], r2[0], r3[0])
+            dxd = (r0[1], r1[1], r2[1], r3[1])
+            ddxd = (r0[2], r1[2], r2[2], r3[2])
+            xs = (r[R_PHI], r[R_THETA], r[R_PSI], r[R_Z])
+            dxs = (r[R_DPHI], r[R_DTHETA], r[R_DPSI], r[R_DZ])
+            if ctype == CTRL_BTSMC:
+                g = gains_of(model[c], xs[0], xs[1])
+                u = btsmc_law(t, xs, dxs, xd, dxd, ddxd, g, bt_params[c], bt_memory[c])
+            elif ctype == CTRL_SMC:
+                sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
+                u = smc_law(gains[c], model[c], xs, dxs, sp, xd, dxd, ddxd)
+            else:
+                u = pid_law(gains[c], model[c], integral[c], control_dt, xs, dxs, xd, dxd, ddxd)
+            w1, w2, w3, w4, sat = mix_clip(mix[c], u[0], u[1], u[2], u[3])
+            wsq[0], wsq[1], wsq[2], wsq[3] = w1, w2, w3, w4
+            k = int(acc[c, M_COUNT])
+            metrics_add(acc[c], plan[c], t, xs, xd, u, sat)
+            if keep and k % log_sub == 0:
+                j = k // log_sub
+                kept_t[c, j] = t
+                for i in range(4):
+                    kept_x[c, j, i] = xs[i]
+                    kept_ref[c, j, i] = xd[i]
+                    kept_u[c, j, i] = u[i]
+        cc = ctrl[c]
+        for i in range(4):
+            w = wsq[i]
+            cc[i] = w
+            cc[4 + i] = lay[6 + i] * math.sqrt(w) if w > 0.0 else 0.0
+        f = qfrc[c]
+        v0 = int(lay[1])
+        kd = drag[c]
+        p, q, rr = r[R_P], r[R_Q], r[R_R]
+        f[v0] = -kd[0] * r[R_VX]
+        f[v0 + 1] = -kd[1] * r[R_VY]
+        f[v0 + 2] = -kd[2] * r[R_VZ] + dist[3]
+        f[v0 + 3] = -kd[3] * p * abs(p) + dist[0]
+        f[v0 + 4] = -kd[4] * q * abs(q) + dist[1]
+        f[v0 + 5] = -kd[5] * rr * abs(rr) + dist[2]
