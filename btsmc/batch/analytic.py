@@ -8,7 +8,7 @@ disturbance; every control period the reference, the controller, the mixer and t
 that fails the check stops there with its status set (the caller re-runs it per case for the
 exact message). The RK4 step and Eq. 12 are btsmc/plants/analytic.py's `step` and `derivative`
 with their default options (the paper's gyroscopic sign and friction, Euler rates as body
-rates), written in the same order.
+rates), written in the same order, without the x and y rows (see `derivative`).
 """
 
 from __future__ import annotations
@@ -40,6 +40,9 @@ PC_KFA = 15  # 3 rotational drag coefficients [N m/(rad/s)^2]
 PC_G = 18
 PLANT_COLS = 19
 
+_INTEGRATED = (2, 5, 6, 7, 8, 9, 10, 11)
+"""the state slots the batch integrates: z, z', phi, theta, psi and their rates"""
+
 CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
 STATUS_RUNNING, STATUS_FAILED = 0, 1
 
@@ -58,20 +61,18 @@ def derivative(
     xi: float,
     dist: tuple[float, float, float, float],
 ) -> None:
-    """Eq. 12 at the 12-state x into `out` (AnalyticPlant.derivative)."""
-    dx, dy, dz = x[3], x[4], x[5]
-    phi, theta, psi = x[6], x[7], x[8]
+    """Eq. 12 at the 12-state x into `out` (AnalyticPlant.derivative), but for the x and y
+    rows: they feed no other row, and nothing the batch reports reads them (the controllers,
+    the metrics and the health check see phi, theta, psi, z and their rates), so x, y and their
+    rates stay 0 and sin(theta), cos(psi), sin(psi), which only they need, are not computed."""
+    dz = x[5]
+    phi, theta = x[6], x[7]
     dphi, dtheta, dpsi = x[9], x[10], x[11]
     m, jx, jy, jz, jr = pc[PC_M], pc[PC_JX], pc[PC_JY], pc[PC_JZ], pc[PC_JR]
-    cphi, sphi = math.cos(phi), math.sin(phi)
-    cth, sth = math.cos(theta), math.sin(theta)
-    cpsi, spsi = math.cos(psi), math.sin(psi)
+    cphi = math.cos(phi)
+    cth = math.cos(theta)
     tdx, tdy, tdz, fz = dist
-    out[0] = dx
-    out[1] = dy
     out[2] = dz
-    out[3] = (-pc[PC_KFD] * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
-    out[4] = (-pc[PC_KFD + 1] * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
     out[5] = (-pc[PC_KFD + 2] * dz + cphi * cth * u1 + fz) / m - pc[PC_G]
     out[6] = dphi
     out[7] = dtheta
@@ -113,17 +114,17 @@ def rk4_step(
     hh = 0.5 * h
     a, b, c, dd, tmp = work[0], work[1], work[2], work[3], work[4]
     derivative(pc, x, a, u1, tau0, tau1, tau2, xi, dist)
-    for j in range(12):
+    for j in _INTEGRATED:
         tmp[j] = x[j] + hh * a[j]
     derivative(pc, tmp, b, u1, tau0, tau1, tau2, xi, dist)
-    for j in range(12):
+    for j in _INTEGRATED:
         tmp[j] = x[j] + hh * b[j]
     derivative(pc, tmp, c, u1, tau0, tau1, tau2, xi, dist)
-    for j in range(12):
+    for j in _INTEGRATED:
         tmp[j] = x[j] + h * c[j]
     derivative(pc, tmp, dd, u1, tau0, tau1, tau2, xi, dist)
     h6 = h / 6.0
-    for j in range(12):
+    for j in _INTEGRATED:
         x[j] = x[j] + h6 * (a[j] + 2.0 * b[j] + 2.0 * c[j] + dd[j])
     speeds[0], speeds[1], speeds[2], speeds[3] = s0, s1, s2, s3
 

@@ -5,6 +5,10 @@ btsmc/plants/mujoco_plant.py `_read` does (Euler angles from the quaternion, psi
 Euler rates from the body rates), checks its health, and, for the next physics step n, computes
 the disturbance, at a control step the reference, the controller, the mixer and the metrics, and
 writes the rotor and spin-servo controls and the drag and disturbance forces (MujocoPlant.step).
+
+It runs on the calling thread, once per physics step: a few microseconds per hundred cases,
+against the batch's own threads stepping the physics. A parallel loop here would hand work to
+numba's threads twice per step, and on a busy machine each hand-off can wait a scheduler slice.
 """
 
 from __future__ import annotations
@@ -12,7 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from btsmc.batch.analytic import CTRL_BTSMC, CTRL_SMC, STATUS_FAILED, STATUS_RUNNING
 from btsmc.batch.laws import (
@@ -68,7 +72,7 @@ def read_state(qpos: np.ndarray, qvel: np.ndarray, lay: np.ndarray, rd: np.ndarr
         rd[R_SPEED + i] = abs(qvel[int(lay[2 + i])])
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def between(
     n: int,
     check: bool,
@@ -111,7 +115,7 @@ def between(
 
     drag: (cases, 6) K_fd then K_fa; draws: (cases, noise pushes) this step's normal draws.
     """
-    for c in prange(qpos.shape[0]):
+    for c in range(qpos.shape[0]):
         if status[c] != STATUS_RUNNING:
             continue
         r = rd[c]
