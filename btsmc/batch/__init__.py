@@ -59,5 +59,8 @@ def _fresh_cache() -> None:
 _fresh_cache()
 
 from btsmc.batch.api import BatchResult, run_batch, run_sweep_file  # noqa: E402
+from btsmc.batch.engine import register  # noqa: E402
+
+register()  # the sweep engine `batch`, where the sweep package has an engine registry
 
 __all__ = ["BatchResult", "run_batch", "run_sweep_file"]

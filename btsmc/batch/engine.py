@@ -36,6 +36,12 @@ def _nominal_vehicle(model_path: str) -> Any:
 
 
 def _scenario(task: CaseTask) -> Scenario:
+    try:  # the sweep package's own builder, where there is one
+        from btsmc.sweep.cases import case_scenario  # type: ignore[import-not-found]
+    except ImportError:
+        pass
+    else:
+        return case_scenario(task.scenario_data, task.label, Path(task.base_path))
     text = yaml.safe_dump(task.scenario_data, sort_keys=False)
     return scenario_from_document(
         YamlDocument(task.scenario_data), task.label, Path(task.base_path), text
@@ -163,3 +169,59 @@ def run_tasks(
             should_stop=should_stop,
             on_block=on_block,
         )
+
+
+class BatchEngine:
+    """The sweep engine `batch` (btsmc/sweep/engines.py's protocol): the cases the batch takes
+    run in batches on `jobs` threads in this process; the others (`unsupported`: --mcap logs)
+    go to the pool engine with `jobs` workers. `cluster` is not supported yet."""
+
+    name = "batch"
+
+    def __init__(
+        self,
+        *,
+        jobs: int | None = None,
+        cluster: str | None = None,
+        notice: Callable[[str], None] | None = None,
+    ) -> None:
+        if cluster is not None:
+            raise ValueError("the batch engine runs on this machine; --cluster needs --engine dask")
+        import os
+
+        self.jobs = jobs or os.cpu_count() or 1
+        self.notice = notice or (lambda message: None)
+        self.workers = 0
+        self.retried: dict[int, int] = {}
+        self.dashboard: str | None = None
+
+    def run(
+        self,
+        tasks: Sequence[CaseTask],
+        on_result: Callable[[dict[str, Any]], None],
+        should_stop: Callable[[], bool],
+    ) -> None:
+        batched = [t for t in tasks if unsupported(t) is None]
+        rest = [t for t in tasks if unsupported(t) is not None]
+        self.workers = self.jobs
+        if rest:
+            from btsmc.sweep.engines import get_engine  # type: ignore[import-not-found]
+
+            self.notice(f"{len(rest)} cases run on the pool: {unsupported(rest[0])}")
+            pool = get_engine("pool")(jobs=self.jobs, notice=self.notice)
+            pool.run(rest, on_result, should_stop)
+            self.retried = dict(pool.retried)
+        if batched and not should_stop():
+            run_tasks(batched, on_result, should_stop, threads=self.jobs)
+
+
+def register() -> bool:
+    """Register `BatchEngine` as the sweep engine `batch`, where the sweep package has an
+    engine registry; whether it did."""
+    try:
+        from btsmc.sweep.engines import ENGINES, register_engine  # type: ignore[import-not-found]
+    except ImportError:
+        return False
+    if "batch" not in ENGINES:
+        register_engine("batch")(BatchEngine)
+    return True
