@@ -9,7 +9,8 @@
 (b) MuJoCo: bare `mujoco.batch.Batch` stepping of the bundled model (rotors at hover, one
     `step()` call per physics step from Python, as the engine makes) against the batch engine
     flying scenarios/btsmc_rotors_step.yaml on the same model, same number of simulations and
-    threads, for --mujoco-seconds. Alternated --repeat times; median ratio. Target >= 0.7. The
+    threads, for --mujoco-seconds. Alternated --mujoco-repeat times in short runs (the machine's
+    speed drifts: adjacent runs see the same machine); median ratio. Target >= 0.7. The
     bare rate with all the steps in one `step(nstep=n)` call is printed too (the ceiling with no
     control between steps).
 (c) scaling: the batch engine's steps/s on the analytic plant (BTSMC, paper_step, 4096 steps)
@@ -21,7 +22,7 @@ Before timing, each path runs once (numba's cached machine code loads, the pool'
 imports are not cached across runs and are part of the pool's time, as a user sees it).
 
 Usage: .venv/bin/python benchmarks/bench_batch.py [--cases 32] [--jobs 2] [--repeat 3]
-       [--mujoco-nsim 64] [--mujoco-seconds 0.2] [--sizes 16,64,256,1024] [--threads 1,2]
+       [--mujoco-nsim 64] [--mujoco-seconds 0.1] [--mujoco-repeat 9] [--sizes 16,64,256,1024] [--threads 1,2]
        [--json]
 """
 
@@ -182,8 +183,9 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=32)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--mujoco-repeat", type=int, default=9)
     ap.add_argument("--mujoco-nsim", type=int, default=64)
-    ap.add_argument("--mujoco-seconds", type=float, default=0.2)
+    ap.add_argument("--mujoco-seconds", type=float, default=0.1)
     ap.add_argument("--sizes", default="16,64,256,1024")
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--skip", default="", help="comma list of parts to skip: sweep,mujoco,scaling")
@@ -202,7 +204,7 @@ def main() -> None:
         )
     if "mujoco" not in skip:
         m = report["mujoco"] = bench_mujoco(
-            args.mujoco_nsim, args.jobs, args.mujoco_seconds, args.repeat
+            args.mujoco_nsim, args.jobs, args.mujoco_seconds, args.mujoco_repeat
         )
         print(
             f"(b) MuJoCo, nsim {m['nsim']}, {m['threads']} threads, {m['steps']} steps: bare "

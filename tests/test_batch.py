@@ -194,3 +194,22 @@ def test_compiled_code_is_dropped_when_a_law_changes(tmp_path: Path, monkeypatch
     batch._fresh_cache()  # the same sources: kept
     assert all(f.exists() for f in stale)
     assert (where / "batch_sources.sha256").read_text() == stamp
+
+
+def test_the_batch_implements_every_feature_of_the_loop() -> None:
+    from btsmc.batch.features import unknown_features
+
+    # a feature added to the loop (scenario field, vehicle or controller parameter, mixer
+    # option, controller hook) must be ported to btsmc/batch/ and named in features.py
+    assert unknown_features() == ()
+
+
+def test_an_unknown_feature_sends_every_case_to_the_per_case_loop(monkeypatch) -> None:
+    import btsmc.batch.api as api
+
+    monkeypatch.setattr(api, "unknown_features", lambda: ("mixer option 'allocation'",))
+    sc = scenario_with(BASE, {"duration": 0.02, "actuation": "rotors"})
+    assert "allocation" in (api.supported(sc) or "")
+    result = run_batch([sc, sc], keep=())
+    assert result.per_case == [0, 1] and result.rerun == []
+    _assert_same(result.results[0], simulate(sc))

@@ -16,6 +16,7 @@ the exact message and metrics of `simulate`; an interrupted batch leaves its unf
 
 from __future__ import annotations
 
+import copy
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -25,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from btsmc.batch.blocks import KEEP_FIELDS, BlockRun, run_analytic, run_mujoco
+from btsmc.batch.features import unknown_features
 from btsmc.batch.laws import M_COUNT
 from btsmc.batch.pack import CONTROLLER_CODES, Case, group_key, metrics_of, pack
 from btsmc.scenario import Scenario
@@ -44,13 +46,16 @@ class BatchResult:
     them; wall_s is the case's share of its block's time) and `samples` ({name: array} of the
     kept fields at the scenario's log rate: t (n,) [s], x (n, 4) = phi, theta, psi [rad], z [m],
     ref (n, 4) likewise, u (n, 4) = u1..u4). `params`: the sweep's varied values per case
-    (empty dicts for run_batch). `rerun`: indices of the cases flown again per case."""
+    (empty dicts for run_batch). `rerun`: indices of the cases that failed in the batch and were
+    flown again per case."""
 
     results: list[RunResult]
     samples: list[dict[str, np.ndarray]]
     wall_s: float
     params: list[dict[str, Any]] = field(default_factory=list)
     rerun: list[int] = field(default_factory=list)
+    per_case: list[int] = field(default_factory=list)
+    """indices of the cases the batch does not take (`supported`), flown per case"""
 
     @property
     def steps(self) -> int:
@@ -68,6 +73,9 @@ class BatchResult:
 
 def supported(scenario: Scenario) -> str | None:
     """Why the batch cannot fly `scenario`, or None when it can."""
+    unknown = unknown_features()
+    if unknown:
+        return f"the batch does not implement {', '.join(unknown)} yet"
     if scenario.plant not in PLANTS:
         return f"plant {scenario.plant!r} has no batched version"
     if scenario.controller not in CONTROLLER_CODES:
@@ -105,6 +113,15 @@ def make_cases(
     return out
 
 
+def _simulate(case: Case) -> RunResult:
+    """The case on the per-case loop (on a copy of its model: the MuJoCo plant edits the model
+    it flies, and cases may share one)."""
+    from btsmc.sim import simulate
+
+    model = copy.copy(case.model) if case.model is not None else None
+    return simulate(case.scenario, model=model, controller_vehicle=case.controller_vehicle)
+
+
 def _run_block(
     cases: list[Case],
     threads: int,
@@ -140,24 +157,28 @@ def run_cases(
     """Fly `cases` in blocks; `on_block(indices, results)` is told of each finished block."""
     import numba
 
-    from btsmc.sim import simulate
-
-    for c in cases:
-        why = supported(c.scenario)
-        if why is not None:
-            raise ValueError(f"{c.scenario.name}: {why}")
     unknown = set(keep) - set(KEEP_FIELDS)
     if unknown:
         raise ValueError(f"keep: unknown fields {sorted(unknown)} (expected {KEEP_FIELDS})")
     threads = threads or numba.config.NUMBA_NUM_THREADS
     results: list[RunResult | None] = [None] * len(cases)
     samples: list[dict[str, np.ndarray]] = [{} for _ in cases]
-    rerun = []
+    rerun: list[int] = []
     wall0 = time.perf_counter()
+    per_case = [i for i, c in enumerate(cases) if supported(c.scenario) is not None]
+    for i in per_case:  # what the batch does not take: the per-case loop, in order
+        if should_stop is not None and should_stop():
+            break
+        results[i] = _simulate(cases[i])
+        if on_block is not None:
+            on_block([i], [results[i]])  # type: ignore[list-item]
+    alone = set(per_case)
+    batched = [i for i in range(len(cases)) if i not in alone]
     previous = numba.get_num_threads()
     numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
     try:
-        for idx in blocks(cases, block_size):
+        for part in blocks([cases[i] for i in batched], block_size):
+            idx = [batched[k] for k in part]
             t0 = time.perf_counter()
             block = [cases[i] for i in idx]
             run = _run_block(block, threads, bool(keep), should_stop)
@@ -168,7 +189,7 @@ def run_cases(
                 sc = c.scenario
                 if run.status[j] != 0:
                     rerun.append(i)
-                    res = simulate(sc, model=c.model, controller_vehicle=c.controller_vehicle)
+                    res = _simulate(c)
                 else:
                     finished = int(run.steps[j]) == sc.n_steps
                     res = RunResult(
@@ -195,10 +216,14 @@ def run_cases(
     finally:
         numba.set_num_threads(previous)
     wall = time.perf_counter() - wall0
-    finished = [r for r in results if r is not None]
-    if len(finished) != len(results):  # stopped before some blocks started
-        results = [r for r in results if r is not None]
-    return BatchResult(finished, samples[: len(finished)], wall, rerun=rerun)
+    kept = [i for i, r in enumerate(results) if r is not None]  # all, unless stopped early
+    return BatchResult(
+        [results[i] for i in kept],  # type: ignore[misc]
+        [samples[i] for i in kept],
+        wall,
+        rerun=rerun,
+        per_case=per_case,
+    )
 
 
 def run_batch(

@@ -207,8 +207,8 @@ def run_mujoco(
     ids = None
     alive = n
 
-    def call(k: int, check: bool, setup: bool, row: np.ndarray) -> None:
-        between(
+    def call(k: int, check: bool, setup: bool) -> int:
+        return between(
             k,
             check,
             setup,
@@ -228,7 +228,8 @@ def run_mujoco(
             packed.integral,
             packed.refs,
             packed.pushes,
-            row,
+            draws,
+            k % BLOCK_STEPS,
             packed.plan,
             qpos,
             qvel,
@@ -255,8 +256,7 @@ def run_mujoco(
                 progress(k)
             if noisy:
                 draws = noise.next_block()
-        call(k, k > 0, True, draws[:, k % BLOCK_STEPS])
-        now = int((status == STATUS_RUNNING).sum())
+        now = call(k, k > 0, True)
         if now != alive:
             alive = now
             if not alive:
@@ -267,7 +267,7 @@ def run_mujoco(
         except SimulationError as exc:
             status[exc.ids] = 1
     else:
-        call(packed.n_steps, True, False, draws[:, 0])
+        call(packed.n_steps, True, False)
         if progress is not None:
             progress(packed.n_steps)
     return BlockRun(status, steps, packed.acc, kept, stopped)

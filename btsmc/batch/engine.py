@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 import yaml
 
 from btsmc.batch.api import BLOCK_SIZE, run_cases, supported
+from btsmc.batch.features import unknown_features
 from btsmc.batch.pack import Case
 from btsmc.scenario import Scenario, scenario_from_document
 from btsmc.sim import RunResult
@@ -63,6 +64,9 @@ def unsupported(task: CaseTask) -> str | None:
     """Why the batch engine does not take `task` (the pool should), or None."""
     if task.mcap_dir is not None:
         return "an MCAP log per case (--mcap) is written by the per-case loop"
+    unknown = unknown_features()
+    if unknown:
+        return f"the batch does not implement {', '.join(unknown)} yet"
     ctl = task.scenario_data.get("controller")
     name = ctl.get("type") if isinstance(ctl, dict) else None
     plant = task.scenario_data.get("plant", "mujoco")

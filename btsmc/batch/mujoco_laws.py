@@ -94,6 +94,7 @@ def between(
     refs: np.ndarray,
     pushes: np.ndarray,
     draws: np.ndarray,
+    draw_row: int,
     plan: np.ndarray,
     qpos: np.ndarray,
     qvel: np.ndarray,
@@ -109,12 +110,14 @@ def between(
     kept_x: np.ndarray,
     kept_ref: np.ndarray,
     kept_u: np.ndarray,
-) -> None:
+) -> int:
     """Read the state (after step n - 1 when `check`: a MuJoCo warning or a failed health
     check stops the case), then (when `setup`) set up step n of every running case.
 
-    drag: (cases, 6) K_fd then K_fa; draws: (cases, noise pushes) this step's normal draws.
+    drag: (cases, 6) K_fd then K_fa; draws[:, draw_row]: (cases, noise pushes) this step's
+    normal draws. Returns how many cases are still running.
     """
+    running = 0
     for c in range(qpos.shape[0]):
         if status[c] != STATUS_RUNNING:
             continue
@@ -129,12 +132,13 @@ def between(
             if warned or not healthy(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]):
                 status[c] = STATUS_FAILED
                 continue
+        running += 1
         if not setup:
             continue
         t = n * dt
         dist = (0.0, 0.0, 0.0, 0.0)
         if pushes.shape[1] > 0 and pushes[c, 0, 1] >= 0.0:
-            dist = disturbance(pushes[c], draws[c], t)
+            dist = disturbance(pushes[c], draws[c, draw_row], t)
         wsq = omega_sq[c]
         if n % sub == 0:
             r0 = reference(refs[c, 0], t)
@@ -180,3 +184,4 @@ def between(
         f[v0 + 3] = -kd[3] * p * abs(p) + dist[0]
         f[v0 + 4] = -kd[4] * q * abs(q) + dist[1]
         f[v0 + 5] = -kd[5] * rr * abs(rr) + dist[2]
+    return running
