@@ -213,3 +213,16 @@ def test_an_unknown_feature_sends_every_case_to_the_per_case_loop(monkeypatch) -
     result = run_batch([sc, sc], keep=())
     assert result.per_case == [0, 1] and result.rerun == []
     _assert_same(result.results[0], simulate(sc))
+
+
+@pytest.mark.parametrize("changes", [{}, {"mass_scale": 1.1, "inertia_x_scale": 0.9}, VEHICLES[2]])
+def test_cached_variants_are_make_variant(changes: dict) -> None:
+    import numpy as np
+
+    from btsmc.batch.variants import variant
+
+    for _ in range(2):  # the second from the cache
+        got, want = variant(DEFAULT_MODEL, changes), make_variant(DEFAULT_MODEL, changes)
+        assert got.vehicle == want.vehicle
+        for field in ("body_mass", "body_inertia", "numeric_data", "actuator_gear"):
+            assert np.array_equal(getattr(got.model, field), getattr(want.model, field))

@@ -174,11 +174,12 @@ def advance(
         spd = speeds[c]
         wsq = omega_sq[c]
         disturbed = pushes.shape[1] > 0 and pushes[c, 0, 1] >= 0.0
+        noisy = draws.shape[1] > 1  # else one row of zeros, never read
         for n in range(n0, n1):
             t = n * dt
             dist = (0.0, 0.0, 0.0, 0.0)
             if disturbed:
-                dist = disturbance(pushes[c], draws[c, n - n0], t)
+                dist = disturbance(pushes[c], draws[c, n - n0 if noisy else 0], t)
             if n % sub == 0:
                 r0 = reference(refs[c, 0], t)
                 r1 = reference(refs[c, 1], t)

@@ -13,6 +13,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from btsmc.batch.analytic import STATUS_RUNNING, advance
@@ -48,7 +49,8 @@ class _Noise:
             np.random.default_rng(c.scenario.seed) if k else None
             for c, k in zip(packed.cases, self.counts, strict=True)
         ]
-        self.block = np.zeros((packed.size, BLOCK_STEPS, self.width))
+        rows = BLOCK_STEPS if self.counts.any() else 1  # no noise: never read
+        self.block = np.zeros((packed.size, rows, self.width))
 
     def next_block(self) -> np.ndarray:
         for i, rng in enumerate(self.rngs):
@@ -98,38 +100,39 @@ def run_analytic(
             break
         n1 = min(n0 + BLOCK_STEPS, packed.n_steps)
         draws = noise.next_block() if noisy else noise.block
-        advance(
-            n0,
-            n1,
-            packed.dt,
-            packed.control_dt,
-            packed.sub,
-            packed.log_sub,
-            packed.ctype,
-            keep,
-            packed.plant,
-            packed.mix,
-            packed.model,
-            packed.gains,
-            packed.bt_params,
-            packed.bt_memory,
-            packed.integral,
-            packed.refs,
-            packed.pushes,
-            draws,
-            packed.plan,
-            state,
-            speeds,
-            omega_sq,
-            work,
-            packed.acc,
-            status,
-            steps,
-            kept["t"],
-            kept["x"],
-            kept["ref"],
-            kept["u"],
-        )
+        with numba.parallel_chunksize(1):  # cases handed out one by one: no thread waits
+            advance(
+                n0,
+                n1,
+                packed.dt,
+                packed.control_dt,
+                packed.sub,
+                packed.log_sub,
+                packed.ctype,
+                keep,
+                packed.plant,
+                packed.mix,
+                packed.model,
+                packed.gains,
+                packed.bt_params,
+                packed.bt_memory,
+                packed.integral,
+                packed.refs,
+                packed.pushes,
+                draws,
+                packed.plan,
+                state,
+                speeds,
+                omega_sq,
+                work,
+                packed.acc,
+                status,
+                steps,
+                kept["t"],
+                kept["x"],
+                kept["ref"],
+                kept["u"],
+            )
         if progress is not None:
             progress(n1)
         if not (status == STATUS_RUNNING).any():
@@ -229,7 +232,7 @@ def run_mujoco(
             packed.refs,
             packed.pushes,
             draws,
-            k % BLOCK_STEPS,
+            k % BLOCK_STEPS if noisy else 0,
             packed.plan,
             qpos,
             qvel,

@@ -22,6 +22,7 @@ import yaml
 from btsmc.batch.api import BLOCK_SIZE, run_cases, supported
 from btsmc.batch.features import unknown_features
 from btsmc.batch.pack import Case
+from btsmc.batch.variants import variant as cached_variant
 from btsmc.scenario import Scenario, scenario_from_document
 from btsmc.sim import RunResult
 from btsmc.variants import make_variant
@@ -52,7 +53,7 @@ def _scenario(task: CaseTask) -> Scenario:
 def task_case(task: CaseTask) -> Case:
     """The case a sweep task flies, built as the pool's worker builds it."""
     scenario = _scenario(task)
-    variant = make_variant(scenario.model_path, task.vehicle)
+    variant = cached_variant(scenario.model_path, task.vehicle)
     nominal = (
         _nominal_vehicle(str(scenario.model_path)) if task.controller_model == "nominal" else None
     )
