@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import yaml
 
-from btsmc.batch.api import BLOCK_SIZE, run_cases, supported
+from btsmc.batch.api import run_cases, supported
 from btsmc.batch.features import unknown_features
 from btsmc.batch.pack import Case
 from btsmc.batch.variants import variant as cached_variant
@@ -30,6 +30,11 @@ from btsmc.yaml_source import YamlDocument
 
 if TYPE_CHECKING:
     from btsmc.sweep import CaseTask
+
+SWEEP_BLOCK_SIZE = 128
+"""the most cases a sweep's batch holds: a block's rows are reported (and written to the
+results file) when it ends, so smaller blocks lose less to a kill and move the progress bar;
+at 64 cases and more a block runs at full speed (docs/batch.md)"""
 
 
 @lru_cache(maxsize=8)
@@ -136,7 +141,7 @@ def run_tasks(
     should_stop: Callable[[], bool] | None = None,
     *,
     threads: int | None = None,
-    block_size: int = BLOCK_SIZE,
+    block_size: int = SWEEP_BLOCK_SIZE,
 ) -> None:
     """Fly `tasks` in batches; `on_result(row)` is told of each finished case's row (in
     completion order: a batch's rows when the batch ends)."""
