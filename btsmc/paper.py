@@ -168,6 +168,16 @@ def _by_controller(runs: Sequence[PaperRun], experiment: str) -> dict[str, Paper
     return {r.controller: r for r in runs if r.experiment == experiment}
 
 
+def _order(by: dict[str, PaperRun]) -> list[str]:
+    """The paper's controllers in their order, then any user controller (`--controller-extra`)
+    in the order it ran."""
+    return [c for c in CONTROLLER_ORDER if c in by] + [c for c in by if c not in CONTROLLER_ORDER]
+
+
+def _label(controller: str) -> str:
+    return CONTROLLER_LABELS.get(controller, controller)
+
+
 def ratio(ours: float, paper: float) -> float:
     """ours / paper (inf when the paper's value is 0)."""
     return ours / paper if paper else math.inf
@@ -177,20 +187,18 @@ def rmse_table(runs: Sequence[PaperRun], experiment: str) -> str:
     """RMSE per channel and controller; for paper-step and paper-sine each cell also holds the
     paper's value (Table 2 or 3) and the ratio ours/paper."""
     by = _by_controller(runs, experiment)
-    controllers = [c for c in CONTROLLER_ORDER if c in by]
+    controllers = _order(by)
     title, paper = PAPER_TABLES.get(experiment, ("", None))
     head = f"RMSE, {experiment}" + (
         f" (paper's {title}: ours [paper, ours/paper])" if title else ""
     )
     rotors = any(by[c].scenario.actuation == "rotors" for c in controllers)
-    if rotors:  # the tuning each controller flew (README, real rotors)
-        head += "; tunings: " + ", ".join(
-            f"{CONTROLLER_LABELS[c]} {tuning_of(by[c])}" for c in controllers
-        )
-    width = 30 if paper else 12
+    if rotors:  # the tuning each controller flew (README, On MuJoCo with real rotors)
+        head += "; tunings: " + ", ".join(f"{_label(c)} {tuning_of(by[c])}" for c in controllers)
+    width = max([30 if paper else 12] + [len(_label(c)) + 2 for c in controllers])
     lines = [
         head,
-        f"{'channel':<8}" + "".join(f"{CONTROLLER_LABELS[c]:>{width}}" for c in controllers),
+        f"{'channel':<8}" + "".join(f"{_label(c):>{width}}" for c in controllers),
     ]
     lost = [c for c in controllers if by[c].result.status == "lost"]
     for ch in CHANNELS:
@@ -198,7 +206,7 @@ def rmse_table(runs: Sequence[PaperRun], experiment: str) -> str:
         for c in controllers:
             ours = by[c].result.metrics["rmse"][ch]
             mark = "!" if c in lost else ""  # a lost run's RMSE, up to where it was lost
-            if paper:
+            if paper and c in paper:  # a user controller has no paper value
                 p = paper[c][ch]
                 cells.append(f"{mark}{ours:.5f} [{p:.5f}, x{ratio(ours, p):.2f}]".rjust(width))
             else:
@@ -210,7 +218,7 @@ def rmse_table(runs: Sequence[PaperRun], experiment: str) -> str:
         ]
         lines.append(f"{'sat. %':<8}" + "".join(f"{x:.2f}".rjust(width) for x in shares))
     for c in lost:
-        lines.append(f"! {CONTROLLER_LABELS[c]} lost: {by[c].result.message}")
+        lines.append(f"! {_label(c)} lost: {by[c].result.message}")
     return "\n".join(lines)
 
 
@@ -259,13 +267,11 @@ def further_metrics_table(runs: Sequence[PaperRun], experiment: str) -> str:
         f"{'':<14}{'max|e|':>11}{'overshoot%':>12}{'settle[s]':>11}{'effort':>13}{'chatter/s':>13}"
     )
     lines = [f"further metrics, {experiment}", head]
-    for c in CONTROLLER_ORDER:
-        if c not in by:
-            continue
+    for c in _order(by):
         m = by[c].result.metrics
         for ch in CHANNELS:
             lines.append(
-                f"{CONTROLLER_LABELS[c] + ' ' + ch:<14}"
+                f"{_label(c) + ' ' + ch:<14}"
                 f"{_fmt(m['max_abs_error'][ch], '.4g'):>11}"
                 f"{_fmt(m['overshoot'].get(ch), '.3g'):>12}"
                 f"{_fmt(m['settling_time'].get(ch), '.3g'):>11}"
@@ -275,7 +281,7 @@ def further_metrics_table(runs: Sequence[PaperRun], experiment: str) -> str:
         share = m["saturation_share"]["any_rotor"]
         status = by[c].result.status
         lines.append(
-            f"{CONTROLLER_LABELS[c] + ' rotors':<14} saturated {100.0 * share:.1f} % of the time"
+            f"{_label(c) + ' rotors':<14} saturated {100.0 * share:.1f} % of the time"
             + (f"; run {status}: {by[c].result.message}" if status != "ok" else "")
         )
     return "\n".join(lines)

@@ -19,9 +19,15 @@ from typing import Any
 import numpy as np
 import yaml
 
-from btsmc.registry import CONTROLLERS
 from btsmc.scenario import Scenario, ScenarioError, scenario_from_document, set_path
-from btsmc.sweep.spec import DISTURBANCE_SCALE, VEHICLE_PREFIX, SweepSpec, read_spec, varied_keys
+from btsmc.sweep.spec import (
+    DISTURBANCE_SCALE,
+    VEHICLE_PREFIX,
+    SweepSpec,
+    controller_param_fields,
+    read_spec,
+    varied_keys,
+)
 from btsmc.variants import VariantError, make_variant
 from btsmc.yaml_source import YamlDocument, read_yaml
 
@@ -120,12 +126,8 @@ def build_case(
         scale_disturbances(data, scale)
     # a controller keeps only the parameters it has (as `btsmc run --controller` does)
     ctl = data.get("controller")
-    if (
-        isinstance(ctl, dict)
-        and ctl.get("type") in CONTROLLERS
-        and isinstance(ctl.get("params"), dict)
-    ):
-        fields = CONTROLLERS[ctl["type"]].Params.model_fields
+    fields = controller_param_fields(ctl.get("type")) if isinstance(ctl, dict) else None
+    if fields is not None and isinstance(ctl.get("params"), dict):
         ctl["params"] = {k: v for k, v in ctl["params"].items() if k in fields}
     return data, vehicle
 

@@ -16,7 +16,6 @@ import numpy as np
 from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from btsmc.errors import STRICT
-from btsmc.registry import CONTROLLERS
 from btsmc.scenario import ScenarioError, describe_error, dotted, parse_path
 from btsmc.variants import VEHICLE_PARAMETERS
 from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
@@ -208,9 +207,7 @@ def check_key(key: str, spec: SweepSpec, base_type: str) -> str | None:
         return f"{parts[0]!r} cannot be varied (the sweep names its cases)"
     if parts[:2] == ["controller", "params"] and len(parts) >= 3:
         types = controller_types(spec, base_type)
-        if not any(
-            parts[2] in CONTROLLERS[t].Params.model_fields for t in types if t in CONTROLLERS
-        ):
+        if not any(parts[2] in (controller_param_fields(t) or ()) for t in types):
             return f"no controller of this sweep ({', '.join(types)}) has a parameter {parts[2]!r}"
     return None
 
@@ -227,3 +224,17 @@ def controller_types(spec: SweepSpec, base_type: str) -> list[str]:
     if "controller.type" in spec.random and isinstance(spec.random["controller.type"], Choice):
         types.extend(v for v in spec.random["controller.type"].values if isinstance(v, str))
     return types or [base_type]
+
+
+def controller_param_fields(controller_type: Any) -> Any:
+    """The parameter fields of the controller a `controller.type` names (a built-in, an entry
+    point or `package.module:ClassName`, docs/controllers.md), or None when it does not
+    resolve (the scenario loader then reports it)."""
+    if not isinstance(controller_type, str):
+        return None
+    from btsmc.controllers import resolve_controller
+
+    try:
+        return resolve_controller(controller_type).Params.model_fields
+    except (KeyError, ImportError, TypeError):
+        return None
