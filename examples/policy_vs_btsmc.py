@@ -68,12 +68,19 @@ def main() -> None:
     # BTSMC with the scenario's own parameters when it names BTSMC, else with its defaults
     if scenario.controller != "btsmc":
         scenario = scenario.derive(**{"controller.type": "btsmc", "controller.params": None})
-    ctrl = make_controller("btsmc", scenario.controller_params, vehicle, scenario.control_period_s)
+    params = scenario.controller_params.for_actuation(scenario.actuation)  # the tuning as flown
+    ctrl = make_controller("btsmc", params, vehicle, scenario.control_period_s)
     ctrl.reset()
     task = env.task
-    results["btsmc"] = episode(
-        env, lambda step: np.array(ctrl(task.time, task.state, task.reference))
-    )
+
+    def btsmc_action(step):  # type: ignore[no-untyped-def]
+        u = ctrl(task.time, task.state, task.reference)
+        mix = task.mixer(u)
+        if mix.any_saturated:  # anti-windup, as `btsmc run` does (docs/allocation.md)
+            ctrl.realised(mix.realised_u)
+        return np.array(u)
+
+    results["btsmc"] = episode(env, btsmc_action)
 
     print(f"{scenario.name}: {scenario.plant}/{scenario.actuation}, {args.duration:g} s episodes")
     print(f"{'':<8}{'return':>12}{'steps':>8}" + "".join(f"{'rmse ' + c:>13}" for c in CHANNELS))

@@ -53,7 +53,7 @@ def _fly(env, scenario) -> tuple[list[np.ndarray], dm_env.TimeStep, int]:
     """Drive `env` with the scenario's controller; the errors observed before each action."""
     ctrl = make_controller(
         scenario.controller,
-        scenario.controller_params,
+        scenario.controller_params.for_actuation(scenario.actuation),  # the tuning as flown
         env.physics.plant.vehicle,
         scenario.control_period_s,
     )
@@ -61,7 +61,11 @@ def _fly(env, scenario) -> tuple[list[np.ndarray], dm_env.TimeStep, int]:
     errors, n = [], 0
     while not step.last():
         errors.append(step.observation["error"])
-        step = env.step(np.array(ctrl(env.task.time, env.task.state, env.task.reference)))
+        u = ctrl(env.task.time, env.task.state, env.task.reference)
+        mix = env.task.mixer(u)
+        if mix.any_saturated:  # anti-windup, as the loop does (docs/allocation.md)
+            ctrl.realised(mix.realised_u)
+        step = env.step(np.array(u))
         n += 1
     return errors, step, n
 
