@@ -6,7 +6,8 @@ between its steps (btsmc/batch/mujoco_laws.py). The per-case numbers are those o
 `btsmc.sim.simulate`.
 
 numba caches each compiled function keyed by its own file only, but the batch's loop links in
-the law of btsmc/controllers/btsmc_law.py and the pieces of btsmc/batch/laws.py: `_fresh_cache`
+the law of btsmc/controllers/btsmc_law.py (and a constant of btsmc/controllers/base.py) and
+the pieces of btsmc/batch/laws.py and control.py: `_fresh_cache`
 drops this package's cached machine code whenever any of those sources changed, so that the
 loop can never run an old copy of a law.
 """
@@ -20,11 +21,13 @@ from pathlib import Path
 _HERE = Path(__file__).resolve().parent
 _SOURCES = (
     _HERE / "laws.py",
+    _HERE / "control.py",
     _HERE / "analytic.py",
     _HERE / "mujoco_laws.py",
     _HERE.parent / "controllers" / "btsmc_law.py",
+    _HERE.parent / "controllers" / "base.py",
 )
-_COMPILED = ("laws", "analytic", "mujoco_laws")
+_COMPILED = ("laws", "control", "analytic", "mujoco_laws")
 
 
 def _cache_dirs() -> list[Path]:

@@ -3,10 +3,11 @@ compiled into one function (`advance`), no Python per step.
 
 `advance` runs physics steps [n0, n1) of every case, in parallel over the cases (numba
 `prange`), each case through the order of btsmc/sim.py: per step n at t = n dt, the
-disturbance; every control period the reference, the controller, the mixer and the metrics
-(and the kept samples); then one RK4 step with the command held, and the health check. A case
-that fails the check stops there with its status set (the caller re-runs it per case for the
-exact message). The RK4 step and Eq. 12 are btsmc/plants/analytic.py's `step` and `derivative`
+disturbance; every control period the reference, the controller, the mixer, the anti-windup,
+the metrics (and the kept samples) and the flight envelope; then the rotors' lag and one RK4
+step with the command held, and the health check. A case that fails the check or leaves the
+envelope stops there with its status set (the caller re-runs it per case for the exact
+message). The RK4 step and Eq. 12 are btsmc/plants/analytic.py's `step` and `derivative`
 with their default options (the paper's gyroscopic sign and friction, Euler rates as body
 rates), written in the same order, without the x and y rows (see `derivative`).
 """
@@ -18,19 +19,23 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from btsmc.batch.control import (
+    CTRL_BTSMC,
+    CTRL_PID,
+    CTRL_SMC,
+    command,
+    euler_body_rates,
+    inside,
+    lag,
+)
 from btsmc.batch.laws import (
     M_COUNT,
     MODEL_COLS,
     disturbance,
     healthy,
     metrics_add,
-    mix_clip,
-    pid_law,
     reference,
-    smc_law,
 )
-from btsmc.batch.laws import input_gains as gains_of
-from btsmc.controllers.btsmc_law import btsmc_law
 
 # plant constants per case: pc[:]
 PC_M, PC_JX, PC_JY, PC_JZ, PC_JR, PC_D, PC_KP, PC_CD = range(8)
@@ -43,8 +48,8 @@ PLANT_COLS = 19
 _INTEGRATED = (2, 5, 6, 7, 8, 9, 10, 11)
 """the state slots the batch integrates: z, z', phi, theta, psi and their rates"""
 
-CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
-STATUS_RUNNING, STATUS_FAILED = 0, 1
+STATUS_RUNNING, STATUS_FAILED, STATUS_LOST = 0, 1, 2
+__all__ = ["CTRL_BTSMC", "CTRL_PID", "CTRL_SMC", "advance"]
 
 assert MODEL_COLS == 14
 
@@ -99,8 +104,8 @@ def rk4_step(
     dist: tuple[float, float, float, float],
     h: float,
 ) -> None:
-    """AnalyticPlant.step: one RK4 step of x in place with w_i^2 held; `speeds` gets the
-    realised rotor speeds [rad/s]; `work` is (5, 12) scratch."""
+    """AnalyticPlant.step: one RK4 step of x in place with the acting w_i^2 held (after the
+    rotors' lag); `speeds` gets the realised rotor speeds [rad/s]; `work` is (5, 12) scratch."""
     kp, cd, d = pc[PC_KP], pc[PC_CD], pc[PC_D]
     u1 = kp * (w1 + w2 + w3 + w4)
     tau0 = d * kp * (w3 - w1)
@@ -141,6 +146,9 @@ def advance(
     keep: bool,
     pc: np.ndarray,
     mix: np.ndarray,
+    lag_k: np.ndarray,
+    acting: np.ndarray,
+    env: np.ndarray,
     model: np.ndarray,
     gains: np.ndarray,
     bt_params: np.ndarray,
@@ -190,16 +198,25 @@ def advance(
                 ddxd = (r0[2], r1[2], r2[2], r3[2])
                 xs = (x[6], x[7], x[8], x[2])
                 dxs = (x[9], x[10], x[11], x[5])
-                if ctype == CTRL_BTSMC:
-                    g = gains_of(model[c], x[6], x[7])
-                    u = btsmc_law(t, xs, dxs, xd, dxd, ddxd, g, bt_params[c], bt_memory[c])
-                elif ctype == CTRL_SMC:
-                    sp = (spd[0], spd[1], spd[2], spd[3])
-                    u = smc_law(gains[c], model[c], xs, dxs, sp, xd, dxd, ddxd)
-                else:
-                    u = pid_law(gains[c], model[c], integral[c], control_dt, xs, dxs, xd, dxd, ddxd)
-                w1, w2, w3, w4, sat = mix_clip(mix[c], u[0], u[1], u[2], u[3])
-                wsq[0], wsq[1], wsq[2], wsq[3] = w1, w2, w3, w4
+                sp = (spd[0], spd[1], spd[2], spd[3])
+                u, sat = command(
+                    ctype,
+                    t,
+                    control_dt,
+                    xs,
+                    dxs,
+                    sp,
+                    xd,
+                    dxd,
+                    ddxd,
+                    mix[c],
+                    model[c],
+                    gains[c],
+                    bt_params[c],
+                    bt_memory[c],
+                    integral[c],
+                    wsq,
+                )
                 k = int(acc[c, M_COUNT])
                 metrics_add(acc[c], plan[c], t, xs, xd, u, sat)
                 if keep and k % log_sub == 0:
@@ -209,7 +226,12 @@ def advance(
                         kept_x[c, j, i] = xs[i]
                         kept_ref[c, j, i] = xd[i]
                         kept_u[c, j, i] = u[i]
-            rk4_step(pc[c], x, work[c], spd, wsq[0], wsq[1], wsq[2], wsq[3], dist, dt)
+                pqr = euler_body_rates(x[6], x[7], x[9], x[10], x[11])
+                if not inside(env[c], xs, x[5], pqr, xd):  # the flight envelope: lost
+                    status[c] = STATUS_LOST
+                    break
+            w1, w2, w3, w4 = lag(lag_k[c], acting[c], wsq)
+            rk4_step(pc[c], x, work[c], spd, w1, w2, w3, w4, dist, dt)
             steps[c] = n + 1
             if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
                 status[c] = STATUS_FAILED

@@ -29,7 +29,8 @@ KEEP_FIELDS = ("t", "x", "ref", "u")
 
 @dataclass
 class BlockRun:
-    """What a block's run leaves: per case status (0 ran to the end, 1 failed), steps done, the
+    """What a block's run leaves: per case status (0 ran to the end, 1 failed, 2 left the flight
+    envelope: analytic.STATUS_*), steps done, the
     metrics' accumulator rows and the kept samples (empty unless asked for)."""
 
     status: np.ndarray
@@ -60,6 +61,12 @@ class _Noise:
         return self.block
 
 
+def _acting(packed: Packed) -> np.ndarray:
+    """The rotors' acting w_i^2 at the start: the hover speed squared (the plants' reset)."""
+    h = packed.hover
+    return np.repeat((h * h)[:, None], 4, axis=1)
+
+
 def _kept(packed: Packed, keep: bool) -> dict[str, np.ndarray]:
     n = packed.size
     samples = 0
@@ -87,6 +94,7 @@ def run_analytic(
     state[:, 6:12] = ini[:, 0:6]
     speeds = np.repeat(packed.hover[:, None], 4, axis=1)
     omega_sq = np.zeros((n, 4))
+    acting = _acting(packed)
     work = np.zeros((n, 5, 12))
     status = np.zeros(n, dtype=np.int64)
     steps = np.zeros(n, dtype=np.int64)
@@ -112,6 +120,9 @@ def run_analytic(
                 keep,
                 packed.plant,
                 packed.mix,
+                packed.lag,
+                acting,
+                packed.env,
                 packed.model,
                 packed.gains,
                 packed.bt_params,
@@ -199,6 +210,7 @@ def run_mujoco(
         rd[i, 2] = ini.psi  # the unwrap's previous psi
     batch.forward()
     omega_sq = np.zeros((n, 4))
+    acting = _acting(packed)
     status = np.zeros(n, dtype=np.int64)
     steps = np.zeros(n, dtype=np.int64)
     kept = _kept(packed, keep)
@@ -224,6 +236,9 @@ def run_mujoco(
             lay,
             drag,
             packed.mix,
+            packed.lag,
+            acting,
+            packed.env,
             packed.model,
             packed.gains,
             packed.bt_params,

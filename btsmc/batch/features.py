@@ -21,23 +21,24 @@ def _names(text: str) -> frozenset[str]:
 
 
 SCENARIO_FIELDS = _names(
-    "actuation control_period controller description disturbances duration initial_state log "
-    "model name plant references seed timestep version"
+    "actuation control_period controller description disturbances duration initial_state limits "
+    "log mixer model name plant references seed timestep version"
 )
 VEHICLE_FIELDS = _names(
     "mass_kg inertia_kgm2 arm_length_m thrust_coeff yaw_drag_coeff yaw_signs rotor_inertia_kgm2 "
-    "translational_drag rotational_drag omega_max_rad_s gravity_m_s2 timestep_s model_path"
+    "translational_drag rotational_drag omega_max_rad_s gravity_m_s2 timestep_s model_path "
+    "motor_time_constant_s"
 )
 CONTROLLER_PARAMS = {
-    "pid": _names("kd ki kp yaw_convention"),
-    "smc": _names("boundary_layer c k nominal_model switching yaw_convention"),
+    "pid": _names("kd ki kp tuning yaw_convention"),
+    "smc": _names("boundary_layer c k nominal_model switching tuning yaw_convention"),
     "btsmc": _names(
         "a b barrier_guard beta boundary_layer core eta gamma gravity_feedforward k kappa lam "
-        "mu rbf_nodes rbf_span rbf_width rho sigma switching t_a yaw_convention"
+        "mu rbf_nodes rbf_span rbf_width rho sigma switching t_a tuning yaw_convention"
     ),
 }
-CONTROLLER_METHODS = frozenset({"input_gains", "reset", "_diagnostic_names"})
-MIXER_OPTIONS = frozenset({"self", "vehicle", "yaw", "limits"})
+CONTROLLER_METHODS = frozenset({"input_gains", "reset", "realised", "_diagnostic_names"})
+MIXER_OPTIONS = frozenset({"self", "vehicle", "yaw", "limits", "allocation"})
 
 
 def _public_methods(cls: type) -> set[str]:

@@ -1,4 +1,4 @@
-"""One case's per-step pieces, compiled with numba: references, disturbances, the mixer, the PID
+"""One case's per-step pieces, compiled with numba: references, disturbances, the PID
 and SMC laws, the numeric health check and the metrics' accumulation.
 
 Each function is the scalar arithmetic of its interpreted original, written in the same order
@@ -6,7 +6,6 @@ Each function is the scalar arithmetic of its interpreted original, written in t
 
   reference        btsmc/signals.py Step, Sine, Ramp, Constant (`at`)
   disturbance      btsmc/signals.py DisturbanceSet.__call__ (noise draws come in as an argument)
-  mix_clip         btsmc/mixer.py Mixer.__call__ (clamp to [0, w_max^2] with limits on)
   pid_law          btsmc/controllers/pid.py PIDController.__call__
   smc_law          btsmc/controllers/smc.py SMCController.__call__
   input_gains      btsmc/controllers/base.py Controller.input_gains
@@ -14,7 +13,8 @@ Each function is the scalar arithmetic of its interpreted original, written in t
                    which gives the exact message)
   metrics_add      btsmc/metrics.py RunMetrics.add
 
-BTSMC's own law is btsmc/controllers/btsmc_law.py's `btsmc_law`, called as it is. Array layouts
+BTSMC's own law is btsmc/controllers/btsmc_law.py's `btsmc_law`, called as it is; the mixer,
+the anti-windup, the rotors' lag and the flight envelope are in btsmc/batch/control.py. Array layouts
 are named by the column constants below (btsmc/batch/pack.py fills them).
 """
 
@@ -36,9 +36,6 @@ REF_COLS = 5
 P_CHANNEL, P_KIND, P_START, P_END, P_MAG, P_AMP, P_OMEGA, P_PHASE, P_STD, P_NOISE = range(10)
 PUSH_COLS = 10
 PUSH_NONE, PUSH_STEP, PUSH_PULSE, PUSH_SINE, PUSH_NOISE = -1, 0, 1, 2, 3
-
-# the mixer: mix[:] = a, b, c, s1..s4, w_max^2, limits (1.0 on)
-MIX_COLS = 9
 
 # the controllers' nominal model: f1..f9, b1, b2, b3, gravity, mass (btsmc/dynamics.py)
 F1, F2, F3, F4, F5, F6, F7, F8, F9, B1, B2, B3, GRAVITY, MASS = range(14)
@@ -111,28 +108,6 @@ def disturbance(
 
 
 @njit(cache=True)
-def mix_clip(
-    mix: np.ndarray, u1: float, u2: float, u3: float, u4: float
-) -> tuple[float, float, float, float, bool]:
-    """Eq. 11 in closed form, clamped to [0, w_max^2] when the limits are on: (w1^2 .. w4^2
-    [rad^2/s^2], whether any rotor saturated)."""
-    a, b, c = u1 * mix[0], mix[1], u4 * mix[2]
-    r1 = a - u2 * b + c * mix[3]
-    r2 = a - u3 * b + c * mix[4]
-    r3 = a + u2 * b + c * mix[5]
-    r4 = a + u3 * b + c * mix[6]
-    if mix[8] == 0.0:
-        return (r1, r2, r3, r4, False)
-    hi = mix[7]
-    w1 = hi if r1 > hi else (0.0 if r1 < 0.0 else r1)
-    w2 = hi if r2 > hi else (0.0 if r2 < 0.0 else r2)
-    w3 = hi if r3 > hi else (0.0 if r3 < 0.0 else r3)
-    w4 = hi if r4 > hi else (0.0 if r4 < 0.0 else r4)
-    sat = (r1 - w1 != 0.0) or (r2 - w2 != 0.0) or (r3 - w3 != 0.0) or (r4 - w4 != 0.0)
-    return (w1, w2, w3, w4, sat)
-
-
-@njit(cache=True)
 def input_gains(model: np.ndarray, phi: float, theta: float) -> tuple[float, float, float, float]:
     """g_i of Eq. 14: b1, b2, b3 and max(cos(phi)cos(theta), 0.1)/m."""
     cz = math.cos(phi) * math.cos(theta)
@@ -151,7 +126,8 @@ def pid_law(
     dxd: tuple[float, float, float, float],
     ddxd: tuple[float, float, float, float],
 ) -> tuple[float, float, float, float]:
-    """The PID baseline's (u1, u2, u3, u4), updating the four integrals in place."""
+    """The PID baseline's (u1, u2, u3, u4), updating the four integrals integral[0:4] in place
+    and keeping this step's e dt per channel in integral[4:8] (for the anti-windup)."""
     g0, g1, g2, g3 = input_gains(model, x[0], x[1])
     e0, e1 = x[0] - xd[0], x[1] - xd[1]
     e2, e3 = x[2] - xd[2], x[3] - xd[3]
@@ -162,6 +138,7 @@ def pid_law(
     i2 = integral[2] + e2 * dt
     i3 = integral[3] + e3 * dt
     integral[0], integral[1], integral[2], integral[3] = i0, i1, i2, i3
+    integral[4], integral[5], integral[6], integral[7] = e0 * dt, e1 * dt, e2 * dt, e3 * dt
     kp, ki, kd = gains[0:4], gains[4:8], gains[8:12]
     u_phi = (ddxd[0] - kp[0] * e0 - ki[0] * i0 - kd[0] * de0) / g0
     u_theta = (ddxd[1] - kp[1] * e1 - ki[1] * i1 - kd[1] * de1) / g1

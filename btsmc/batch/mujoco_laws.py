@@ -3,8 +3,9 @@
 `between` reads each running case's state from the batch's live qpos/qvel rows as
 btsmc/plants/mujoco_plant.py `_read` does (Euler angles from the quaternion, psi unwrapped,
 Euler rates from the body rates), checks its health, and, for the next physics step n, computes
-the disturbance, at a control step the reference, the controller, the mixer and the metrics, and
-writes the rotor and spin-servo controls and the drag and disturbance forces (MujocoPlant.step).
+the disturbance, at a control step the reference, the controller, the mixer, the anti-windup,
+the metrics and the flight envelope, and writes the rotor controls (after the rotors' lag), the
+spin-servo controls and the drag and disturbance forces (MujocoPlant.step).
 
 It runs on the calling thread, once per physics step: a few microseconds per hundred cases,
 against the batch's own threads stepping the physics. A parallel loop here would hand work to
@@ -18,19 +19,9 @@ import math
 import numpy as np
 from numba import njit
 
-from btsmc.batch.analytic import CTRL_BTSMC, CTRL_SMC, STATUS_FAILED, STATUS_RUNNING
-from btsmc.batch.laws import (
-    M_COUNT,
-    disturbance,
-    healthy,
-    metrics_add,
-    mix_clip,
-    pid_law,
-    reference,
-    smc_law,
-)
-from btsmc.batch.laws import input_gains as gains_of
-from btsmc.controllers.btsmc_law import btsmc_law
+from btsmc.batch.analytic import STATUS_FAILED, STATUS_LOST, STATUS_RUNNING
+from btsmc.batch.control import command, inside, lag
+from btsmc.batch.laws import M_COUNT, disturbance, healthy, metrics_add, reference
 
 _TWO_PI = 2.0 * math.pi
 
@@ -86,6 +77,9 @@ def between(
     lay: np.ndarray,
     drag: np.ndarray,
     mix: np.ndarray,
+    lag_k: np.ndarray,
+    acting: np.ndarray,
+    env: np.ndarray,
     model: np.ndarray,
     gains: np.ndarray,
     bt_params: np.ndarray,
@@ -150,16 +144,25 @@ def between(
             ddxd = (r0[2], r1[2], r2[2], r3[2])
             xs = (r[R_PHI], r[R_THETA], r[R_PSI], r[R_Z])
             dxs = (r[R_DPHI], r[R_DTHETA], r[R_DPSI], r[R_DZ])
-            if ctype == CTRL_BTSMC:
-                g = gains_of(model[c], xs[0], xs[1])
-                u = btsmc_law(t, xs, dxs, xd, dxd, ddxd, g, bt_params[c], bt_memory[c])
-            elif ctype == CTRL_SMC:
-                sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
-                u = smc_law(gains[c], model[c], xs, dxs, sp, xd, dxd, ddxd)
-            else:
-                u = pid_law(gains[c], model[c], integral[c], control_dt, xs, dxs, xd, dxd, ddxd)
-            w1, w2, w3, w4, sat = mix_clip(mix[c], u[0], u[1], u[2], u[3])
-            wsq[0], wsq[1], wsq[2], wsq[3] = w1, w2, w3, w4
+            sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
+            u, sat = command(
+                ctype,
+                t,
+                control_dt,
+                xs,
+                dxs,
+                sp,
+                xd,
+                dxd,
+                ddxd,
+                mix[c],
+                model[c],
+                gains[c],
+                bt_params[c],
+                bt_memory[c],
+                integral[c],
+                wsq,
+            )
             k = int(acc[c, M_COUNT])
             metrics_add(acc[c], plan[c], t, xs, xd, u, sat)
             if keep and k % log_sub == 0:
@@ -169,11 +172,18 @@ def between(
                     kept_x[c, j, i] = xs[i]
                     kept_ref[c, j, i] = xd[i]
                     kept_u[c, j, i] = u[i]
+            pqr = (r[R_P], r[R_Q], r[R_R])
+            if not inside(env[c], xs, r[R_DZ], pqr, xd):  # the flight envelope: lost
+                status[c] = STATUS_LOST
+                running -= 1
+                continue
+        w1, w2, w3, w4 = lag(lag_k[c], acting[c], wsq)
         cc = ctrl[c]
-        for i in range(4):
-            w = wsq[i]
-            cc[i] = w
-            cc[4 + i] = lay[6 + i] * math.sqrt(w) if w > 0.0 else 0.0
+        cc[0], cc[1], cc[2], cc[3] = w1, w2, w3, w4
+        cc[4] = lay[6] * math.sqrt(w1) if w1 > 0.0 else 0.0
+        cc[5] = lay[7] * math.sqrt(w2) if w2 > 0.0 else 0.0
+        cc[6] = lay[8] * math.sqrt(w3) if w3 > 0.0 else 0.0
+        cc[7] = lay[9] * math.sqrt(w4) if w4 > 0.0 else 0.0
         f = qfrc[c]
         v0 = int(lay[1])
         kd = drag[c]

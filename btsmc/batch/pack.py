@@ -16,14 +16,17 @@ from typing import Any
 import numpy as np
 
 from btsmc import CHANNELS
-from btsmc.batch import laws
+from btsmc.batch import control, laws
 from btsmc.controllers import make_controller
 from btsmc.controllers.btsmc_law import SWITCHING_FUNCTIONS
-from btsmc.dynamics import ModelCoefficients, YawConvention
+from btsmc.controllers.params import ControllerParams
+from btsmc.dynamics import ModelCoefficients
+from btsmc.envelope import Envelope
 from btsmc.metrics import SETTLING_BAND, RunMetrics, step_references
+from btsmc.mixer import Mixer
 from btsmc.scenario import Scenario
 from btsmc.signals import Constant, Ramp, Sine, Step
-from btsmc.vehicle import Vehicle
+from btsmc.vehicle import Vehicle, motor_lag_factor
 
 CONTROLLER_CODES = {"pid": 0, "smc": 1, "btsmc": 2}
 """the controllers the batch has compiled laws for (btsmc/batch/analytic.py CTRL_*)"""
@@ -47,10 +50,16 @@ class Case:
     model: Any = None
 
 
+def flown_params(scenario: Scenario) -> ControllerParams:
+    """The controller's parameters as flown: the tuning resolved for the actuation, as
+    btsmc/loop.py's `build` resolves it (data only: the same laws, other constants)."""
+    return scenario.controller_params.for_actuation(scenario.actuation)
+
+
 def group_key(scenario: Scenario) -> tuple[Any, ...]:
     """Cases with the same key step together: plant, controller, time step, duration, control
     and log periods, and (BTSMC) the network size, which sets the arrays' shapes."""
-    nodes = getattr(scenario.controller_params, "rbf_nodes", 0)
+    nodes = getattr(flown_params(scenario), "rbf_nodes", 0)
     return (
         scenario.plant,
         scenario.controller,
@@ -78,6 +87,11 @@ class Packed:
     plant: np.ndarray
     """(cases, PLANT_COLS) the analytic plant's constants (btsmc/batch/analytic.py PC_*)"""
     mix: np.ndarray
+    """(cases, control.MIX_COLS) the mixer's constants (btsmc/batch/control.py MX_*)"""
+    lag: np.ndarray
+    """(cases,) the rotors' lag factor per physics step (1.0: none)"""
+    env: np.ndarray
+    """(cases, control.ENV_COLS) the flight envelope's bounds"""
     model: np.ndarray
     gains: np.ndarray
     bt_params: np.ndarray
@@ -110,18 +124,26 @@ def _reference_row(signal: Any) -> list[float]:
     raise TypeError(f"the batch has no compiled reference for {type(signal).__name__}")
 
 
-def _mixer_row(vehicle: Vehicle, yaw: YawConvention, limits: bool) -> list[float]:
-    """btsmc/mixer.py Mixer's constants: 1/(4 K_P), 1/(2 K_P), 1/(4 C_d), the signs, w_max^2."""
-    kp = vehicle.thrust_coeff
-    cd = vehicle.yaw_drag_coeff if yaw is YawConvention.TORQUE else 1.0
+def _mixer_row(mixer: Mixer) -> list[float]:
+    """btsmc/mixer.py Mixer's constants, read from the loop's own mixer (control.py MX_*)."""
     return [
-        1.0 / (4.0 * kp),
-        1.0 / (2.0 * kp),
-        1.0 / (4.0 * cd),
-        *vehicle.yaw_signs,
-        vehicle.omega_max_rad_s**2,
-        1.0 if limits else 0.0,
+        mixer._a,
+        mixer._b,
+        mixer._c,
+        *mixer._signs,
+        mixer.omega_sq_max,
+        1.0 if mixer.limits else 0.0,
+        mixer._kp,
+        mixer._cd,
+        1.0 if mixer.allocation == "priority" else 0.0,
+        float(mixer._sigma),
     ]
+
+
+def _envelope_row(envelope: Envelope) -> list[float]:
+    """btsmc/envelope.py Envelope's bounds (inf, or -inf for the tilt, where switched off)."""
+    e = envelope
+    return [e._cos_tilt, e._attitude, e._z, e._speed, e._rate]
 
 
 def _plant_row(v: Vehicle) -> list[float]:
@@ -177,7 +199,8 @@ def pack(cases: Sequence[Case]) -> Packed:
     plan = np.zeros((n, 4, laws.STEP_COLS))
     acc = np.zeros((n, laws.METRIC_COLS))
     acc[:, laws.M_LAST_OUT : laws.M_LAST_OUT + 4] = math.nan  # None: never outside yet
-    plant, mix, model, gains, bt_p, bt_m = [], [], [], [], [], []
+    plant, mix, model, gains, bt_p, bt_m, env = [], [], [], [], [], [], []
+    lag = np.ones(n)
     initial = np.zeros((n, 8))
     hover = np.zeros(n)
     for ci, case in enumerate(cases):
@@ -205,10 +228,15 @@ def pack(cases: Sequence[Case]) -> Packed:
             size = abs(final - initial_v)
             direction = 1.0 if final >= initial_v else -1.0
             plan[ci, i] = [1.0, final, direction, SETTLING_BAND * size, start]
-        params = sc.controller_params
+        params = flown_params(sc)
         coeffs = ModelCoefficients.from_vehicle(case.controller_vehicle, params.yaw_convention)
         plant.append(_plant_row(case.vehicle))
-        mix.append(_mixer_row(case.vehicle, params.yaw_convention, sc.actuation == "rotors"))
+        rotors = sc.actuation == "rotors"
+        mixer = Mixer(case.vehicle, params.yaw_convention, limits=rotors, allocation=sc.allocation)  # type: ignore[arg-type]
+        mix.append(_mixer_row(mixer))
+        env.append(_envelope_row(Envelope(sc.limits)))
+        if rotors:  # both plants: the lag under `rotors` only (AnalyticPlant, MujocoPlant)
+            lag[ci] = motor_lag_factor(case.vehicle.motor_time_constant_s, sc.timestep_s)
         model.append(_model_row(coeffs))
         gains.append(_gains_row(name, params))
         if name == "btsmc":
@@ -229,11 +257,13 @@ def pack(cases: Sequence[Case]) -> Packed:
         n_steps=first.n_steps,
         plant=np.array(plant),
         mix=np.array(mix),
+        lag=lag,
+        env=np.array(env),
         model=np.array(model),
         gains=np.array(gains),
         bt_params=np.array(bt_p) if bt_p else np.zeros((n, 4, 1)),
         bt_memory=np.array(bt_m) if bt_m else np.zeros((n, 1)),
-        integral=np.zeros((n, 4)),
+        integral=np.zeros((n, control.PID_COLS)),
         refs=refs,
         pushes=pushes,
         noise_counts=noise_counts,
