@@ -27,6 +27,11 @@ DISTURBANCES = [
     {"channel": "z", "type": "noise", "std": 0.5, "start": 0.1},
 ]
 VEHICLES = [{}, {"mass_scale": 1.1, "inertia_scale": 0.9}, {"drag_scale": 2.0, "mass_scale": 0.85}]
+HARD = {
+    "references.z": {"type": "step", "value": 2.0},
+    "references.phi": {"type": "step", "value": 0.6},
+}
+"""a 2 m climb and a 0.6 rad roll step: every controller saturates the rotors"""
 
 
 def _close(a: float | None, b: float | None) -> bool:
@@ -84,6 +89,83 @@ def test_batch_equals_per_case_runs(plant: str) -> None:
     assert variants[-1].vehicle.mass_kg != nominal.mass_kg  # the vehicles did differ
 
 
+@pytest.mark.parametrize("plant", ["analytic", "mujoco"])
+def test_batch_equals_per_case_runs_under_rotor_limits(plant: str) -> None:
+    """rotors: both allocations, the motor lag off and on, both tunings, anti-windup at work."""
+    scenarios, changes = [], []
+    for controller in ("btsmc", "smc", "pid"):
+        for allocation in ("priority", "clip"):
+            for tau in (0.0, 0.03):
+                k = len(scenarios)
+                data = {
+                    "duration": 0.25,
+                    "plant": plant,
+                    "actuation": "rotors",
+                    "controller.type": controller,
+                    "controller.params.tuning": "paper" if k % 3 else "rotors",
+                    "mixer.allocation": allocation,
+                    "disturbances": DISTURBANCES,
+                    "seed": k,
+                    **HARD,
+                }
+                scenarios.append(scenario_with(BASE, data))
+                changes.append({**VEHICLES[k % len(VEHICLES)], "motor_time_constant_s": tau})
+    nominal = make_variant(DEFAULT_MODEL, {}).vehicle
+    models = [make_variant(DEFAULT_MODEL, c).model for c in changes]
+    result = run_batch(scenarios, models=models, controller_vehicle=nominal, threads=2, keep=())
+    assert result.per_case == []
+    saturated: dict[str, float] = {}
+    statuses = []
+    for sc, c, got in zip(scenarios, changes, result.results, strict=True):
+        ref = simulate(sc, model=make_variant(DEFAULT_MODEL, c).model, controller_vehicle=nominal)
+        statuses.append(ref.status)
+        _assert_same(got, ref)
+        assert got.message == ref.message
+        share = ref.metrics["saturation_share"]["any_rotor"]
+        saturated[sc.controller] = max(saturated.get(sc.controller, 0.0), share)
+    assert all(share > 0.0 for share in saturated.values()), saturated  # the limits acted
+    # only the cases the per-case loop ends early (lost here) are re-run per case
+    assert result.rerun == [i for i, s in enumerate(statuses) if s != "ok"]
+    assert statuses.count("ok") >= 10, statuses
+    # the allocation and the lag change the flight: the cases are not all alike
+    rmse = {r.metrics["rmse"]["z"] for r in result.results[:4]}
+    assert len(rmse) == 4
+
+
+@pytest.mark.parametrize("plant", ["analytic", "mujoco"])
+def test_a_lost_case_gets_the_per_case_status_message_and_metrics(plant: str) -> None:
+    common = {"duration": 0.3, "plant": plant, "actuation": "rotors", **HARD}
+    lost = scenario_with(BASE, {**common, "limits": {"speed": 0.1}})
+    good = scenario_with(BASE, {**common, "limits": {"speed": None}})
+    result = run_batch([good, lost, good], keep=())
+    assert result.rerun == [1]
+    ref = simulate(lost)
+    assert ref.status == "lost" and "limits.speed" in ref.message and ref.exit_code == 3
+    got = result.results[1]
+    assert (got.message, got.exit_code) == (ref.message, ref.exit_code)
+    _assert_same(got, ref)
+    _assert_same(result.results[2], simulate(good))
+
+
+def test_the_tuning_is_resolved_at_load_as_data() -> None:
+    """The `rotors` tuning changes constants only: the packed arrays of a case hold the
+    parameters as flown (the tuning resolved for the actuation), the laws stay the same."""
+    from btsmc.batch.api import make_cases
+    from btsmc.batch.pack import pack
+    from btsmc.controllers import btsmc_law
+
+    def k_of(data: dict) -> float:
+        packed = pack(make_cases([scenario_with(BASE, {"duration": 0.01, **data})]))
+        return float(packed.bt_params[0, 3, btsmc_law.K])  # the z channel's reaching gain
+
+    assert k_of({"actuation": "ideal"}) == 100.0  # Section 4's
+    assert k_of({"actuation": "rotors"}) == 10.0  # BTSMCParams.ROTORS_TUNING
+    assert k_of({"actuation": "rotors", "controller.params.tuning": "paper"}) == 100.0
+    assert k_of({"actuation": "rotors", "controller.params.k": 30.0}) == 30.0  # as written
+    smc = pack(make_cases([scenario_with(BASE, {"actuation": "rotors", "controller.type": "smc"})]))
+    assert smc.gains[0, 12] == 1.0  # switching `sat` (SMCParams.ROTORS_TUNING)
+
+
 def test_kept_samples_are_the_metrics_samples() -> None:
     sc = scenario_with(BASE, {"duration": 0.0502, "control_period": 0.0002, "log": {"rate": 1000}})
     result = run_batch([sc], keep=("t", "x", "ref", "u"))
@@ -108,6 +190,7 @@ def test_a_failing_case_gets_the_per_case_message() -> None:
         {
             "duration": 0.05,
             "disturbances": [{"channel": "z", "type": "step", "start": 0.01, "magnitude": 1e6}],
+            "limits": dict.fromkeys(("tilt_deg", "attitude_error", "z_error", "speed", "rate")),
         },
     )
     good = scenario_with(BASE, {"duration": 0.05})
@@ -132,9 +215,14 @@ def _sweep(tmp_path: Path, plant: str) -> Path:
         "version": 1,
         "name": f"batch-{plant}",
         "base": str(BASE),
-        "overrides": {"duration": 0.15, "plant": plant, "disturbances": DISTURBANCES},
-        "grid": {"controller.type": ["btsmc", "smc", "pid"], "actuation": ["ideal", "rotors"]},
+        "overrides": {"duration": 0.15, "plant": plant, "disturbances": DISTURBANCES, **HARD},
+        "grid": {
+            "controller.type": ["btsmc", "smc", "pid"],
+            "actuation": ["ideal", "rotors"],
+            "mixer.allocation": ["priority", "clip"],
+        },
         "random": {
+            "vehicle.motor_time_constant_s": {"distribution": "uniform", "low": 0.0, "high": 0.03},
             "vehicle.mass_scale": {"distribution": "uniform", "low": 0.8, "high": 1.2},
             "vehicle.drag_scale": {"distribution": "loguniform", "low": 0.5, "high": 2.0},
         },
@@ -215,7 +303,16 @@ def test_an_unknown_feature_sends_every_case_to_the_per_case_loop(monkeypatch) -
     _assert_same(result.results[0], simulate(sc))
 
 
-@pytest.mark.parametrize("changes", [{}, {"mass_scale": 1.1, "inertia_x_scale": 0.9}, VEHICLES[2]])
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {},
+        {"mass_scale": 1.1, "inertia_x_scale": 0.9},
+        VEHICLES[2],
+        {"motor_time_constant_s": 0.02},
+        {"mass_scale": 1.2, "motor_time_constant_s": 0.0},
+    ],
+)
 def test_cached_variants_are_make_variant(changes: dict) -> None:
     import numpy as np
 
@@ -224,5 +321,5 @@ def test_cached_variants_are_make_variant(changes: dict) -> None:
     for _ in range(2):  # the second from the cache
         got, want = variant(DEFAULT_MODEL, changes), make_variant(DEFAULT_MODEL, changes)
         assert got.vehicle == want.vehicle
-        for field in ("body_mass", "body_inertia", "numeric_data", "actuator_gear"):
+        for field in ("body_mass", "body_inertia", "numeric_data", "numeric_adr", "actuator_gear"):
             assert np.array_equal(getattr(got.model, field), getattr(want.model, field))

@@ -4,8 +4,8 @@ parse, compile and read-back done once per model file instead of once per case.
 `make_variant` parses the MJCF, compiles it, reads its vehicle back, then edits the spec and
 compiles again: about half of a case's set-up is the base part, the same for every case of a
 sweep. `variant` keeps, per model file, the parsed spec (copied for each case), the base model
-and its vehicle, and makes the same edits in the same order with the same arithmetic (the
-target values come from btsmc/variants.py's own `targets`), so the compiled model and the
+and its vehicle, and makes the same edits in the same order (btsmc/variants.py's own `targets`
+and `_edit_body`, then the motor time constant), so the compiled model and the
 vehicle read back from it are the ones `make_variant` gives (tests/test_batch.py holds the two
 equal). A set of vehicle parameters other than the one written for here goes to `make_variant`.
 """
@@ -18,10 +18,9 @@ from pathlib import Path
 from typing import Any
 
 import mujoco
-import numpy as np
 
 from btsmc import variants
-from btsmc.vehicle import BASE_BODY, ROTOR_BODIES, Vehicle, vehicle_from_model
+from btsmc.vehicle import Vehicle, vehicle_from_model
 
 KNOWN_PARAMETERS = (
     "mass_kg",
@@ -36,6 +35,7 @@ KNOWN_PARAMETERS = (
     "drag_scale",
     "translational_drag_scale",
     "rotational_drag_scale",
+    "motor_time_constant_s",
 )
 
 
@@ -56,30 +56,15 @@ def variant(model_path: Path | str, changes: Mapping[str, float]) -> variants.Ve
         return variants.VehicleVariant(_copy(base_model), base)
     want = variants.targets(base, changes)
     spec = template.copy()
-    frame = spec.body(BASE_BODY)
-    if frame is None:
-        raise variants.VariantError(f"the model has no body {BASE_BODY!r}")
-    frame_id = base_model.body(BASE_BODY).id
-    rotor_mass = sum(float(base_model.body(b).mass[0]) for b in ROTOR_BODIES)
-    frame_mass = float(want["mass_kg"]) - rotor_mass  # type: ignore[arg-type]
-    if frame_mass <= 0.0:
-        raise variants.VariantError(f"a total mass of {want['mass_kg']!r} kg leaves the frame none")
-    rotor_share = np.array(base.inertia_kgm2) - base_model.body_inertia[frame_id]
-    frame_inertia = np.array(want["inertia_kgm2"]) - rotor_share
-    a, b, c = frame_inertia
-    if min(frame_inertia) <= 0.0 or a + b < c or a + c < b or b + c < a:
-        raise variants.VariantError(
-            f"inertia {tuple(round(float(j), 9) for j in want['inertia_kgm2'])} kg m^2 "  # type: ignore[attr-defined]
-            "is not physical (each axis positive, and no axis more than the sum of the others)"
-        )
-    frame.explicitinertial = True
-    frame.mass = frame_mass
-    frame.inertia = frame_inertia.tolist()
-    for name, key in (("K_fd", "translational_drag_scale"), ("K_fa", "rotational_drag_scale")):
-        numeric = spec.numeric(name)
+    if set(changes) - variants.NON_NEGATIVE:  # the body: mass, inertia, drag
+        variants._edit_body(spec, base_model, base, want)
+    if "motor_time_constant_s" in changes:
+        tau = [float(changes["motor_time_constant_s"])]
+        numeric = spec.numeric(variants.MOTOR_TIME_CONSTANT)
         if numeric is None:
-            raise variants.VariantError(f"the model has no <custom><numeric name={name!r}>")
-        numeric.data = [float(x) * float(want[key]) for x in numeric.data]  # type: ignore[arg-type]
+            spec.add_numeric(name=variants.MOTOR_TIME_CONSTANT, data=tau)
+        else:
+            numeric.data = tau
     try:
         model = spec.compile()
     except ValueError as exc:
