@@ -250,6 +250,8 @@ def test_engine_rows_equal_the_pool_rows(tmp_path: Path, plant: str) -> None:
     assert [r["case"] for r in rows] == [t.case for t in sweep.tasks]
     for task, row in zip(sweep.tasks, rows, strict=True):
         assert _comparable(row) == _comparable(run_case(task))
+    assert {r["status"] for r in rows} == {"ok", "lost"}  # PID's 2 m climb is lost on `ideal`
+    assert max(r["saturation_share.any_rotor"] for r in rows) > 0.5
 
 
 def test_engine_names_what_it_leaves_to_the_pool(tmp_path: Path) -> None:

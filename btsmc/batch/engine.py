@@ -15,21 +15,18 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from functools import lru_cache
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
-
-import yaml
+from typing import Any
 
 from btsmc.batch.api import run_cases, supported
 from btsmc.batch.features import unknown_features
-from btsmc.batch.pack import Case
+from btsmc.batch.pack import Case, group_key
 from btsmc.batch.variants import variant as cached_variant
-from btsmc.scenario import Scenario, scenario_from_document
+from btsmc.scenario import Scenario
 from btsmc.sim import RunResult
+from btsmc.sweep.cases import CaseTask, case_scenario
+from btsmc.sweep.worker import case_row as sweep_case_row
+from btsmc.sweep.worker import error_row as sweep_error_row
 from btsmc.variants import make_variant
-from btsmc.yaml_source import YamlDocument
-
-if TYPE_CHECKING:
-    from btsmc.sweep import CaseTask
 
 SWEEP_BLOCK_SIZE = 128
 """the most cases a sweep's batch holds: a block's rows are reported (and written to the
@@ -43,16 +40,8 @@ def _nominal_vehicle(model_path: str) -> Any:
 
 
 def _scenario(task: CaseTask) -> Scenario:
-    try:  # the sweep package's own builder, where there is one
-        from btsmc.sweep.cases import case_scenario  # type: ignore[import-not-found]
-    except ImportError:
-        pass
-    else:
-        return case_scenario(task.scenario_data, task.label, Path(task.base_path))
-    text = yaml.safe_dump(task.scenario_data, sort_keys=False)
-    return scenario_from_document(
-        YamlDocument(task.scenario_data), task.label, Path(task.base_path), text
-    )
+    """The task's scenario, built as the pool's worker builds it."""
+    return case_scenario(task.scenario_data, task.label, Path(task.base_path))
 
 
 def task_case(task: CaseTask) -> Case:
@@ -85,47 +74,12 @@ def unsupported(task: CaseTask) -> str | None:
 
 def error_row(task: CaseTask, exc: Exception) -> dict[str, Any]:
     """The `error` row of a task that raised (btsmc.sweep.run_case's)."""
-    message = f"{type(exc).__name__}: {exc}".splitlines()[0]
-    return {
-        "case": task.case,
-        **task.values,
-        "status": "error",
-        "steps": 0,
-        "message": message,
-        "_json": {"case": task.case, "params": task.values, "status": "error", "message": message},
-        "_wall_s": 0.0,
-    }
+    return sweep_error_row(task, f"{type(exc).__name__}: {exc}".splitlines()[0])
 
 
 def case_row(task: CaseTask, case: Case, result: RunResult) -> dict[str, Any]:
-    """The table row of a finished case (btsmc.sweep._run_case's)."""
-    sc, v = case.scenario, case.vehicle
-    row: dict[str, Any] = {"case": task.case}
-    row.update(task.values)
-    row.update(
-        {
-            "scenario": sc.name,
-            "plant": sc.plant,
-            "actuation": sc.actuation,
-            "controller": sc.controller,
-            "seed": sc.seed,
-            "mass_kg": v.mass_kg,
-            "inertia_x_kgm2": v.inertia_kgm2[0],
-            "inertia_y_kgm2": v.inertia_kgm2[1],
-            "inertia_z_kgm2": v.inertia_kgm2[2],
-            "translational_drag_z": v.translational_drag[2],
-            "rotational_drag_z": v.rotational_drag[2],
-            "status": result.status,
-            "steps": result.steps,
-            "message": result.message,
-        }
-    )
-    for metric, values in result.metrics.items():
-        for key, value in values.items():
-            row[f"{metric}.{key}"] = value
-    row["_json"] = {**result.as_json(), "case": task.case, "params": task.values}
-    row["_wall_s"] = result.wall_s
-    return row
+    """The table row of a finished case (btsmc.sweep.worker.case_row, the pool's)."""
+    return sweep_case_row(task, case.scenario, case.vehicle, result)
 
 
 def _per_case(task: CaseTask) -> dict[str, Any]:
@@ -181,10 +135,43 @@ def run_tasks(
         )
 
 
+def run_batch_tasks(tasks: Sequence[CaseTask], threads: int | None = None) -> list[dict[str, Any]]:
+    """Fly `tasks` as batches and return their rows: what a Dask worker runs for one batch
+    (`--cluster`). `threads` default: the worker's own thread count, else all cores."""
+    if threads is None:
+        try:
+            from distributed import get_worker
+
+            threads = int(getattr(get_worker(), "nthreads", 0)) or None
+        except (ImportError, ValueError):  # not on a Dask worker
+            threads = None
+    rows: list[dict[str, Any]] = []
+    run_tasks(tasks, rows.append, None, threads=threads)
+    return rows
+
+
+def batches_of(tasks: Sequence[CaseTask], size: int) -> list[list[CaseTask]]:
+    """`tasks` in batches of at most `size` that step together (the same group key), in
+    first-seen order; a task whose scenario does not build is a batch of its own (its error
+    row comes from the worker, as on the pool)."""
+    groups: dict[Any, list[CaseTask]] = {}
+    for t in tasks:
+        try:
+            key: Any = group_key(_scenario(t)) if unsupported(t) is None else ("per case",)
+        except Exception:
+            key = ("error", t.case)
+        groups.setdefault(key, []).append(t)
+    return [g[k : k + size] for g in groups.values() for k in range(0, len(g), size)]
+
+
 class BatchEngine:
-    """The sweep engine `batch` (btsmc/sweep/engines.py's protocol): the cases the batch takes
-    run in batches on `jobs` threads in this process; the others (`unsupported`: --mcap logs)
-    go to the pool engine with `jobs` workers. `cluster` is not supported yet."""
+    """The sweep engine `batch` (btsmc/sweep/engines.py's protocol), the default of `btsmc
+    sweep`. On this machine, the cases the batch takes run in batches on `jobs` threads in this
+    process; the others (`unsupported`: --mcap logs, a controller without a compiled law) go to
+    the pool engine with `jobs` workers. With `cluster` (a Dask scheduler's address) every
+    batch is one Dask task (`run_batch_tasks`) and the others go to the dask engine: a batch
+    whose worker dies is run again by the scheduler (its `allowed-failures`), and one that
+    cannot be run ends as `error` rows."""
 
     name = "batch"
 
@@ -195,11 +182,10 @@ class BatchEngine:
         cluster: str | None = None,
         notice: Callable[[str], None] | None = None,
     ) -> None:
-        if cluster is not None:
-            raise ValueError("the batch engine runs on this machine; --cluster needs --engine dask")
         import os
 
         self.jobs = jobs or os.cpu_count() or 1
+        self.cluster = cluster
         self.notice = notice or (lambda message: None)
         self.workers = 0
         self.retried: dict[int, int] = {}
@@ -215,22 +201,77 @@ class BatchEngine:
         rest = [t for t in tasks if unsupported(t) is not None]
         self.workers = self.jobs
         if rest:
-            from btsmc.sweep.engines import get_engine  # type: ignore[import-not-found]
+            from btsmc.sweep.engines import get_engine
 
-            self.notice(f"{len(rest)} cases run on the pool: {unsupported(rest[0])}")
-            pool = get_engine("pool")(jobs=self.jobs, notice=self.notice)
-            pool.run(rest, on_result, should_stop)
-            self.retried = dict(pool.retried)
-        if batched and not should_stop():
+            other = "pool" if self.cluster is None else "dask"
+            self.notice(f"{len(rest)} cases run on the {other} engine: {unsupported(rest[0])}")
+            engine = get_engine(other)(jobs=self.jobs, cluster=self.cluster, notice=self.notice)
+            engine.run(rest, on_result, should_stop)
+            self.retried.update(engine.retried)
+            self.workers = engine.workers
+        if not batched or should_stop():
+            return
+        if self.cluster is None:
             run_tasks(batched, on_result, should_stop, threads=self.jobs)
+        else:
+            self._run_on_dask(batched, on_result, should_stop)
+
+    def _run_on_dask(
+        self,
+        tasks: Sequence[CaseTask],
+        on_result: Callable[[dict[str, Any]], None],
+        should_stop: Callable[[], bool],
+    ) -> None:
+        """One Dask task per batch on the scheduler at `cluster` (btsmc/sweep/engines.py's
+        DaskEngine connects, and counts the worker deaths the scheduler saw)."""
+        from dask.distributed import as_completed
+
+        from btsmc.sweep.engines import (
+            DaskEngine,
+            _dask_failure,
+            _suspicious,
+        )
+
+        client, local = DaskEngine(jobs=self.jobs, cluster=self.cluster)._start()
+        try:
+            workers = client.scheduler_info()["workers"]
+            self.workers = len(workers)
+            # enough batches to keep every worker busy, none larger than a sweep's block
+            size = max(1, min(SWEEP_BLOCK_SIZE, -(-len(tasks) // max(1, len(workers)))))
+            batches = batches_of(tasks, size)
+            futures = client.map(run_batch_tasks, batches, pure=False)
+            batch_of = {f.key: b for f, b in zip(futures, batches, strict=True)}
+            for fut in as_completed(futures):
+                try:
+                    rows = fut.result()
+                except Exception as exc:  # KilledWorker: its workers died running it
+                    why = _dask_failure(exc)
+                    rows = [sweep_error_row(t, why) for t in batch_of[fut.key]]
+                for row in rows:
+                    on_result(row)
+                if should_stop():
+                    client.cancel(futures)
+                    break
+            for key, n in _suspicious(client, {k: b[0] for k, b in batch_of.items()}).items():
+                first = next(b for b in batch_of.values() if b[0].case == key)
+                for t in first:
+                    self.retried[t.case] = n
+                cases = f"cases {first[0].case}..{first[-1].case}"
+                self.notice(
+                    f"{cases}: their batch was on a dask worker that died ({n}x); ran again"
+                )
+        finally:
+            client.close()
+            if local is not None:
+                local.close()
 
 
 def register() -> bool:
     """Register `BatchEngine` as the sweep engine `batch`, where the sweep package has an
     engine registry; whether it did."""
     try:
-        from btsmc.sweep.engines import ENGINES, register_engine  # type: ignore[import-not-found]
-    except ImportError:
+        from btsmc.sweep.engines import ENGINES, register_engine
+    except ImportError:  # a circular import while btsmc.sweep itself loads: it registers later
         return False
     if "batch" not in ENGINES:
         register_engine("batch")(BatchEngine)

@@ -1,8 +1,10 @@
 """`btsmc sweep SWEEP.yaml`: run a Monte Carlo sweep in parallel, write its table and box plots.
 
-The same sweep file runs on the local process pool (all cores by default, `--jobs N`) or on Dask
+The same sweep file runs batched (the default: many cases stepped together on `--jobs N` threads,
+docs/batch.md), on the local process pool (`--engine pool`, all cores by default) or on Dask
 distributed (`--engine dask` starts a LocalCluster on 127.0.0.1; `--cluster ADDRESS` uses an
-existing scheduler), and gives the same table. Outputs go to `--out DIR` (default
+existing scheduler, `--engine batch --cluster ADDRESS` sends it batches), and gives the same
+table. Outputs go to `--out DIR` (default
 logs/sweeps/NAME/): NAME.csv, one row per case sorted by case id, and NAME_rmse.png; with --mcap,
 one MCAP log per case under --log-dir (default DIR/mcap). Every finished case is written at once
 to DIR/results.jsonl; `--resume` runs only the cases missing there.
@@ -28,13 +30,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--engine",
         default=None,
         metavar="ENGINE",
-        help="pool: local process pool (the default); dask: Dask distributed (a LocalCluster "
-        "of --jobs workers on 127.0.0.1, or --cluster); batch, where installed",
+        help="batch (the default): cases stepped together in batches on --jobs threads, the "
+        "others on the pool (docs/batch.md); pool: local process pool; dask: Dask distributed "
+        "(a LocalCluster of --jobs workers on 127.0.0.1, or --cluster)",
     )
     p.add_argument(
         "--cluster",
         metavar="ADDRESS",
-        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --engine dask)",
+        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --engine "
+        "dask unless --engine batch)",
     )
     p.add_argument("--out", type=Path, help="output directory (default: logs/sweeps/NAME/)")
     p.add_argument(
@@ -74,7 +78,7 @@ def main(args: argparse.Namespace) -> int:
 
     if args.jobs is not None and args.jobs < 1:
         raise common.BadInput([f"--jobs: must be >= 1, not {args.jobs}"])
-    engine = args.engine or ("dask" if args.cluster else "pool")
+    engine = args.engine or ("dask" if args.cluster else "batch")
     if engine not in engine_names():
         raise common.BadInput(
             [f"--engine: unknown engine {engine!r} (expected one of: {', '.join(engine_names())})"]
