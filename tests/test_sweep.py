@@ -241,6 +241,8 @@ def test_sigterm_keeps_the_finished_cases_and_exits_143(tmp_path):
             "btsmc",
             "sweep",
             str(sweep),
+            "--engine",
+            "pool",
             "--jobs",
             "2",
             "--json",

@@ -43,7 +43,7 @@ def write(tmp_path: Path, text: str = SWEEP) -> Path:
 def start(*args: str) -> subprocess.Popen:
     env = {k: v for k, v in os.environ.items() if k != "BTSMC_DEBUG"}
     return subprocess.Popen(
-        [sys.executable, "-m", "btsmc", "sweep", *args, "--json", "--no-plot"],
+        [sys.executable, "-m", "btsmc", "sweep", "--engine", "pool", *args, "--json", "--no-plot"],
         cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
