@@ -9,9 +9,9 @@
 
 Cases are grouped by plant, controller, time step, duration, control and log periods (and the
 BTSMC network size); each group steps together in blocks of at most `block_size` cases. A case
-that fails its health check (status 'failed') is flown again on the per-case loop, which gives
-the exact message and metrics of `simulate`; an interrupted batch leaves its unfinished cases
-'interrupted'.
+that fails its health check (status 'failed') or leaves the flight envelope (status 'lost') is
+flown again on the per-case loop, which gives the exact status, message and metrics of
+`simulate`; an interrupted batch leaves its unfinished cases 'interrupted'.
 """
 
 from __future__ import annotations

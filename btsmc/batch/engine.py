@@ -7,7 +7,8 @@ case's row to `on_result`: the same dict `btsmc.sweep.run_case` returns, with ev
 to the pool's (docs/batch.md). A task the batch cannot take (`unsupported`) is flown on the
 per-case loop in this process; a task that raises while its case is built becomes an `error`
 row, as on the pool. Once `should_stop()` is true no further batch starts and the unfinished
-cases are not reported (as no further case starts on the pool).
+cases are not reported (as no further case starts on the pool). `BatchEngine` runs it in this
+process, or sends each batch to a Dask cluster as one task (`run_batch_tasks`).
 """
 
 from __future__ import annotations
