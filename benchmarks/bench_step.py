@@ -1,4 +1,4 @@
-"""Per-step speed and memory of the testbed, as ratios of a bare `mujoco.mj_step` loop (issue 7).
+"""Per-step speed and memory of the testbed, as ratios of a bare `mujoco.mj_step` loop.
 
 Measured in one process, on the scenario's model (default: the bundled quadrotor through
 scenarios/paper_step.yaml, BTSMC), at the scenario's time step, --repeat times. Steps/s are
@@ -14,7 +14,7 @@ cache of the BTSMC law, the first MCAP file):
   MuJoCo, MCAP log        the same with full MCAP logging (every control step) to a temp dir
   analytic, no log        the closed loop on the analytic plant (Eq. 12, RK4)
 
-Targets (issue 7): MuJoCo + MCAP >= 0.33 of bare; MCAP on / off >= 0.8. Peak memory: the peak
+Targets: MuJoCo + MCAP >= 0.33 of bare; MCAP on / off >= 0.8. Peak memory: the peak
 resident set of a fresh process flying a 10 s and a 600 s MuJoCo run with full MCAP logging, at
 --memory-timestep (default 1e-3 s, so that the 600 s run is 600,000 steps); target: the 600 s
 run's peak <= 1.2 x the 10 s run's.

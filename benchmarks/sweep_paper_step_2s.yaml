@@ -1,4 +1,4 @@
-# Sweep throughput benchmark (issue 7): scenarios/sweeps/paper_step_mass.yaml cut to 2 s per
+# Sweep throughput benchmark: scenarios/sweeps/paper_step_mass.yaml cut to 2 s per
 # case (200 cases x 20,000 steps at 1e-4 s = 4,000,000 physics steps), BTSMC on the analytic
 # plant as paper_step.yaml flies it. Run it on the pool and on a Dask LocalCluster:
 #   btsmc sweep benchmarks/sweep_paper_step_2s.yaml --out /tmp/sweep-pool

@@ -2,10 +2,11 @@
 
 Adaptive terminal sliding mode control with an RBF network and a barrier-function switching gain
 (Zhu, Long, Yuan, *Mathematics* 2025, 13(8), 1344), PID and SMC baselines, on MuJoCo rigid-body
-physics and on the paper's analytic model (Eq. 12-13). Equations are reconstructed in SPEC.md.
+physics and on the paper's analytic model (Eq. 12-13). The equations as implemented are in
+docs/model.md (Eq. 1-14) and docs/btsmc.md (Eq. 17-27).
 """
 
 __version__ = "0.1.0"
 
 CHANNELS: tuple[str, str, str, str] = ("phi", "theta", "psi", "z")
-"""The controlled channels, in this order everywhere (SPEC.md B§0)."""
+"""The controlled channels, in this order everywhere (docs/model.md#symbols)."""

@@ -5,7 +5,7 @@ holds (t, the outputs, the references, the commanded u and the saturation flag),
 report` replays a log through this same accumulator and gets the same numbers as the run.
 
   rmse              sqrt(mean(e^2)) over every sample of the run, e = x - x_d (Eq. 17;
-                    SPEC.md Part A.9, B§5.3)
+                    docs/btsmc.md#paper-tables)
   max_abs_error     max |e| over the run
   final_abs_error   |e| at the last sample
   overshoot         step channels only: the largest excursion past the final value, in % of the
@@ -17,8 +17,9 @@ report` replays a log through this same accumulator and gets the same numbers as
   chattering        total variation of that input per second, sum |u_k - u_(k-1)| / duration
   saturation_share  {'any_rotor': share of samples in which at least one rotor saturated}
 
-A channel is a "step channel" when its scenario reference is a step (SCENARIOS.md); the
-overshoot and settling dicts hold only those channels (empty for a run with no step).
+A channel is a "step channel" when its scenario reference is a step
+(docs/scenarios.md#references); the overshoot and settling dicts hold only those channels (empty
+for a run with no step).
 """
 
 from __future__ import annotations
@@ -65,7 +66,7 @@ class RunMetrics:
     """Accumulates the run's metrics at each control sample, from values a log also holds.
 
     `add` takes only what the MCAP log records, so `btsmc report` can replay a log through the
-    same accumulator and get the same numbers as the run (issue 4).
+    same accumulator and get the same numbers as the run.
 
     Args of `add`: t [s]; x = (phi, theta, psi [rad], z [m]); ref = the references, same order;
     u_cmd = the controller's (u1..u4); saturated = whether any rotor saturated at this sample.
@@ -106,7 +107,7 @@ class RunMetrics:
         self._step_plan = tuple(plan)
 
     def add(self, t: float, x: Vec4, r: Vec4, u_cmd: Vec4, saturated: bool) -> None:
-        # unrolled over the four channels: it runs every control step (issue 7)
+        # unrolled over the four channels: it runs every control step
         e0, e1, e2, e3 = abs(x[0] - r[0]), abs(x[1] - r[1]), abs(x[2] - r[2]), abs(x[3] - r[3])
         sum_sq, mx = self._sum_sq, self._max
         sum_sq[0] += e0 * e0

@@ -1,4 +1,5 @@
-"""ZYX Euler angles, quaternions and the Euler-rate map of Eq. 3 (SPEC.md B§1.1), in scalar math.
+"""ZYX Euler angles, quaternions and the Euler-rate map of Eq. 3, in scalar math
+(docs/model.md#frames-and-conventions).
 
 Quaternions here are (x, y, z, w), Foxglove's order. MuJoCo stores (w, x, y, z); the MuJoCo plant
 is the one place that converts.

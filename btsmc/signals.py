@@ -1,9 +1,10 @@
 """References and disturbances as functions of simulated time.
 
-References (SCENARIOS.md `references`) give a value with its first and second time derivatives,
-which the controllers need (x_d, x_d', x_d'' of Eq. 17 and 22). Disturbances (SCENARIOS.md
-`disturbances`) give a physical push: a body-frame torque [N m] on an attitude channel, a world
-z force [N] on z. Noise is drawn from the run's own seeded generator, never the global one.
+References (docs/scenarios.md#references) give a value with its first and second time
+derivatives, which the controllers need (x_d, x_d', x_d'' of Eq. 17 and 22). Disturbances
+(docs/scenarios.md#disturbances) give a physical push: a body-frame torque [N m] on an attitude
+channel, a world z force [N] on z. Noise is drawn from the run's own seeded generator, never the
+global one.
 """
 
 from __future__ import annotations
@@ -111,8 +112,9 @@ class Push:
 
 
 class DisturbanceSet:
-    """All disturbances of a scenario, summed per channel (SCENARIOS.md: applied on top of each
-    other). Noise draws come from a generator seeded by the scenario's `seed`, in blocks."""
+    """All disturbances of a scenario, summed per channel, applied on top of each other
+    (docs/scenarios.md#disturbances). Noise draws come from a generator seeded by the scenario's
+    `seed`, in blocks."""
 
     _BLOCK = 4096
 

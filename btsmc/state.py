@@ -1,10 +1,10 @@
 """The values that cross the seams: the vehicle state, the reference, the disturbance.
 
-State is a value (ARCHITECTURE.md): the plant returns it, the controller reads it, the recorder
-logs it. The controller never reads MuJoCo's MjData.
+State is a value (docs/architecture.md): the plant returns it, the controller reads it, the
+recorder logs it. The controller never reads MuJoCo's MjData.
 
 The three are immutable NamedTuples rather than frozen dataclasses: the loop makes a State every
-physics step, and a NamedTuple is built several times faster (benchmarks/bench_step.py, issue 7).
+physics step, and a NamedTuple is built several times faster (benchmarks/bench_step.py).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ Vec4 = tuple[float, float, float, float]
 
 
 class State(NamedTuple):
-    """Vehicle state at time `t` (SPEC.md Part A.4).
+    """Vehicle state at time `t` (docs/model.md#state).
 
     The controlled channels are ZYX Euler angles (phi roll about x, theta pitch about y, psi yaw
     about z) [rad], their time derivatives [rad/s] (from the body rates through the inverse of
@@ -58,7 +58,8 @@ class Reference(NamedTuple):
 
 
 class Disturbance(NamedTuple):
-    """A physical push in SI units (SCENARIOS.md): body-frame torques and a world-frame z force.
+    """A physical push in SI units: body-frame torques and a world-frame z force
+    (docs/scenarios.md#disturbances).
 
     torque_body: (tau_x, tau_y, tau_z) [N m] about the body axes (channels phi, theta, psi).
     force_z: [N] along the world z axis (channel z).

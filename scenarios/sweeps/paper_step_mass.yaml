@@ -1,6 +1,6 @@
 # Monte Carlo over the vehicle: the paper's step test (BTSMC) on 200 vehicles whose mass,
-# inertia and drag are drawn around Table 1 (README "Sweep files"). The controller keeps its
-# nominal model (Table 1), so the spread shows BTSMC's robustness to model error.
+# inertia and drag are drawn around Table 1 (docs/scenarios.md#sweep-files). The controller
+# keeps its nominal model (Table 1), so the spread shows BTSMC's robustness to model error.
 #   btsmc sweep scenarios/sweeps/paper_step_mass.yaml            # all cores
 #   btsmc sweep scenarios/sweeps/paper_step_mass.yaml --cluster tcp://scheduler:8786
 version: 1
