@@ -26,6 +26,7 @@ from btsmc.controllers import make_controller
 from btsmc.controllers.base import Controller
 from btsmc.controllers.params import ControllerParams
 from btsmc.envelope import Envelope
+from btsmc.errors import BtsmcError, RunError
 from btsmc.health import HealthError, check_state
 from btsmc.metrics import RunMetrics
 from btsmc.mixer import Mixer, MixerOutput
@@ -43,11 +44,11 @@ CHUNK_STEPS = 2000
 """physics steps between checks of the stop flag and progress updates"""
 
 
-class RunStopped(Exception):
+class RunStopped(BtsmcError):
     """Raised inside the loop when the caller asks the run to stop (a signal)."""
 
 
-class VehicleLost(Exception):
+class VehicleLost(RunError):
     """Raised inside the loop when the vehicle leaves the flight envelope; its text is the one
     line that says when and why (btsmc/envelope.py)."""
 

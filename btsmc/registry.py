@@ -16,10 +16,12 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Mapping
 from typing import TypeVar
 
+from btsmc.errors import BtsmcError
+
 T = TypeVar("T")
 
 
-class UnknownName(KeyError):
+class UnknownName(BtsmcError, KeyError):
     """A name that is not registered; `str()` lists the registered ones."""
 
     def __init__(self, kind: str, name: str, choices: tuple[str, ...]) -> None:

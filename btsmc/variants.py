@@ -34,6 +34,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from btsmc.errors import BtsmcError
 from btsmc.vehicle import (
     BASE_BODY,
     MOTOR_TIME_CONSTANT,
@@ -62,7 +63,7 @@ NON_NEGATIVE = frozenset({"motor_time_constant_s"})
 """the parameters that may be 0"""
 
 
-class VariantError(ValueError):
+class VariantError(BtsmcError, ValueError):
     """A vehicle change that cannot be applied (unknown name, not positive, not physical)."""
 
 

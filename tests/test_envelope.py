@@ -68,3 +68,24 @@ def test_limits_are_validated_like_every_key(tmp_path):
     path.write_text(path.read_text().replace("z_error: -1", "z_eror: 1"))
     out = run_cli("validate", str(path))
     assert out.returncode == 2 and "limits.z_eror" in out.stderr
+
+
+def test_sweep_counts_lost_cases_and_compare_names_the_plant(tmp_path):
+    """`sweep` counts the lost cases apart; `compare` says which plant's run was lost."""
+    base = write_scenario(tmp_path, name="push", duration=3.0)
+    base.write_text(base.read_text() + PUSH)
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(
+        f"version: 1\nname: push-sweep\nbase: {base.name}\n"
+        "grid:\n  disturbances[0].magnitude: [-1.0, -60.0]\n"
+    )
+    out = run_cli("sweep", str(sweep), "--engine", "pool", "--jobs", "1", "--json",
+                  "--out", str(tmp_path / "out"), "--no-plot")  # fmt: skip
+    assert out.returncode == 3, out.stderr
+    summary = json.loads(out.stdout.splitlines()[-1])
+    assert (summary["cases"], summary["failed"], summary["lost"]) == (2, 1, 1)
+    assert "case 1 lost: t=" in out.stderr
+    comp = run_cli("compare", str(base), "--json", "--no-log")
+    assert comp.returncode == 3, comp.stderr
+    assert json.loads(comp.stdout)["status"] == "lost"
+    assert "plant's run lost: t=" in comp.stderr

@@ -121,10 +121,10 @@ def _compare_one(scenario: Any, args: argparse.Namespace, stop: Any) -> int:
         common.emit_json(comp.as_json())
     else:
         print(describe(comp), flush=True)
-    if comp.status == "failed":
+    if comp.status in ("failed", "lost"):
         for name, r in comp.closed_loop.items():
-            if r.status == "failed":
-                common.error(f"{scenario.path}: {name} run failed: {r.message}")
+            if r.status in ("failed", "lost"):
+                common.error(f"{scenario.path}: the {name} plant's run {r.status}: {r.message}")
         return common.EXIT_RUN_FAILED
     return common.EXIT_OK
 
@@ -155,5 +155,5 @@ def _sweep(scenario: Any, amplitudes: list[float], args: argparse.Namespace, sto
         print(sweep_summary(sweep))
         for f in figures:
             print(f"figure: {f}")
-    failed = [r for r in sweep.rows if r.comparison.status == "failed"]
+    failed = [r for r in sweep.rows if r.comparison.status in ("failed", "lost")]
     return common.EXIT_RUN_FAILED if failed else common.EXIT_OK

@@ -143,8 +143,9 @@ def main(args: argparse.Namespace) -> int:
         common.emit_json(summary)
     else:
         resumed = f", {summary['resumed']} resumed" if summary["resumed"] else ""
+        lost = f", {summary['lost']} lost" if summary["lost"] else ""
         print(
-            f"{sweep.name}: {summary['cases']} cases ({summary['failed']} failed{resumed}) on "
+            f"{sweep.name}: {summary['cases']} cases ({summary['failed']} failed{lost}{resumed}) on "
             f"{summary['engine']} with {summary['workers']} workers in {summary['wall_s']:.2f} s: "
             f"{summary['cases_per_min']:.1f} cases/min, {summary['steps_per_s']:.0f} steps/s",
             flush=True,

@@ -20,6 +20,7 @@ import numpy as np
 
 from btsmc import CHANNELS
 from btsmc.compare.core import DEFAULT_THRESHOLD, Comparison, compare
+from btsmc.errors import BtsmcError
 from btsmc.scenario import Scenario, SineRef
 
 DEFAULT_AMPLITUDES = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
@@ -48,7 +49,7 @@ def parse_amplitudes(text: str) -> list[float]:
     return out
 
 
-class NoSineReference(ValueError):
+class NoSineReference(BtsmcError, ValueError):
     """The scenario has no sine reference on an attitude channel: nothing to sweep."""
 
 

@@ -136,9 +136,10 @@ class Comparison:
         states |= {o.status for o in self.open_loop.values() if o.status == "interrupted"}
         if len(self.closed_loop) < len(PLANTS):
             states.add("interrupted")
-        return (
-            "ok" if states == {"ok"} else ("interrupted" if "interrupted" in states else "failed")
-        )
+        for worst in ("interrupted", "failed", "lost"):  # a lost vehicle: btsmc/envelope.py
+            if worst in states:
+                return worst
+        return "ok" if states <= {"ok"} else "failed"
 
     @property
     def exit_code(self) -> int:

@@ -56,7 +56,7 @@ def describe(comp: Comparison) -> str:
         ]
     for name, r in comp.closed_loop.items():
         if r.message:
-            lines.append(f"{name} closed loop failed: {r.message}")
+            lines.append(f"{name} closed loop {r.status}: {r.message}")
     lines += _effects(comp)
     if comp.logs:
         lines += ["", *(f"log: {p}" for p in comp.logs)]

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from btsmc.errors import BtsmcError
 from btsmc.scenario import Scenario, ScenarioError, scenario_from_document, set_path
 from btsmc.sweep.spec import (
     DISTURBANCE_SCALE,
@@ -88,7 +89,7 @@ def case_values(spec: SweepSpec) -> Iterator[dict[str, Any]]:
             yield {**dict(zip(grid_keys, copy.deepcopy(point), strict=True)), **drawn}
 
 
-class CaseKeyError(ValueError):
+class CaseKeyError(BtsmcError, ValueError):
     """A sweep key that cannot be applied to the base scenario."""
 
     def __init__(self, key: str, message: str) -> None:

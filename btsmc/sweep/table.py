@@ -59,7 +59,13 @@ class SweepResult:
 
     @property
     def failed(self) -> int:
+        """Cases that did not end ok (lost ones included)."""
         return sum(1 for r in self.rows if r["status"] != "ok")
+
+    @property
+    def lost(self) -> int:
+        """Cases whose vehicle left the flight envelope (status `lost`, btsmc/envelope.py)."""
+        return sum(1 for r in self.rows if r["status"] == "lost")
 
     def summary(self) -> dict[str, Any]:
         """The --json summary. Rates count only the cases this run ran (not the resumed ones)."""
@@ -70,6 +76,7 @@ class SweepResult:
             "sweep": self.name,
             "cases": len(self.rows),
             "failed": self.failed,
+            "lost": self.lost,
             "engine": self.engine,
             "workers": self.workers,
             "steps": self.steps,

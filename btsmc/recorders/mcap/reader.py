@@ -26,6 +26,7 @@ import numpy as np
 from mcap.reader import make_reader
 
 from btsmc import CHANNELS
+from btsmc.errors import BtsmcError
 from btsmc.recorders.base import RunInfo, RunSummary
 from btsmc.recorders.mcap.metadata import RUN_METADATA, SUMMARY_METADATA, run_info, run_summary
 from btsmc.recorders.mcap.ros1 import parse_definition
@@ -36,8 +37,10 @@ _NUMPY = {"d": "<f8", "f": "<f4", "?": "?", "b": "i1", "B": "u1", "h": "<i2", "H
           "i": "<i4", "I": "<u4", "q": "<i8", "Q": "<u8"}  # fmt: skip
 
 
-class LogError(ValueError):
+class LogError(BtsmcError, ValueError):
     """The file is not a btsmc log, or not the run asked for."""
+
+    exit_code = 2
 
 
 @dataclass
