@@ -2,7 +2,9 @@
 
 Per physics step n (t = n * timestep):
   every control period: read state -> reference -> command (controller -> mixer, or a recorded
-                        w_i^2) -> metrics -> record (at the log rate)
+                        w_i^2) -> the realised u back to the controller when the mixer gave
+                        something up (anti-windup) -> metrics -> record (at the log rate) ->
+                        flight envelope (a vehicle outside it is `lost`: exit 3)
   every step:           disturbance -> plant step (command held, ZOH) -> numeric health check
 
 A rig holds one vehicle. The batched engine (btsmc/batch) steps many rigs' worth of vehicles
@@ -22,6 +24,9 @@ import numpy as np
 
 from btsmc.controllers import make_controller
 from btsmc.controllers.base import Controller
+from btsmc.controllers.params import ControllerParams
+from btsmc.envelope import Envelope
+from btsmc.errors import BtsmcError, RunError
 from btsmc.health import HealthError, check_state
 from btsmc.metrics import RunMetrics
 from btsmc.mixer import Mixer, MixerOutput
@@ -39,8 +44,13 @@ CHUNK_STEPS = 2000
 """physics steps between checks of the stop flag and progress updates"""
 
 
-class RunStopped(Exception):
+class RunStopped(BtsmcError):
     """Raised inside the loop when the caller asks the run to stop (a signal)."""
+
+
+class VehicleLost(RunError):
+    """Raised inside the loop when the vehicle leaves the flight envelope; its text is the one
+    line that says when and why (btsmc/envelope.py)."""
 
 
 @dataclass
@@ -127,6 +137,7 @@ class Rig:
     command: CommandSource
     references: ReferenceSet
     disturbances: DisturbanceSet
+    envelope: Envelope = field(default_factory=Envelope)
 
     @property
     def vehicle(self) -> Vehicle:
@@ -162,8 +173,14 @@ def build(
     if plant is None:
         plant = make_plant(scenario, model=model)
     vehicle = plant.vehicle
-    params = scenario.controller_params
-    mixer = Mixer(vehicle, params.yaw_convention, limits=scenario.actuation == "rotors")
+    # the controller's tuning follows the actuation unless the scenario names one
+    params = scenario.controller_params.for_actuation(scenario.actuation)
+    mixer = Mixer(
+        vehicle,
+        params.yaw_convention,
+        limits=scenario.actuation == "rotors",
+        allocation=scenario.allocation,  # type: ignore[arg-type]
+    )
     source: CommandSource
     if command is not None:
         source = command
@@ -176,11 +193,25 @@ def build(
                 scenario.control_period_s,
             )
         source = ControllerCommand(controller, mixer)
-    return Rig(scenario, plant, mixer, source, scenario.references(), scenario.disturbances())
+    return Rig(
+        scenario,
+        plant,
+        mixer,
+        source,
+        scenario.references(),
+        scenario.disturbances(),
+        Envelope(scenario.limits),
+    )
 
 
-def run_info(scenario: Scenario, diagnostic_names: tuple[str, ...], vehicle: dict) -> RunInfo:
-    """What the recorders are told before the first step."""
+def run_info(
+    scenario: Scenario,
+    diagnostic_names: tuple[str, ...],
+    vehicle: dict,
+    params: ControllerParams | None = None,
+) -> RunInfo:
+    """What the recorders are told before the first step; `params`: the controller's parameters
+    as flown (the tuning resolved for the actuation), default the scenario's."""
     sub = scenario.control_substeps
     log_sub = scenario.log_substeps
     n_control = math.ceil(scenario.n_steps / sub)
@@ -198,7 +229,7 @@ def run_info(scenario: Scenario, diagnostic_names: tuple[str, ...], vehicle: dic
         diagnostic_names=diagnostic_names,
         scenario_text=scenario.text,
         scenario_path=str(scenario.path) if scenario.path else None,
-        controller_params=scenario.controller_params.resolved(),
+        controller_params=(params or scenario.controller_params).resolved(),
         vehicle=vehicle,
     )
 
@@ -224,7 +255,12 @@ def run(
     controller = rig.controller
     references, disturbances = rig.references, rig.disturbances
     metrics = RunMetrics(scenario)
-    info = run_info(scenario, rig.diagnostic_names, vehicle.as_dict())
+    info = run_info(
+        scenario,
+        rig.diagnostic_names,
+        vehicle.as_dict(),
+        controller.params if controller is not None else None,
+    )
     started: list[Recorder] = []
     status, message, exit_code = "ok", "", 0
     steps = 0
@@ -264,6 +300,10 @@ def run(
         check = check_state
         dist = NO_DISTURBANCE
         disturbed = not disturbances.empty
+        # the realised u goes back to the controller only when the mixer gave something up (a
+        # run that never saturates never makes the call); the envelope every control step
+        realised = controller.realised if controller is not None else None
+        outside = rig.envelope.check
         for chunk0 in range(0, n_steps, CHUNK_STEPS):
             if should_stop is not None and should_stop():
                 raise RunStopped
@@ -283,6 +323,8 @@ def run(
                         u = mix.realised_u
                     omega_sq = mix.omega_sq
                     sat = mix.saturated  # mix.any_saturated, without the property call
+                    if (sat[0] or sat[1] or sat[2] or sat[3]) and realised is not None:
+                        realised(mix.realised_u)  # anti-windup (docs/allocation.md)
                     add_metrics(
                         t,
                         (state.phi, state.theta, state.psi, state.z),
@@ -303,6 +345,9 @@ def run(
                             for rec_fn in record:
                                 rec_fn(sample)
                     control_count += 1
+                    reason = outside(t, state, ref)  # the flight envelope
+                    if reason is not None:
+                        raise VehicleLost(reason)
                 state = plant_step(omega_sq, dist)
                 steps = n + 1
                 check(state)
@@ -310,6 +355,8 @@ def run(
                 progress(steps)
     except HealthError as exc:
         status, message, exit_code = "failed", str(exc), 3
+    except VehicleLost as exc:  # status `lost`, exit 3, the log closed up to here
+        status, message, exit_code = "lost", str(exc), 3
     except RunStopped:
         status, exit_code = "interrupted", getattr(should_stop, "exit_code", 130)  # cli/signals
         message = getattr(should_stop, "reason", "") or "stopped by a signal"

@@ -30,9 +30,11 @@ def analytic_plant(
     model: Any, model_path: Path, timestep_s: float, actuation: str, **options: Any
 ) -> Plant:
     """The paper's Eq. 12-13 with RK4 for the vehicle in the MJCF (options: AnalyticPlant's,
-    e.g. gyro_sign, friction, euler_as_body_rates). Actuation is the mixer's business here."""
+    e.g. gyro_sign, friction, euler_as_body_rates). The limits are the mixer's business; under
+    `rotors` the rotors' speed lags as in the MuJoCo plant (docs/allocation.md)."""
     from btsmc.vehicle import vehicle_from_model
 
+    options.setdefault("motor_lag", actuation == "rotors")
     return AnalyticPlant(vehicle_from_model(model, Path(model_path)), timestep_s, **options)
 
 

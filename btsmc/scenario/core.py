@@ -16,6 +16,7 @@ import yaml
 
 from btsmc import CHANNELS
 from btsmc.controllers.params import ControllerParams
+from btsmc.envelope import LimitsSpec
 from btsmc.plants.base import InitialState
 from btsmc.scenario.paths import delete_path, set_path
 from btsmc.scenario.spec import PulseDist, ScenarioSpec, SineDist, StepDist
@@ -169,6 +170,16 @@ class Scenario:
         """The MCAP chunk compression for McapLog: None, 'lz4' or 'zstd' (log.compression)."""
         kind = self.spec.log.compression
         return None if kind == "none" else kind
+
+    @property
+    def limits(self) -> LimitsSpec:
+        """The flight envelope's bounds (`limits:`)."""
+        return self.spec.limits
+
+    @property
+    def allocation(self) -> str:
+        """The mixer's allocation rule under rotor limits (`mixer.allocation`)."""
+        return self.spec.mixer.allocation
 
     # --- the run's parts -----------------------------------------------------------------------
 

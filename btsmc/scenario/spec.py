@@ -10,7 +10,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, Field
 
+from btsmc.envelope import LimitsSpec
 from btsmc.errors import STRICT
+from btsmc.mixer import MixerSpec
 from btsmc.plants.base import InitialState
 from btsmc.signals import Constant, Ramp, Signal, Sine, Step
 
@@ -188,3 +190,7 @@ class ScenarioSpec(BaseModel):
     references: References
     disturbances: list[DisturbanceSpec] = Field(default_factory=list)
     log: LogSpec = Field(default_factory=LogSpec)
+    limits: LimitsSpec = Field(default_factory=LimitsSpec)
+    """the flight envelope (btsmc/envelope.py, docs/allocation.md)"""
+    mixer: MixerSpec = Field(default_factory=MixerSpec)
+    """the mixer's allocation rule under rotor limits (docs/allocation.md)"""
