@@ -1,7 +1,8 @@
 """The paper's control-affine model, Eq. 13-14, with its coefficients from the vehicle.
 
-SPEC.md B§1.4 gives f1..f9 and b1..b3 for Table 1; this module derives them from a `Vehicle`
-so that the analytic plant and the controllers' nominal model never hold a number of their own.
+docs/model.md#control-affine-form-eq-13-14 gives f1..f9 and b1..b3 for Table 1; this module derives
+them from a `Vehicle` so that the analytic plant and the controllers' nominal model never hold a
+number of their own.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from btsmc.vehicle import Vehicle
 
 
 class YawConvention(StrEnum):
-    """What u4 means (SPEC.md B§1.5(a), erratum 1).
+    """What u4 means (docs/model.md#yaw-conventions, docs/model.md#e1-yaw-drag-counted-twice).
 
     TORQUE: u4 is the yaw torque [N m] = C_d (w1^2 - w2^2 + w3^2 - w4^2); b3 = 1/J_z. Default.
     PAPER: u4 = w1^2 - w2^2 + w3^2 - w4^2 [rad^2/s^2]; the torque is C_d u4; b3 = C_d/J_z.
@@ -25,7 +26,8 @@ class YawConvention(StrEnum):
 
 @dataclass(frozen=True, slots=True)
 class ModelCoefficients:
-    """f1..f9, b1..b3 of Eq. 13 (SPEC.md B§1.4), for a vehicle and a yaw convention.
+    """f1..f9, b1..b3 of Eq. 13 (docs/model.md#control-affine-form-eq-13-14), for a vehicle and a
+    yaw convention.
 
     f1, f4, f7 [1]; f2, f5, f8 [1/rad]; f3, f6 [s/rad... times rad/s of Xi-bar: 1/rad];
     f9 [1/s]; b1, b2 [rad/(N s^2)] (u2, u3 are forces in N; the torque is d u); b3 [rad/(N m s^2)]

@@ -1,12 +1,12 @@
 """The paper's four experiments with the three controllers, and Tables 2-3 beside the paper's.
 
-`run_paper` runs paper-step, paper-step-disturbed, paper-sine and paper-sine-disturbed (the
-bundled scenarios, SPEC.md Part A.8) with PID, SMC and BTSMC: 12 runs, each logged to MCAP by
-`btsmc.runner.run_scenario`. `rmse_table` prints Table 2 (step) or Table 3 (sine) with the
-paper's value and our/paper ratio in every cell (SPEC.md B§6); `improvement_lines` gives the
-paper's "average improvement" (the mean of the per-channel percentages, SPEC.md B§6);
-`further_metrics_table` the rest of RunMetrics (max |e|, overshoot, settling, effort,
-chattering, saturation).
+`run_paper` runs paper-step, paper-step-disturbed, paper-sine and paper-sine-disturbed (the bundled
+scenarios, docs/btsmc.md#section-4-experiments) with PID, SMC and BTSMC: 12 runs, each logged to
+MCAP by `btsmc.runner.run_scenario`. `rmse_table` prints Table 2 (step) or Table 3 (sine) with the
+paper's value and our/paper ratio in every cell (docs/btsmc.md#paper-tables); `improvement_lines`
+gives the paper's "average improvement" (the mean of the per-channel percentages,
+docs/btsmc.md#paper-tables); `further_metrics_table` the rest of RunMetrics (max |e|, overshoot,
+settling, effort, chattering, saturation).
 """
 
 from __future__ import annotations
@@ -42,13 +42,13 @@ PAPER_TABLE_2 = {
     "smc": {"phi": 0.01050, "theta": 0.00592, "psi": 0.00926, "z": 0.00117},
     "btsmc": {"phi": 0.01028, "theta": 0.00583, "psi": 0.00732, "z": 0.00115},
 }
-"""Table 2 of the paper: RMSE of the step response (SPEC.md B§6)"""
+"""Table 2 of the paper: RMSE of the step response (docs/btsmc.md#paper-tables)"""
 PAPER_TABLE_3 = {
     "pid": {"phi": 1.16690, "theta": 1.44250, "psi": 1.94510, "z": 0.22968},
     "smc": {"phi": 0.12071, "theta": 0.12393, "psi": 0.11346, "z": 0.20343},
     "btsmc": {"phi": 0.05263, "theta": 0.05235, "psi": 0.00685, "z": 0.19168},
 }
-"""Table 3 of the paper: RMSE of the sinusoidal response (SPEC.md B§6)"""
+"""Table 3 of the paper: RMSE of the sinusoidal response (docs/btsmc.md#paper-tables)"""
 PAPER_TABLES = {"paper-step": ("Table 2", PAPER_TABLE_2), "paper-sine": ("Table 3", PAPER_TABLE_3)}
 PAPER_IMPROVEMENT = {
     ("paper-step", "pid"): 15.74,
@@ -230,7 +230,8 @@ def tuning_of(run: PaperRun) -> str:
 
 def improvement(runs: Sequence[PaperRun], experiment: str, baseline: str) -> float | None:
     """BTSMC's average improvement over `baseline` [%]: the mean over channels of
-    (RMSE_baseline - RMSE_BTSMC) / RMSE_baseline, as the paper computes it (SPEC.md B§6)."""
+    (RMSE_baseline - RMSE_BTSMC) / RMSE_baseline, as the paper computes it
+    (docs/btsmc.md#paper-tables)."""
     by = _by_controller(runs, experiment)
     if "btsmc" not in by or baseline not in by:
         return None

@@ -1,6 +1,7 @@
 """Run a loaded scenario with the recorders a command asks for: the library side of `btsmc run`.
 
-Everything the CLI does is callable from here with the same names (ARCHITECTURE.md, thin CLI).
+Everything the CLI does is callable from here with the same names (the thin CLI of
+docs/architecture.md#the-seams).
 """
 
 from __future__ import annotations

@@ -93,10 +93,12 @@ DESCRIPTIONS: dict[str, str] = {
 docstring, which wins over a bare `field` (every class)"""
 
 _DOCS = r"(?:SPEC|SCENARIOS|ARCHITECTURE|STYLE)\.md"
+# Citations of the documents named by _DOCS, which are not part of the project: a parenthesis
+# naming one, a parenthesis naming a tracker issue, a bare name with its section mark.
 _CITATION = re.compile(
-    rf"\s*\((?:[^()]|\([^()]*\))*?{_DOCS}(?:[^()]|\([^()]*\))*\)"  # (... SPEC.md B§2 ...)
-    r"|\s*\([^()]*?issue \d+[^()]*\)"  # (... issue 7 ...)
-    rf"|(?:[,;]|\s+(?:of|in|see))?\s*{_DOCS}(?:\s+(?:Part\s+)?[A-Z]?§?[\d.]+(?:\([a-z]\))?)?"  # , SPEC.md B§1.5(a)
+    rf"\s*\((?:[^()]|\([^()]*\))*?{_DOCS}(?:[^()]|\([^()]*\))*\)"
+    r"|\s*\([^()]*?issue \d+[^()]*\)"
+    rf"|(?:[,;]|\s+(?:of|in|see))?\s*{_DOCS}(?:\s+(?:Part\s+)?[A-Z]?§?[\d.]+(?:\([a-z]\))?)?"
 )
 
 

@@ -1,9 +1,9 @@
 """Vehicle variants: the MJCF with its mass, inertia or drag changed, edited in memory (MjSpec).
 
-The MJCF stays the single source of truth (SPEC.md Part A.3): a variant is the bundled (or the
-scenario's) model, loaded as a `mujoco.MjSpec`, edited, and compiled. Both plants fly the
-compiled model, and the analytic plant reads its values back with `vehicle_from_model`, so the
-two see identical numbers.
+The MJCF stays the single source of truth (docs/model.md#the-mjcf-vehicle): a variant is the bundled
+(or the scenario's) model, loaded as a `mujoco.MjSpec`, edited, and compiled. Both plants fly the
+compiled model, and the analytic plant reads its values back with `vehicle_from_model`, so the two
+see identical numbers.
 
 Parameters (`VEHICLE_PARAMETERS`), all multiplicative on the file's value unless absolute:
 

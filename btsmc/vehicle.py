@@ -1,7 +1,7 @@
 """The vehicle's physical parameters, read from the MJCF and nothing else.
 
-The MJCF (`models/quadrotor.xml`) is the single source of truth (SPEC.md Part A.3). This module
-reads it into a typed, unit-annotated value that the analytic plant, the mixer and the
+The MJCF (`models/quadrotor.xml`) is the single source of truth (docs/model.md#the-mjcf-vehicle).
+This module reads it into a typed, unit-annotated value that the analytic plant, the mixer and the
 controllers' nominal model share.
 """
 
@@ -27,7 +27,7 @@ MOTOR_TIME_CONSTANT = "motor_time_constant_s"
 
 @dataclass(frozen=True, slots=True)
 class Vehicle:
-    """Table 1 of the paper as the MJCF states it (SPEC.md B§1.6).
+    """Table 1 of the paper as the MJCF states it (docs/model.md#table-1-parameters).
 
     Attributes:
         mass_kg: total mass m [kg] (frame plus rotors).

@@ -2,9 +2,10 @@
   BTSMC testbed quadrotor: the vehicle of Zhu, Long & Yuan (2025), Table 1, as a MuJoCo model.
 
   This file is the single source of truth for the vehicle's parameters; btsmc/vehicle.py reads every
-  one of them from here (SPEC.md Part A.3, ARCHITECTURE.md "One source of truth").
+  one of them from here (docs/model.md#the-mjcf-vehicle, docs/architecture.md#the-seams).
 
-  Layout (SPEC.md B§1.2, plus configuration, z up, x forward, y left), arm length d = 0.225 m:
+  Layout (docs/model.md#rotor-layout: plus configuration, z up, x forward, y left), arm length
+  d = 0.225 m:
     rotor 1 right (-y), spins clockwise seen from above      (yaw reaction +C_d w1^2)
     rotor 2 front (+x), spins counter-clockwise               (yaw reaction -C_d w2^2)
     rotor 3 left  (+y), spins clockwise                       (yaw reaction +C_d w3^2)
@@ -25,7 +26,7 @@
 
   Drag (Eq. 5 and 8) is applied by the plant each step from the custom fields K_fd and K_fa.
   omega_max (Table 1 gives none) is our choice: 60 rad/s, a thrust-to-weight ratio of 3.1 with
-  Table 1's K_P (hover at 34.0 rad/s, 57 % of omega_max). See README "Vehicle".
+  Table 1's K_P (hover at 34.0 rad/s, 57 % of omega_max). See docs/model.md#table-1-parameters.
 -->
 <mujoco model="btsmc_quadrotor">
   <compiler angle="radian" autolimits="true"/>

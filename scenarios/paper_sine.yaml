@@ -1,7 +1,8 @@
-# The paper's sinusoidal experiment (Section 4; SPEC.md B§5.2, Part A.8): Table 3, Figs 7-9.
+# The paper's sinusoidal experiment (Section 4; docs/btsmc.md#section-4-experiments): Table 3,
+# Figs 7-9.
 # phi_d = sin(0.5 t), theta_d = cos(0.5 t) (a 1 rad error at t = 0), psi_d = sin(t) [rad];
-# z_d = 0.2 t [m], a ramp (erratum 22). Zero initial state (Table 3 cannot be matched from it,
-# erratum 28).
+# z_d = 0.2 t [m], a ramp (docs/model.md#e22-z-step-unit). Zero initial state (Table 3 cannot be
+# matched from it: docs/model.md#e28-table-3-initial-conditions).
 version: 1
 name: paper-sine
 description: Paper sinusoidal test (Table 3, Figs 7-9)

@@ -1,4 +1,5 @@
-# The paper's sinusoidal experiment with disturbances (SPEC.md B§5.2, Part A.8): Figs 10-11.
+# The paper's sinusoidal experiment with disturbances (Section 4;
+# docs/btsmc.md#section-4-experiments): Figs 10-11.
 # The same pushes as paper-step-disturbed: J * 5 rad/s^2 and m * 2 m/s^2 from 10, 12, 14, 10 s.
 version: 1
 name: paper-sine-disturbed

@@ -1,5 +1,5 @@
-# The paper's step experiment (Section 4; SPEC.md B§5.2, Part A.8): Table 2, Figs 2-4.
-# The paper's own setting: the analytic model (Eq. 13) with ideal actuation (SPEC.md Part A.2).
+# The paper's step experiment (Section 4; docs/btsmc.md#section-4-experiments): Table 2, Figs 2-4.
+# The paper's own setting: the analytic model (Eq. 13), ideal actuation (docs/model.md#actuation).
 # `btsmc paper` runs it with all three controllers; --plant/--actuation/--controller override.
 version: 1
 name: paper-step
@@ -14,4 +14,4 @@ references:
   phi:   {type: step, value: 0.18}
   theta: {type: step, value: 0.10}
   psi:   {type: step, value: 0.15}
-  z:     {type: step, value: 0.02}   # m (the paper prints "rad", erratum 22)
+  z:     {type: step, value: 0.02}   # m (the paper prints "rad": docs/model.md#e22-z-step-unit)

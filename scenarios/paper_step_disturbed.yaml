@@ -1,6 +1,8 @@
-# The paper's step experiment with disturbances (Section 4; SPEC.md B§5.2, Part A.8): Figs 5-6.
+# The paper's step experiment with disturbances (Section 4; docs/btsmc.md#section-4-experiments):
+# Figs 5-6.
 # Steps of 5, 5, 5 rad/s^2 and 2 m/s^2 in the paper's d(t), written as the physical pushes
-# J * 5 (0.1055, 0.1095, 0.183 N m) and m * 2 (2.8 N), from 10, 12, 14 and 10 s (erratum 23).
+# J * 5 (0.1055, 0.1095, 0.183 N m) and m * 2 (2.8 N), from 10, 12, 14 and 10 s
+# (docs/model.md#e23-disturbance-times).
 version: 1
 name: paper-step-disturbed
 description: Paper step test with step disturbances from 10, 12, 14, 10 s (Figs 5-6)

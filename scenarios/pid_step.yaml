@@ -1,4 +1,5 @@
-# The paper's step experiment (Section 4, SPEC.md B§5.2) flown by the PID baseline.
+# The paper's step experiment (Section 4, docs/btsmc.md#section-4-experiments) flown by the PID
+# baseline (docs/btsmc.md#pid).
 version: 1
 name: pid-step
 description: PID baseline on the paper's step references (0.18, 0.10, 0.15 rad; 0.02 m)

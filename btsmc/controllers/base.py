@@ -1,10 +1,11 @@
-"""The controller interface (ARCHITECTURE.md): reset, then __call__(t, state, ref) -> (u1..u4).
+"""The controller interface (docs/architecture.md): reset, then __call__(t, state, ref) -> (u1..u4).
 
 A controller maps the state and the reference to the paper's inputs (u1, u2, u3, u4): total
 thrust [N], the differential forces u2, u3 [N] (torques d u2, d u3) and the yaw command u4
-(SPEC.md B§1.2, §1.5). It holds its own integrator and adaptive states, and exposes its per-step
-internals as `diagnostics`, a list of floats in the order of `diagnostic_names`, overwritten on
-every call (no allocation per step), which the recorders log.
+(docs/model.md#mixer-eq-10-11, docs/model.md#yaw-conventions). It holds its own integrator and
+adaptive states, and exposes its per-step internals as `diagnostics`, a list of floats in the
+order of `diagnostic_names`, overwritten on every call (no allocation per step), which the
+recorders log.
 """
 
 from __future__ import annotations
@@ -70,7 +71,7 @@ class Controller(ABC):
 
     def input_gains(self, state: State) -> Vec4:
         """g_i of Eq. 14 at this state, in CHANNELS order: b1, b2, b3 and cos(phi)cos(theta)/m,
-        the last clamped to >= 0.1/m (SPEC.md B§5.3, g_z singularity)."""
+        the last clamped to >= 0.1/m (the g_z singularity, docs/btsmc.md#input-gains)."""
 
         m = self.model
         cz = math.cos(state.phi) * math.cos(state.theta)

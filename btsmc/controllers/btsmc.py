@@ -1,13 +1,15 @@
 """BTSMC: adaptive fast terminal sliding mode control with an RBF network and a barrier-function
-super-twisting switching law (Zhu, Long, Yuan 2025, Eq. 17-27; SPEC.md B§2-4, checklist B§9).
+super-twisting switching law (Zhu, Long, Yuan 2025, Eq. 17-27; docs/btsmc.md, its steps in
+docs/btsmc.md#per-step-algorithm).
 
 The law itself, Eq. 17-27 per channel, is btsmc_law.py (compiled with numba); this module holds
 its parameters, their validation, and the controller that packs them for it.
 
 sig^p is the exact |e|^p sign(e) for beta = 1/2 (then sig = sign(e), zeta = -lambda b E sign e),
-with a linear core of half-width `core` for beta < 1/2 (SPEC.md B§2.3). sw is `sign` (the
-paper's) or a boundary layer `sat`/`tanh` (ours, Part A.6). t_a is set per channel the first
-time |s| <= mu/2 and, for beta = 1/2, 2 b exp(-lambda t) <= mu/2 (SPEC.md B§3.4), and stays set.
+with a linear core of half-width `core` for beta < 1/2 (docs/btsmc.md#linear-core). sw is `sign`
+(the paper's) or a boundary layer `sat`/`tanh` (ours, docs/btsmc.md#switching-function-in-eq-22).
+t_a is set per channel the first time |s| <= mu/2 and, for beta = 1/2, 2 b exp(-lambda t) <=
+mu/2 (docs/btsmc.md#switching-time-rule), and stays set.
 The barrier gain caps |s| at (1 - guard) mu (the discrete-time guard) and counts the steps with
 |s| >= mu after t_a.
 
@@ -49,7 +51,8 @@ DEFAULT_CORE_BETA_BELOW_HALF = 1e-3
 
 
 class BTSMCParams(ControllerParams):
-    """The BTSMC parameters: Section 4's values (SPEC.md B§5.1) by default, each per channel.
+    """The BTSMC parameters: Section 4's values by default, each per channel
+    (docs/btsmc.md#section-4-parameters).
 
     Validated: every range below, and 2 beta a - lambda > 0 per channel (Eq. 19's condition).
     """
@@ -84,7 +87,8 @@ class BTSMCParams(ControllerParams):
     b: Channels[NonNegative] = Channels.all(85.0)
     """b, terminal-term gain, Eq. 18 [units of e' / e^(1-2 beta)]"""
     beta: Channels[Beta] = Channels.all(0.5)
-    """beta, 0 < beta <= 1/2 (erratum 8: beta > 1/2 makes s singular at e = 0), Eq. 18"""
+    """beta, 0 < beta <= 1/2 (beta > 1/2 makes s singular at e = 0: erratum E8 in
+    docs/model.md), Eq. 18"""
     k: Channels[NonNegative] = Channels.all(100.0)
     """k, the switching gain inside u_eq, Eq. 22 [units of s per second]"""
     kappa: Channels[NonNegative] = Channels.all(2.0)
@@ -92,9 +96,10 @@ class BTSMCParams(ControllerParams):
     mu: Channels[Positive] = Channels.all(2.5)
     """mu, half-width of the barrier's domain |s| < mu, Eq. 25 [units of s]"""
     rho: Channels[Positive] = Channels.all(2.0)
-    """varrho (printed "rho_i = 2"), the gain offset of Eq. 24 (erratum 21)"""
+    """varrho (printed "rho_i = 2"), the gain offset of Eq. 24 (erratum E21 in docs/model.md)"""
     eta: Channels[Positive | None] = Channels.all(None)
-    """eta of Eq. 25; unset: varrho / sqrt(mu), which makes varpi_b(0) = varrho (SPEC.md B§3.4)"""
+    """eta of Eq. 25; unset: varrho / sqrt(mu), which makes varpi_b(0) = varrho
+    (docs/btsmc.md#r7-default-eta)"""
     gamma: Channels[NonNegative] = Channels.all(2.0)
     """Gamma, the RBF adaptation gain, Eq. 27"""
     sigma: Channels[NonNegative] = Channels.all(0.001)
@@ -102,9 +107,9 @@ class BTSMCParams(ControllerParams):
     core: Channels[NonNegative | None] = Channels.all(None)
     """epsilon_e, half-width of the linear core of sig^(1-2 beta) [rad or m]; unset: 1e-3 for
     beta < 1/2 and 0 (the exact sign) for beta = 1/2. At beta = 1/2 a core is a saturation and
-    needs core >= b * timestep (SPEC.md B§2.3)."""
+    needs core >= b * timestep (docs/btsmc.md#linear-core)."""
     t_a: Channels[NonNegative | None] = Channels.all(None)
-    """a fixed switching time t_a [s]; unset: the event rule of SPEC.md B§3.4"""
+    """a fixed switching time t_a [s]; unset: the event rule of docs/btsmc.md#switching-time-rule"""
     switching: Literal["sign", "sat", "tanh"] = "sign"
     """the function replacing sign(s) in u_eq: `sign` (the paper), `sat` or `tanh` (ours)"""
     boundary_layer: Channels[Positive] = Channels.all(0.05)
@@ -112,13 +117,14 @@ class BTSMCParams(ControllerParams):
     barrier_guard: Annotated[float, Field(gt=0.0, lt=1.0)] = 1e-3
     """the discrete-time guard: |s| is capped at (1 - guard) mu inside Eq. 25"""
     rbf_nodes: Annotated[int, Field(ge=1, le=100)] = 5
-    """N, the number of RBF nodes (SPEC.md B§4)"""
+    """N, the number of RBF nodes (docs/btsmc.md#r8-rbf-inputs-and-layout)"""
     rbf_span: Positive = 1.0
-    """the centres are (c, c), c evenly spaced in [-span, span] (SPEC.md B§4)"""
+    """the centres are (c, c), c evenly spaced in [-span, span]
+    (docs/btsmc.md#r8-rbf-inputs-and-layout)"""
     rbf_width: Positive = 2.0
-    """b_j, the common Gaussian width (SPEC.md B§4)"""
+    """b_j, the common Gaussian width (docs/btsmc.md#r8-rbf-inputs-and-layout)"""
     gravity_feedforward: bool = False
-    """add the known -g to f_hat on z (a non-paper variant, SPEC.md B§4)"""
+    """add the known -g to f_hat on z (a non-paper variant, docs/btsmc.md#rbf-network-eq-27)"""
 
     @model_validator(mode="after")
     def _finite_time_condition(self) -> BTSMCParams:
@@ -137,7 +143,7 @@ class BTSMCParams(ControllerParams):
         return self.model_dump(mode="json", by_alias=True)
 
     def eta_value(self, channel: str) -> float:
-        """eta, or its default varrho / sqrt(mu) (SPEC.md B§3.4)."""
+        """eta, or its default varrho / sqrt(mu) (docs/btsmc.md#r7-default-eta)."""
         eta = getattr(self.eta, channel)
         if eta is not None:
             return float(eta)
@@ -152,7 +158,7 @@ class BTSMCParams(ControllerParams):
 
 
 class BTSMCController(Controller):
-    """The paper's controller, one independent loop per channel (SPEC.md B§9).
+    """The paper's controller, one independent loop per channel (docs/btsmc.md#per-step-algorithm).
 
     The per-step law is btsmc_law.btsmc_law (compiled); this class validates and packs its
     parameters, holds its state in one float64 array (`memory`), and exposes the diagnostics as

@@ -1,4 +1,4 @@
-"""The per-step BTSMC law of all four channels, compiled with numba (Eq. 18-27; SPEC.md B§2-4).
+"""The per-step BTSMC law of all four channels, compiled with numba (Eq. 18-27; docs/btsmc.md).
 
 This module is what BTSMC computes at each control step; `btsmc.py` holds its parameters and
 hands them here packed in arrays. Per channel i in (phi, theta, psi, z), with e = x - x_d and
@@ -10,17 +10,19 @@ e' = x' - x_d' (Eq. 17):
   u_eq  = ( -a e' - zeta + x_d'' - f_hat - k sw(s) ) / g_i                             (Eq. 22)
   varpi = kappa t + varrho  (t < t_a),   mu eta / sqrt(mu - |s|)  (t >= t_a)       (Eq. 24-25)
   u_sw  = -varpi |s|^(1/2) sign(s) + v,   v' = -varpi^2 sign(s),  v(0) = 0             (Eq. 23)
-  u_i   = u_eq + u_sw       (u_sw is not divided by g_i, SPEC.md B§3.3)                 (Eq. 26)
+  u_i   = u_eq + u_sw       (u_sw is not divided by g_i, reading R3)                    (Eq. 26)
 
-The RBF network (SPEC.md B§4) has N Gaussian nodes on Xi = (e, e'), centres (c_j, c_j) with c_j
-evenly spaced in [-span, span], a common width b_w: S_j = exp(-||Xi - c_j||^2 / (2 b_w^2)).
-The paper prints "+ sigma W_hat" in Eq. 27 (positive feedback on the weights); SPEC.md B§4 and
-erratum 15 give the sigma-modification sign used here. f_hat uses the weights before this
-step; then one forward-Euler step of Eq. 27 over the control period.
+The readings Rn are those of docs/btsmc.md#readings-we-chose, the errata En those of
+docs/model.md#errata. The RBF network (docs/btsmc.md#rbf-network-eq-27) has N Gaussian nodes on
+Xi = (e, e'), centres (c_j, c_j) with c_j evenly spaced in [-span, span], a common width b_w:
+S_j = exp(-||Xi - c_j||^2 / (2 b_w^2)). The paper prints "+ sigma W_hat" in Eq. 27 (positive
+feedback on the weights); erratum E15 (docs/model.md#e15-adaptation-sign-eq-27) gives the
+sigma-modification sign used here. f_hat uses the weights before this step; then one
+forward-Euler step of Eq. 27 over the control period.
 
 Why compiled: the law runs once per control step, 200,000 times in a 20 s run at 1e-4 s, and in
-the interpreter it cost about 17 us a call, the largest share of a logged step (issue 7,
-benchmarks/bench_step.py). The functions here are plain Python on floats and float64 arrays;
+the interpreter it cost about 17 us a call, the largest share of a logged step (the speed
+work, benchmarks/bench_step.py). The functions here are plain Python on floats and float64 arrays;
 `numba.njit` compiles them on first use and caches the machine code in __pycache__. Setting
 NUMBA_DISABLE_JIT=1 runs this very source in the interpreter instead, with the same numbers
 (tests/test_btsmc_law.py holds the two to each other bit for bit). Every function numba compiles
@@ -75,7 +77,7 @@ A = 0  # a, linear surface gain, Eq. 18 [1/s]
 B = 1  # b, terminal-term gain, Eq. 18
 LAM = 2  # lambda, decay rate of the terminal term, Eq. 18 [1/s]
 P = 3  # the exponent 1 - 2 beta of sig^p, Eq. 18
-CORE = 4  # half-width of sig's linear core [rad or m]; 0: none (SPEC.md B§2.3)
+CORE = 4  # half-width of sig's linear core [rad or m]; 0: none (docs/btsmc.md#linear-core)
 EXACT_SIGN = 5  # 1.0 when p = 0 and core = 0: sig is the exact sign(e), slope 0
 K = 6  # the switching gain inside u_eq, Eq. 22
 INV_LAYER = 7  # 1 / the boundary layer of sat and tanh [1 / units of s]
@@ -84,7 +86,7 @@ KAPPA = 9  # slope of the pre-switch gain, Eq. 24 [1/s]
 RHO = 10  # varrho, the offset of the pre-switch gain, Eq. 24
 MU = 11  # half-width of the barrier's domain |s| < mu, Eq. 25
 ETA = 12  # eta of Eq. 25
-GUARD = 13  # the discrete-time guard: |s| is capped at (1 - guard) mu (SPEC.md B§3.4)
+GUARD = 13  # |s| is capped at (1 - guard) mu: docs/btsmc.md#discrete-time-guard
 F_KNOWN = 14  # a known drift added to f_hat (-g on z with gravity_feedforward), Eq. 22
 GAMMA = 15  # Gamma, the RBF adaptation gain, Eq. 27
 SIGMA = 16  # sigma, the sigma-modification leakage, Eq. 27
@@ -98,7 +100,7 @@ INTEGRAL, SWITCH_TIME, EXITS, WEIGHTS = 0, 4, 8, 12
 
 
 def rbf_centres(nodes: int, span: float) -> list[float]:
-    """c_j, evenly spaced in [-span, span] (0 for a single node), SPEC.md B§4."""
+    """c_j, evenly spaced in [-span, span] (0 for a single node), reading R8."""
     if nodes == 1:
         return [0.0]
     return [-span + 2.0 * span * j / (nodes - 1) for j in range(nodes)]
@@ -119,7 +121,7 @@ def unwind_offsets(nodes: int) -> tuple[int, int, int, int]:
 
 @njit(cache=True)
 def sig_power(e: float, p: float, core: float) -> tuple[float, float]:
-    """sig^p(e) = |e|^p sign(e) and its slope d/de (SPEC.md B§2.3), for 0 <= p < 1.
+    """sig^p(e) = |e|^p sign(e) and its slope d/de (docs/btsmc.md#linear-core), for 0 <= p < 1.
 
     With a linear core of half-width `core` > 0 (units of e), |e| < core gives
     core^(p-1) e (slope core^(p-1)): continuous and non-singular at e = 0. p = 0 with core = 0
@@ -139,7 +141,7 @@ def sig_power(e: float, p: float, core: float) -> tuple[float, float]:
 
 @njit(cache=True)
 def switching(kind: int, s: float, inv_layer: float) -> float:
-    """The switching function of Eq. 22 at s: kind 0 = sign(s) (sign(0) = 0, SPEC.md B§5.3),
+    """The switching function of Eq. 22 at s: kind 0 = sign(s) (sign(0) = 0, reading R10),
     1 = sat(s/phi), 2 = tanh(s/phi), with inv_layer = 1/phi, phi the boundary layer [units of s].
     """
     if kind == 0:
@@ -152,7 +154,8 @@ def switching(kind: int, s: float, inv_layer: float) -> float:
 
 @njit(cache=True)
 def barrier_gain(s: float, mu: float, eta: float, guard: float) -> float:
-    """varpi_b(s) = mu eta / sqrt(mu - |s|) (Eq. 25, SPEC.md B§3.4), finite for every s.
+    """varpi_b(s) = mu eta / sqrt(mu - |s|) (Eq. 25, docs/btsmc.md#barrier-gain-eq-25), finite for
+    every s.
 
     Continuous time keeps |s| < mu after t_a; in discrete time |s| can step past mu, so |s| is
     capped at (1 - guard) mu before the square root (the guard is a fraction, e.g. 1e-3). The
@@ -259,7 +262,7 @@ def btsmc_law(
         # Eq. 22
         sw = switching(int(row[SWITCH_KIND]), s, row[INV_LAYER])
         u_eq = (-a * de - zeta + ddxd[i] - f_hat - row[K] * sw) / gains[i]
-        # Eq. 24-25 with the t_a rule of SPEC.md B§3.4 (t_a < 0: not set yet)
+        # Eq. 24-25 with the t_a rule (docs/btsmc.md#switching-time-rule); t_a < 0: not set yet
         abs_s = abs(s)
         ta = memory[SWITCH_TIME + i]
         if (

@@ -1,7 +1,7 @@
 """Controller parameters: validated once when the scenario loads, per channel where they vary.
 
 A per-channel parameter is written in a scenario as a plain number (all four channels) or as a
-mapping naming some channels (the others keep their defaults), SCENARIOS.md `controller.params`.
+mapping naming some channels (the others keep their defaults): docs/scenarios.md#controller-params.
 """
 
 from __future__ import annotations

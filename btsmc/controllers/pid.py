@@ -1,4 +1,4 @@
-"""The PID baseline (SPEC.md B§5.3, Part A.7).
+"""The PID baseline (docs/btsmc.md#pid).
 
 Per channel i, with the error e = x - x_d (Eq. 17):
 
@@ -6,14 +6,14 @@ Per channel i, with the error e = x - x_d (Eq. 17):
 
 g_i is the nominal input gain of Eq. 14 (b1, b2, b3, cos(phi)cos(theta)/m). The z channel adds
 the known gravity as a feed-forward, so that the integrator does not have to build up the hover
-thrust (a departure from SPEC.md's bare form, named in the README).
+thrust (a departure from the bare PID law, named in the README and docs/btsmc.md#pid).
 
 Gains (ours; the paper gives none): each channel is placed as a triple real pole at -8 rad/s of
 the closed loop e''' + K_d e'' + K_p e' + K_i e = 0, i.e. K_d = 24 /s, K_p = 192 /s^2,
 K_i = 512 /s^3: real poles, so no oscillation, and the step RMSEs land within 15 % of the
 paper's PID column (Table 2). The closed loop's zeros (from the integral and derivative
 actions on the error) still give about 25 % overshoot on a step (`btsmc paper` measures it).
-Tuned once on paper-step and held fixed for every scenario (SPEC.md Part A.7).
+Tuned once on paper-step and held fixed for every scenario (docs/btsmc.md#baselines).
 """
 
 from __future__ import annotations
@@ -69,7 +69,7 @@ class PIDController(Controller):
         self.diagnostics[:] = integral
 
     def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
-        # unrolled over the channels (it runs every control step, issue 7); per channel i:
+        # unrolled over the channels (it runs every control step); per channel i:
         # e, e' (Eq. 17); integral += e dt; u_i = (x_d'' - K_p e - K_i integral - K_d e') / g_i
         g0, g1, g2, g3 = self.input_gains(state)
         xd, dxd, ddxd = ref

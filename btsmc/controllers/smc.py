@@ -1,5 +1,5 @@
-"""The SMC baseline (SPEC.md B§5.3, Part A.7): the paper's "SMC [10]", which our sources could
-not identify (erratum 30), defined as BTSMC with b = 0, no network and no u_sw:
+"""The SMC baseline (docs/btsmc.md#smc): the paper's "SMC [10]", which our sources could not
+identify (erratum E30 in docs/model.md), defined as BTSMC with b = 0, no network and no u_sw:
 
     s   = c e + e'                                           (linear surface, e = x - x_d)
     u_i = ( -c e' - f_i,nominal + x_d'' - k sign(s) ) / g_i  (Eq. 22 with f_hat := f_nominal)
@@ -7,7 +7,7 @@ not identify (erratum 30), defined as BTSMC with b = 0, no network and no u_sw:
 f_i,nominal is the drift of Eq. 14 from the nominal model (f1..f9 and the rotor speeds' Xi-bar),
 f_z including -g. sign may be replaced by sat/tanh with a boundary layer, as in BTSMC.
 
-Gains (ours, Part A.7): c = 50 /s and k = 100 are the SPEC.md B§5.3 defaults, i.e. BTSMC's own
+Gains (ours, docs/btsmc.md#baselines): c = 50 /s and k = 100 are BTSMC's own Section 4 values
 a = 50 and k = 100. We keep them rather than tuning: with the same linear surface slope and the
 same reaching gain the baseline differs from BTSMC only in what the paper adds (the terminal
 term, the RBF network and the barrier super-twisting law), which is the comparison the paper
@@ -77,7 +77,8 @@ class SMCController(Controller):
             self.diagnostics[j] = 0.0
 
     def nominal_drift(self, state: State) -> Vec4:
-        """f_phi, f_theta, f_psi, f_z of Eq. 14 at `state` (SPEC.md B§1.4)."""
+        """f_phi, f_theta, f_psi, f_z of Eq. 14 at `state`
+        (docs/model.md#control-affine-form-eq-13-14)."""
         m = self.model
         x2, x4, x6, x8 = state.phi_rate, state.theta_rate, state.psi_rate, state.z_rate
         w = state.rotor_speeds

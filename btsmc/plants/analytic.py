@@ -1,13 +1,13 @@
-"""The paper's analytic model as a plant: Eq. 12 (SPEC.md B§1.3) integrated with RK4.
+"""The paper's analytic model as a plant: Eq. 12 (docs/model.md#full-model-eq-12) with RK4.
 
 State: x, y, z [m], their rates [m/s], phi, theta, psi [rad] and their rates [rad/s]. The Euler
 rates stand in for the body rates (the paper drops Eq. 3 in Eq. 12), rotational friction is the
-paper's -K_fa x'^2 (Eq. 8, element-wise square, no sign), and the gyroscopic term keeps the
-paper's sign with Xi-bar = w1 - w2 + w3 - w4 (Eq. 9, erratum 2). The rotors have no dynamics
-in the paper (the commanded w_i^2 act at once); with `motor_lag=True` (the `rotors` actuation)
-each w_i^2 follows its command with the vehicle's first-order time constant, the same discrete
-lag as the MuJoCo plant's. A disturbance in physical units (SCENARIOS.md) becomes the
-paper's d(t) by dividing the body torque by J and the z force by m.
+paper's -K_fa x'^2 (Eq. 8, element-wise square, no sign), and the gyroscopic term keeps the paper's
+sign with Xi-bar = w1 - w2 + w3 - w4 (Eq. 9, erratum E2 in docs/model.md). The rotors have no
+dynamics in the paper (the commanded w_i^2 act at once); with `motor_lag=True` (the `rotors`
+actuation) each w_i^2 follows its command with the vehicle's first-order time constant, the same
+discrete lag as the MuJoCo plant's. A disturbance in physical units (docs/scenarios.md#disturbances)
+becomes the paper's d(t) by dividing the body torque by J and the z force by m.
 
 The torque acting is physical whatever the controller's yaw convention: tau_z = C_d sum(+-w^2).
 """
@@ -27,7 +27,8 @@ _GYRO_SIGNS = {"paper": 1.0, "physical": -1.0, "none": 0.0}
 
 
 class AnalyticPlant:
-    """Eq. 12 with RK4 at a fixed step, inputs held over the step (ZOH, SPEC.md B§5.3)."""
+    """Eq. 12 with RK4 at a fixed step, inputs held over the step (ZOH,
+    docs/model.md#time-stepping)."""
 
     name = "analytic"
 
@@ -45,7 +46,8 @@ class AnalyticPlant:
         (docs/analytic-vs-mujoco.md); every default is the paper's Eq. 12.
 
         gyro_sign: 'paper' (Xi-bar = w1 - w2 + w3 - w4, Eq. 9), 'physical' (its negative,
-            erratum 2, what the spinning rotors give) or 'none' (no gyroscopic term).
+            erratum E2 in docs/model.md, what the spinning rotors give) or 'none' (no
+            gyroscopic term).
         friction: 'paper' (-K_fa x'^2, Eq. 8) or 'signed' (-K_fa x'|x'|, always opposing).
         euler_as_body_rates: True (Eq. 12: the Euler rates stand in for the body rates, Eq. 3
             dropped); False: the rigid body, Euler's equations in the body rates (p, q, r) with
@@ -126,8 +128,8 @@ class AnalyticPlant:
         self, x: _State12, u1: float, tau: tuple[float, float, float], xi: float, dist: Disturbance
     ) -> _State12:
         """`derivative` under the keyword options: signed friction, and/or slots 9-11 holding the
-        body rates (p, q, r) of Euler's equations J W' = -W x J W + torques (SPEC.md B§1.1), the
-        angles moving by the inverse of Eq. 3."""
+        body rates (p, q, r) of Euler's equations J W' = -W x J W + torques
+        (docs/model.md#newton-euler-equations-eq-1-9), the angles moving by the inverse of Eq. 3."""
         _, _, _, dx, dy, dz, phi, theta, psi, w1, w2, w3 = x
         m, jx, jy, jz, jr = self._m, self._jx, self._jy, self._jz, self._jr
         kfd, kfa = self._kfd, self._kfa

@@ -1,8 +1,8 @@
-"""The plant interface (ARCHITECTURE.md): reset, then step(rotor speeds squared, disturbance).
+"""The plant interface (docs/architecture.md): reset, then step(rotor speeds squared, disturbance).
 
 Both plants take the same command, w_i^2 [rad^2/s^2] for the four rotors as the mixer gives
-it (negative values only under `ideal` actuation, where (u1..u4) act exactly, SPEC.md Part A.2),
-and the same physical disturbance, and return the same `State`.
+it (negative values only under `ideal` actuation, where (u1..u4) act exactly:
+docs/model.md#actuation), and the same physical disturbance, and return the same `State`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from btsmc.vehicle import Vehicle
 
 @dataclass(frozen=True, slots=True)
 class InitialState:
-    """Where a run starts (SCENARIOS.md `initial_state`); anything left out is 0.
+    """Where a run starts (docs/scenarios.md#initial-state); anything left out is 0.
 
     Angles [rad], rates [rad/s] (Euler rates), z [m], z_rate [m/s]. x and y start at 0, at rest.
     """

@@ -1,4 +1,5 @@
-"""The MuJoCo plant: rigid-body physics of the MJCF quadrotor (SPEC.md Part A.1, A.3).
+"""The MuJoCo plant: rigid-body physics of the MJCF quadrotor (docs/model.md#mujoco-plant,
+docs/model.md#the-mjcf-vehicle).
 
 Thrust and yaw reaction torque come from the rotor actuators (control w_i^2, gear
 (0, 0, K_P, 0, 0, +-C_d)); the spinning rotor bodies give the gyroscopic and spin-up torques.
@@ -44,8 +45,8 @@ class MujocoPlant:
     Args:
         model: a compiled quadrotor MJCF (see models/quadrotor.xml for the names it needs).
         timestep_s: the physics step [s]; overrides the model's <option timestep>.
-        ideal: `ideal` actuation (SPEC.md Part A.2): the rotor actuators' ctrlrange is lifted so
-            that any w_i^2, negative included, acts, and (u1..u4) are realised exactly.
+        ideal: `ideal` actuation (docs/model.md#actuation): the rotor actuators' ctrlrange is
+            lifted so that any w_i^2, negative included, acts, and (u1..u4) are realised exactly.
         spin_rotors: keyword only; False holds the rotor bodies at rest relative to the frame
             (the spin servos' gain is zeroed, so they only brake), which removes the gyroscopic
             and spin-up torques while keeping the inertia (docs/analytic-vs-mujoco.md).
@@ -89,7 +90,7 @@ class MujocoPlant:
         self._qpos0 = int(model.jnt_qposadr[joint])
         self._dof0 = int(model.jnt_dofadr[joint])
         self._spin_dofs = [int(model.jnt_dofadr[model.joint(f"spin{i}").id]) for i in range(1, 5)]
-        # spin direction about +z: the yaw reaction opposes the spin (SPEC.md B§1.2)
+        # spin direction about +z: the yaw reaction opposes the spin (docs/model.md#rotor-layout)
         self._spin_dir = tuple(-s for s in self.vehicle.yaw_signs)
         self._kfd = self.vehicle.translational_drag
         self._kfa = self.vehicle.rotational_drag
