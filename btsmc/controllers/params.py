@@ -85,6 +85,11 @@ class ControllerParams(BaseModel):
             result._partial = partial
         return result
 
+    @classmethod
+    def file_keys(cls) -> frozenset[str]:
+        """The parameter names as a scenario file writes them (`lambda` for the field `lam`)."""
+        return frozenset(f.alias or n for n, f in cls.model_fields.items())
+
     def resolved(self) -> dict[str, Any]:
         """Every parameter with its value, for logs and reports."""
         return self.model_dump(mode="json")

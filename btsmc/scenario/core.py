@@ -93,8 +93,7 @@ class Scenario:
         if controller is not None and controller != self.controller:
             from btsmc.controllers import resolve_controller
 
-            cls = resolve_controller(controller).Params
-            names = {f.alias or n for n, f in cls.model_fields.items()}  # `lambda` for `lam`
+            names = resolve_controller(controller).Params.file_keys()
             kept = {k: v for k, v in self.spec.controller.params.items() if k in names}
             changes["controller"] = {"type": controller, **({"params": kept} if kept else {})}
         return self.derive(**changes)

@@ -235,6 +235,6 @@ def controller_param_fields(controller_type: Any) -> Any:
     from btsmc.controllers import resolve_controller
 
     try:
-        return resolve_controller(controller_type).Params.model_fields
+        return resolve_controller(controller_type).Params.file_keys()
     except (KeyError, ImportError, TypeError):
         return None
