@@ -1,9 +1,9 @@
 """Vehicle variants: the MJCF with its mass, inertia or drag changed, edited in memory (MjSpec).
 
-The MJCF stays the single source of truth (SPEC.md Part A.3): a variant is the bundled (or the
-scenario's) model, loaded as a `mujoco.MjSpec`, edited, and compiled. Both plants fly the
-compiled model, and the analytic plant reads its values back with `vehicle_from_model`, so the
-two see identical numbers.
+The MJCF stays the single source of truth (docs/model.md#the-mjcf-vehicle): a variant is the bundled
+(or the scenario's) model, loaded as a `mujoco.MjSpec`, edited, and compiled. Both plants fly the
+compiled model, and the analytic plant reads its values back with `vehicle_from_model`, so the two
+see identical numbers.
 
 Parameters (`VEHICLE_PARAMETERS`), all multiplicative on the file's value unless absolute:
 
@@ -34,6 +34,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from btsmc.errors import BtsmcError
 from btsmc.vehicle import (
     BASE_BODY,
     MOTOR_TIME_CONSTANT,
@@ -62,7 +63,7 @@ NON_NEGATIVE = frozenset({"motor_time_constant_s"})
 """the parameters that may be 0"""
 
 
-class VariantError(ValueError):
+class VariantError(BtsmcError, ValueError):
     """A vehicle change that cannot be applied (unknown name, not positive, not physical)."""
 
 
