@@ -6,7 +6,7 @@ import json
 
 from btsmc.envelope import Envelope, LimitsSpec
 from btsmc.state import Reference, State
-from tests.conftest import run_cli, write_scenario
+from tests.helpers import run_cli, write_scenario
 
 ZERO3 = (0.0, 0.0, 0.0)
 

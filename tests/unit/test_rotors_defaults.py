@@ -8,7 +8,7 @@ import pytest
 from btsmc.paper import report, run_paper, shortened
 from btsmc.scenario import load_scenario
 from btsmc.sim import simulate
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 
 def test_defaults_fly_the_paper_experiments_on_rotors():

@@ -3,8 +3,6 @@ boundary layer trades chattering for a small error."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from btsmc.controllers import make_controller
@@ -13,8 +11,7 @@ from btsmc.plants.analytic import AnalyticPlant
 from btsmc.scenario import Scenario, load_scenario
 from btsmc.sim import simulate
 from btsmc.state import NO_DISTURBANCE, State
-
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+from tests.helpers import SCENARIOS
 
 
 def short(scenario: Scenario, duration: float, timestep: float) -> Scenario:

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from tests.conftest import run_cli, write_scenario
+from tests.helpers import run_cli, write_scenario
 
 JSON_KEYS = {
     "scenario",

@@ -27,32 +27,7 @@ from btsmc.recorders.memory import MemoryRecorder
 from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
 from btsmc.sim import simulate
-from tests.conftest import ROOT, write_scenario
-
-SINE_BTSMC = """\
-version: 1
-name: {name}
-duration: {duration}
-timestep: 0.0001
-plant: mujoco
-actuation: rotors
-controller:
-  type: btsmc
-references:
-  phi:   {{type: sine, amplitude: 1.0, omega: 0.5}}
-  theta: {{type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}}
-  psi:   {{type: sine, amplitude: 1.0, omega: 1.0}}
-  z:     {{type: ramp, slope: 0.2}}
-disturbances:
-  - {{channel: phi, type: step, start: 0.1, magnitude: 0.1055}}
-  - {{channel: z, type: step, start: 0.1, magnitude: 2.8}}
-"""
-
-
-def btsmc_scenario(tmp: Path, duration: float = 0.2, name: str = "log-btsmc") -> Path:
-    path = tmp / f"{name}.yaml"
-    path.write_text(SINE_BTSMC.format(name=name, duration=duration))
-    return path
+from tests.helpers import ROOT, SINE_BTSMC, btsmc_scenario, write_scenario
 
 
 @pytest.fixture(scope="module")

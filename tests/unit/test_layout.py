@@ -13,8 +13,7 @@ from mcap_ros1.decoder import DecoderFactory
 from btsmc import CHANNELS
 from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
-from tests.conftest import ROOT
-from tests.test_mcap_log import btsmc_scenario
+from tests.helpers import ROOT, btsmc_scenario
 
 LAYOUT = ROOT / "foxglove" / "layout.json"
 

@@ -22,8 +22,7 @@ from btsmc.recorders.memory import MemoryRecorder
 from btsmc.scenario import ScenarioError, load_scenario
 from btsmc.sim import simulate
 from btsmc.state import Reference, State
-
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+from tests.helpers import SCENARIOS
 
 
 def write(tmp: Path, params: str, refs: str | None = None, **kw: object) -> Path:

@@ -22,8 +22,8 @@ from btsmc.cli.main import main
 from btsmc.controllers import discovery, resolve_controller
 from btsmc.loop import build, run
 from btsmc.scenario import ScenarioError, load_scenario
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "my_controller"
 PD_PATH = "my_controller:PDController"
 

@@ -23,8 +23,7 @@ from btsmc.recorders.minmax import MinMaxEnvelope
 from btsmc.report import ZOOM_S, replay_log, report_log, report_run
 from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
-from tests.conftest import run_cli, write_scenario
-from tests.test_mcap_log import btsmc_scenario
+from tests.helpers import btsmc_scenario, run_cli, write_scenario
 
 
 def test_report_from_log_equals_the_run_cli(tmp_path: Path) -> None:

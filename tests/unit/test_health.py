@@ -22,8 +22,7 @@ from btsmc.plants.base import InitialState
 from btsmc.plants.mujoco_plant import MujocoPlant
 from btsmc.state import Disturbance, State
 from btsmc.vehicle import DEFAULT_MODEL
-from tests.conftest import run_cli
-from tests.log_checks import assert_closed_log, json_lines
+from tests.helpers import assert_closed_log, json_lines, run_cli
 
 DT = 0.001
 FAULT_START_S = 0.1

@@ -20,7 +20,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-CORPUS = Path(__file__).parent / "data" / "bad_scenarios"
+from tests.helpers import DATA
+
+CORPUS = DATA / "bad_scenarios"
 MANIFEST = yaml.safe_load((CORPUS / "cases.yaml").read_text(encoding="utf-8"))
 BTSMC = [sys.executable, "-m", "btsmc"]
 PWNED = Path("/tmp/btsmc-bad-input-pwned")

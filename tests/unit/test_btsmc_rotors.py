@@ -6,7 +6,7 @@ from __future__ import annotations
 from btsmc.paper import shortened
 from btsmc.scenario import load_scenario
 from btsmc.sim import simulate
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 
 def test_smoothed_btsmc_flies_on_real_rotors():

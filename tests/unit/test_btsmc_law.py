@@ -13,7 +13,6 @@ import os
 import subprocess
 import sys
 import textwrap
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,8 +21,8 @@ from btsmc.controllers import btsmc_law
 from btsmc.recorders.memory import MemoryRecorder
 from btsmc.sim import simulate
 from btsmc.sweep import scenario_with
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parent.parent
 STEP = ROOT / "scenarios" / "paper_step.yaml"
 CASES = {
     "sign_beta_half": {"duration": 0.6, "timestep": 0.0005},

@@ -33,7 +33,7 @@ import pytest
 from btsmc.compare import compare, measure_effects, replay, with_attitude_amplitude
 from btsmc.plants import make_plant
 from btsmc.scenario import load_scenario
-from tests.conftest import run_cli
+from tests.helpers import run_cli
 
 TOL_ANGLE_RAD = 5e-3
 TOL_Z_M = 1e-3

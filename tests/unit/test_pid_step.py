@@ -6,7 +6,7 @@ import pytest
 
 from btsmc.scenario import load_scenario
 from btsmc.sim import simulate
-from tests.conftest import write_scenario
+from tests.helpers import write_scenario
 
 
 @pytest.mark.parametrize("plant", ["mujoco", "analytic"])

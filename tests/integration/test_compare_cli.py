@@ -20,31 +20,7 @@ from btsmc.compare import (
     with_attitude_amplitude,
 )
 from btsmc.scenario import SineRef, load_scenario
-from tests.conftest import run_cli, write_scenario
-
-SINE = """\
-version: 1
-name: cmp-sine
-duration: {duration}
-timestep: 0.001
-plant: analytic
-actuation: {actuation}
-controller:
-  type: pid
-references:
-  phi:   {{type: sine, amplitude: 1.0, omega: 0.5}}
-  theta: {{type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}}
-  psi:   {{type: sine, amplitude: 1.0, omega: 1.0}}
-  z:     {{type: ramp, slope: 0.2}}
-disturbances:
-  - {{channel: phi, type: step, start: 0.1, magnitude: 0.05}}
-"""
-
-
-def sine_file(tmp_path, duration=0.5, actuation="ideal"):
-    path = tmp_path / "cmp-sine.yaml"
-    path.write_text(SINE.format(duration=duration, actuation=actuation))
-    return path
+from tests.helpers import run_cli, sine_file, write_scenario
 
 
 def test_divergence_numbers():

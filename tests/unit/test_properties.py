@@ -27,8 +27,8 @@ from btsmc.controllers.btsmc_law import barrier_gain
 from btsmc.scenario import Scenario, ScenarioError, load_scenario
 from btsmc.state import Reference, State
 from btsmc.vehicle import load_vehicle
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parent.parent
 VALID = sorted((ROOT / "scenarios").glob("*.yaml"))
 TEXTS = [p.read_text(encoding="utf-8") for p in VALID]
 SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])

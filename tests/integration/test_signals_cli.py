@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from btsmc.cli.signals import StopRequest, exit_code_for, handled
-from tests.log_checks import assert_closed_log, json_lines
+from tests.helpers import assert_closed_log, json_lines
 
 SCENARIO = """\
 version: 1

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import pytest
 
@@ -22,9 +21,7 @@ from btsmc.paper import (
 )
 from btsmc.scenario import load_scenario
 from btsmc.sim import RunResult
-from tests.conftest import run_cli
-
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+from tests.helpers import SCENARIOS, run_cli
 
 
 def test_further_metrics_on_a_known_response():

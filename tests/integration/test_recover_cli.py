@@ -17,7 +17,7 @@ from mcap.stream_reader import StreamReader
 
 from btsmc.logread import read_log
 from btsmc.report import report_log, report_run
-from tests.conftest import ROOT, run_cli, write_scenario
+from tests.helpers import ROOT, run_cli, write_scenario
 
 
 def _flushed_messages(path: Path) -> int:

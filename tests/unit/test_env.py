@@ -11,6 +11,8 @@ import math
 import os
 from pathlib import Path
 
+from tests.helpers import ROOT
+
 os.environ.setdefault("MUJOCO_GL", "disable")  # no display here: no renderer is needed
 
 import dm_env
@@ -23,8 +25,6 @@ import btsmc.env
 from btsmc.controllers import make_controller
 from btsmc.loop import build, run
 from btsmc.scenario import ScenarioError, load_scenario
-
-ROOT = Path(__file__).resolve().parent.parent
 
 DISTURBED = """\
 version: 1
