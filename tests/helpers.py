@@ -7,19 +7,30 @@ import json
 import os
 import subprocess
 import sys
+import textwrap
 from collections.abc import Iterable
 from pathlib import Path
 from typing import IO, Any
 
+import yaml
 from mcap.reader import make_reader
+from mcap.records import Message
+from mcap.stream_reader import StreamReader
 from mcap_ros1.decoder import DecoderFactory
 
+from btsmc.controllers.discovery import ENTRY_POINT_GROUP
 from btsmc.logread import LoggedRun, read_log
+from btsmc.recorders.memory import MemoryRecorder
+from btsmc.sim import simulate
+from btsmc.sweep import scenario_with
 
 ROOT = Path(__file__).resolve().parent.parent
 """the repository: scenarios/, examples/, foxglove/ and tests/data/ are read from here"""
 SCENARIOS = ROOT / "scenarios"
 DATA = ROOT / "tests" / "data"
+BAD_SCENARIOS = DATA / "bad_scenarios"
+BAD_MANIFEST = yaml.safe_load((BAD_SCENARIOS / "cases.yaml").read_text(encoding="utf-8"))
+"""the bad-input corpus's manifest: each file, the field its error line names"""
 BTSMC = [sys.executable, "-m", "btsmc"]
 """the CLI as a user runs it"""
 
@@ -213,3 +224,142 @@ def resolve_plot_path(first: dict[str, object], path: str) -> object:
         assert hasattr(value, part), f"{path}: no field {part!r}"
         value = getattr(value, part)
     return value
+
+
+# --- the BTSMC law, compiled and interpreted -----------------------------------------------
+
+LAW_STEP = SCENARIOS / "paper_step.yaml"
+LAW_CASES = {
+    "sign_beta_half": {"duration": 0.6, "timestep": 0.0005},
+    "sat_beta_0.3": {
+        "duration": 0.6,
+        "timestep": 0.0005,
+        "controller.params.beta": 0.3,
+        "controller.params.switching": "sat",
+    },
+    "tanh_fixed_ta": {
+        "duration": 0.6,
+        "timestep": 0.0005,
+        "controller.params.beta": 0.4,
+        "controller.params.switching": "tanh",
+        "controller.params.t_a": 0.2,
+        "controller.params.gravity_feedforward": True,
+        # the barrier's guarded gain throws the vehicle out of the flight envelope at 0.26 s;
+        # this case is about the law's branches, so the envelope is opened wide
+        "limits.rate": 1e3,
+        "limits.speed": 1e3,
+        "limits.z_error": 1e4,
+        "limits.attitude_error": 1e4,
+        "limits.tilt_deg": 180.0,
+    },
+}
+"""scenario changes that take the law through each of its branches"""
+
+
+def fly_law_case(changes: dict) -> MemoryRecorder:
+    """The paper's step with `changes`, flown to the end; its recorded samples."""
+    rec = MemoryRecorder()
+    result = simulate(scenario_with(LAW_STEP, changes), [rec])
+    assert result.status == "ok", result.message
+    return rec
+
+
+def topic_counts(path: Path | str) -> dict[str, int]:
+    """Messages per topic, from the log's summary statistics."""
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    return {
+        ch.topic: summary.statistics.channel_message_counts.get(cid, 0)
+        for cid, ch in summary.channels.items()
+    }
+
+
+def flushed_messages(path: Path | str) -> int:
+    """Messages a reader can get from the file as it is now (complete chunks only)."""
+    count = 0
+    with open(path, "rb") as f:
+        try:
+            for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
+                count += isinstance(record, Message)
+        except Exception:
+            pass
+    return count
+
+
+PID_PHI_STEP = """\
+version: 1
+name: {name}
+duration: {duration}
+timestep: 0.001
+plant: mujoco
+controller: {{type: pid}}
+references:
+  phi: {{type: step, value: 0.1}}
+  theta: {{type: constant, value: 0.0}}
+  psi: {{type: constant, value: 0.0}}
+  z: {{type: constant, value: 0.0}}
+"""
+"""PID holding the hover but for a roll step, on MuJoCo: format with name and duration"""
+
+
+# --- user controllers ------------------------------------------------------------------------
+
+EXAMPLE = ROOT / "examples" / "my_controller"
+PD_PATH = "my_controller:PDController"
+
+PLUGIN_TEMPLATE = """\
+version: 1
+name: plugin-step
+duration: {duration}
+timestep: 0.001
+plant: mujoco
+actuation: rotors
+controller:
+  type: {type}
+{params}references:
+  phi:   {{type: step, value: 0.18}}
+  theta: {{type: step, value: 0.10}}
+  psi:   {{type: step, value: 0.15}}
+  z:     {{type: step, value: 0.02}}
+"""
+
+
+def plugin_scenario_file(tmp: Path, type_: str, params: str = "", duration: float = 0.5) -> Path:
+    """A step scenario flying controller `type_` with `params` (YAML), numbered in `tmp`."""
+    block = "  params:\n" + textwrap.indent(params, "    ") if params else ""
+    path = tmp / f"s{len(list(tmp.glob('s*.yaml')))}.yaml"
+    path.write_text(
+        PLUGIN_TEMPLATE.format(type=type_, params=block, duration=duration), encoding="utf-8"
+    )
+    return path
+
+
+def install_entry_point(site: Path, name: str = "pd", value: str = PD_PATH) -> Path:
+    """A distribution declaring `name = value` in group btsmc.controllers, under `site`."""
+    dist = site / "btsmc_example_plugins-0.1.dist-info"
+    dist.mkdir(parents=True, exist_ok=True)
+    (dist / "METADATA").write_text(
+        "Metadata-Version: 2.1\nName: btsmc-example-plugins\nVersion: 0.1\n", encoding="utf-8"
+    )
+    (dist / "entry_points.txt").write_text(
+        f"[{ENTRY_POINT_GROUP}]\n{name} = {value}\n", encoding="utf-8"
+    )
+    return site
+
+
+AGREEMENT_SINE = """\
+version: 1
+name: agreement-sine
+duration: 2.0
+timestep: 0.001
+plant: mujoco
+actuation: ideal
+controller:
+  type: pid
+references:
+  phi:   {type: sine, amplitude: 1.0, omega: 0.5}
+  theta: {type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}
+  psi:   {type: sine, amplitude: 1.0, omega: 1.0}
+  z:     {type: ramp, slope: 0.2}
+"""
+"""the paper's sine tracking, PID on MuJoCo with ideal actuation, for the plants' agreement"""

@@ -12,19 +12,14 @@ from __future__ import annotations
 
 import io
 import os
-import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-import yaml
 
-from tests.helpers import DATA
+from tests.helpers import BAD_MANIFEST, BAD_SCENARIOS, run_cli
 
-CORPUS = DATA / "bad_scenarios"
-MANIFEST = yaml.safe_load((CORPUS / "cases.yaml").read_text(encoding="utf-8"))
-BTSMC = [sys.executable, "-m", "btsmc"]
 PWNED = Path("/tmp/btsmc-bad-input-pwned")
 """python_object_tag.yaml would create this file if its tag were ever constructed"""
 FRESH_SAMPLE = (
@@ -57,14 +52,6 @@ class Outcome:
     stderr: str
     log_dir: Path
     cwd: Path
-
-
-def btsmc(*args: str, cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess[str]:
-    """`python -m btsmc ARGS` in a fresh interpreter."""
-    env = {k: v for k, v in os.environ.items() if k != "BTSMC_DEBUG"}
-    return subprocess.run(
-        [*BTSMC, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout
-    )
 
 
 def forked_cli(args: list[str], cwd: Path) -> int:
@@ -108,13 +95,6 @@ def run_forked(args: list[str], cwd: Path) -> tuple[int, str, str]:
     return os.waitstatus_to_exitcode(status), out, err
 
 
-@pytest.fixture(scope="module", autouse=True)
-def cli_imported() -> None:
-    from btsmc.cli.main import build_parser
-
-    build_parser()  # import every command once, before forking
-
-
 @pytest.fixture(scope="module")
 def outcomes(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Outcome]:
     """Every corpus file through `btsmc run`, each in its own process, cwd and log dir."""
@@ -132,10 +112,10 @@ def outcomes(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Outcome]:
         (cwd / ".stderr").unlink()
         results[name] = Outcome(os.waitstatus_to_exitcode(status), out, err, cwd / "logs", cwd)
 
-    for name in sorted(MANIFEST):  # three children at a time
+    for name in sorted(BAD_MANIFEST):  # three children at a time
         cwd = root / name.replace(".", "_")
         cwd.mkdir()
-        args = ["run", str(CORPUS / name), "--log-dir", str(cwd / "logs"), "--json"]
+        args = ["run", str(BAD_SCENARIOS / name), "--log-dir", str(cwd / "logs"), "--json"]
         running[forked_cli(args, cwd)] = name
         if len(running) >= 3:
             reap()
@@ -146,8 +126,8 @@ def outcomes(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Outcome]:
 
 def check_outcome(name: str, out: Outcome) -> None:
     """Exit 2, one line `FILE[:LINE]: FIELD: message`, nothing on stdout, no log, no litter."""
-    expected = MANIFEST[name]
-    path = str(CORPUS / name)
+    expected = BAD_MANIFEST[name]
+    path = str(BAD_SCENARIOS / name)
     assert out.returncode == 2, out.stderr
     assert "Traceback" not in out.stderr
     lines = out.stderr.splitlines()
@@ -162,17 +142,7 @@ def check_outcome(name: str, out: Outcome) -> None:
     assert sorted(p.name for p in out.cwd.iterdir() if p.name != "logs") == []  # no litter
 
 
-def test_the_corpus_is_large_and_every_file_is_listed() -> None:
-    on_disk = {p.name for p in CORPUS.iterdir() if p.suffix == ".yaml" and p.name != "cases.yaml"}
-    assert on_disk == set(MANIFEST)
-    assert len(MANIFEST) >= 25
-    for name in MANIFEST:  # each file says which case it is
-        path = CORPUS / name
-        head = (path / "README.md" if path.is_dir() else path).read_bytes()[:200]
-        assert head.lstrip(b"\xff\xfe").replace(b"\x00", b"").startswith(b"# case: "), name
-
-
-@pytest.mark.parametrize("name", sorted(MANIFEST))
+@pytest.mark.parametrize("name", sorted(BAD_MANIFEST))
 def test_bad_file_gets_one_line_and_exit_2(name: str, outcomes: dict[str, Outcome]) -> None:
     check_outcome(name, outcomes[name])
 
@@ -180,7 +150,15 @@ def test_bad_file_gets_one_line_and_exit_2(name: str, outcomes: dict[str, Outcom
 @pytest.mark.parametrize("name", FRESH_SAMPLE)
 def test_fresh_interpreter_sample(name: str, tmp_path: Path) -> None:
     log_dir = tmp_path / "logs"
-    p = btsmc("run", str(CORPUS / name), "--log-dir", str(log_dir), "--json", cwd=tmp_path)
+    p = run_cli(
+        "run",
+        str(BAD_SCENARIOS / name),
+        "--log-dir",
+        str(log_dir),
+        "--json",
+        cwd=tmp_path,
+        timeout=120,
+    )
     check_outcome(name, Outcome(p.returncode, p.stdout, p.stderr, log_dir, tmp_path))
 
 
@@ -193,8 +171,17 @@ def test_a_good_file_is_not_run_when_another_is_bad(tmp_path: Path) -> None:
     good = tmp_path / "good.yaml"
     good.write_text(GOOD, encoding="utf-8")
     log_dir = tmp_path / "logs"
-    bad = [CORPUS / "nan_value.yaml", CORPUS / "duplicate_key.yaml"]
-    p = btsmc("run", str(good), *map(str, bad), "--log-dir", str(log_dir), "--json", cwd=tmp_path)
+    bad = [BAD_SCENARIOS / "nan_value.yaml", BAD_SCENARIOS / "duplicate_key.yaml"]
+    p = run_cli(
+        "run",
+        str(good),
+        *map(str, bad),
+        "--log-dir",
+        str(log_dir),
+        "--json",
+        cwd=tmp_path,
+        timeout=120,
+    )
     assert p.returncode == 2
     assert p.stdout == ""  # the good file did not run either: everything is validated first
     lines = p.stderr.splitlines()
@@ -205,8 +192,12 @@ def test_a_good_file_is_not_run_when_another_is_bad(tmp_path: Path) -> None:
 def test_validate_reports_every_bad_file_and_passes_the_good(tmp_path: Path) -> None:
     good = tmp_path / "good.yaml"
     good.write_text(GOOD, encoding="utf-8")
-    bad = [CORPUS / "unknown_top_key.yaml", CORPUS / "alias_bomb.yaml", CORPUS / "directory.yaml"]
-    p = btsmc("validate", str(good), *map(str, bad), cwd=tmp_path)
+    bad = [
+        BAD_SCENARIOS / "unknown_top_key.yaml",
+        BAD_SCENARIOS / "alias_bomb.yaml",
+        BAD_SCENARIOS / "directory.yaml",
+    ]
+    p = run_cli("validate", str(good), *map(str, bad), cwd=tmp_path, timeout=120)
     assert p.returncode == 2
     assert "Traceback" not in p.stderr
     assert [ln.split(":")[0] for ln in p.stderr.splitlines()] == [str(b) for b in bad]

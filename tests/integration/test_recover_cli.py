@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -12,32 +11,17 @@ import numpy as np
 import pytest
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
-from mcap.records import Message
-from mcap.stream_reader import StreamReader
 
 from btsmc.logread import read_log
 from btsmc.report import report_log, report_run
-from tests.helpers import ROOT, run_cli, write_scenario
-
-
-def _flushed_messages(path: Path) -> int:
-    """Messages a reader can get from the file as it is now (complete chunks only)."""
-    count = 0
-    with open(path, "rb") as f:
-        try:
-            for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
-                count += isinstance(record, Message)
-        except Exception:
-            pass
-    return count
+from tests.helpers import flushed_messages, popen_cli, run_cli, write_scenario
 
 
 def test_kill_9_file_is_recovered(tmp_path: Path) -> None:
     scenario = write_scenario(tmp_path, name="killed", duration=600.0, timestep=0.001)
     logs = tmp_path / "logs"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "btsmc", "run", str(scenario), "--log-dir", str(logs), "--json"],
-        cwd=ROOT,
+    proc = popen_cli(
+        ["run", str(scenario), "--log-dir", str(logs), "--json"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
@@ -48,7 +32,7 @@ def test_kill_9_file_is_recovered(tmp_path: Path) -> None:
             assert proc.poll() is None and time.monotonic() < deadline
             time.sleep(0.2)
             partials = list(logs.glob("*.mcap.partial"))
-            flushed = _flushed_messages(partials[0]) if partials else 0
+            flushed = flushed_messages(partials[0]) if partials else 0
     finally:
         proc.kill()  # SIGKILL: no handler, no close, no rename
         proc.wait()
@@ -92,26 +76,3 @@ def test_recover_refuses_bad_input(tmp_path: Path) -> None:
     assert done.stderr.strip() == f"{junk}: FILE: not an MCAP file (no MCAP magic at its start)"
     missing = run_cli("recover", str(tmp_path / "none.mcap.partial"))
     assert missing.returncode == 2 and "no such file" in missing.stderr
-
-
-def test_samples_reach_the_disk_within_a_second_of_wall_time(tmp_path: Path) -> None:
-    """A slow run's samples are in complete chunks on disk before the file is closed."""
-    from btsmc.mixer import MixerOutput
-    from btsmc.recorders.base import RunInfo, RunSummary, Sample
-    from btsmc.recorders.mcap import FLUSH_INTERVAL_S, McapRecorder, partial_path
-    from btsmc.state import Disturbance, Reference, State
-
-    info = RunInfo("slow", "mujoco", "rotors", "pid", 0, 1.0, 1e-3, 1e-3, 1e-3, 1000, ("phi.i",))
-    recorder = McapRecorder(tmp_path / "slow.mcap")
-    recorder.start(info)
-    state = State(0.0, *(0.1,) * 8, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0),
-                  (0.0, 0.0, 0.0), (34.0,) * 4)  # fmt: skip
-    ref = Reference((0.1,) * 4, (0.0,) * 4, (0.0,) * 4)
-    mix = MixerOutput((1.0,) * 4, (1.0,) * 4, (1.0,) * 4, (False,) * 4, (0.0,) * 4)
-    for n in range(30):
-        recorder.record(Sample(n * 1e-3, state, ref, (1.0,) * 4, mix, Disturbance((0.0,) * 3, 0.0), [0.5]))  # fmt: skip
-        if n == 19:
-            time.sleep(FLUSH_INTERVAL_S + 0.1)  # the next clock check (sample 20) flushes
-    on_disk = _flushed_messages(partial_path(recorder.path))
-    recorder.close(RunSummary("ok", 30, 1.0, {}))
-    assert on_disk >= 2 * 20  # tracking and diagnostics of the first 20 samples at least

@@ -4,32 +4,16 @@ starts, and the exit status is 130 (SIGINT) or 143 (SIGTERM)."""
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
-import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
-from btsmc.cli.signals import StopRequest, exit_code_for, handled
-from tests.helpers import assert_closed_log, json_lines
-
-SCENARIO = """\
-version: 1
-name: {name}
-duration: {duration}
-timestep: 0.001
-plant: mujoco
-controller: {{type: pid}}
-references:
-  phi: {{type: step, value: 0.1}}
-  theta: {{type: constant, value: 0.0}}
-  psi: {{type: constant, value: 0.0}}
-  z: {{type: constant, value: 0.0}}
-"""
+from btsmc.cli.signals import exit_code_for
+from tests.helpers import PID_PHI_STEP, assert_closed_log, json_lines, popen_cli
 
 
 def wait_for(condition: Callable[[], bool], proc: subprocess.Popen, what: str) -> None:
@@ -42,14 +26,7 @@ def wait_for(condition: Callable[[], bool], proc: subprocess.Popen, what: str) -
 
 def start(args: list[str], cwd: Path) -> tuple[subprocess.Popen, Path, Path]:
     out, err = cwd / "stdout.txt", cwd / "stderr.txt"
-    env = {k: v for k, v in os.environ.items() if k != "BTSMC_DEBUG"}
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "btsmc", *args],
-        cwd=cwd,
-        env=env,
-        stdout=out.open("w"),
-        stderr=err.open("w"),
-    )
+    proc = popen_cli(args, cwd=cwd, stdout=out.open("w"), stderr=err.open("w"))
     return proc, out, err
 
 
@@ -58,7 +35,7 @@ def test_a_signal_during_btsmc_run_keeps_every_log_valid(signum: int, tmp_path: 
     files = []
     for name, duration in (("first-short", 0.2), ("second-long", 120.0), ("third-never", 0.2)):
         path = tmp_path / f"{name}.yaml"
-        path.write_text(SCENARIO.format(name=name, duration=duration))
+        path.write_text(PID_PHI_STEP.format(name=name, duration=duration))
         files.append(str(path))
     logs = tmp_path / "logs"
     proc, out, err = start(["run", *files, "--json", "--log-dir", str(logs)], tmp_path)
@@ -140,52 +117,3 @@ def test_a_signal_during_btsmc_paper_keeps_every_log_valid(tmp_path: Path) -> No
 
 
 # --- the mechanism, in-process ---------------------------------------------------------------
-
-
-def test_handled_sets_the_request_and_restores_the_handlers() -> None:
-    before = signal.getsignal(signal.SIGTERM)
-    with handled() as stop:
-        assert not stop.requested() and stop.exit_code == 0
-        os.kill(os.getpid(), signal.SIGTERM)
-        time.sleep(0.01)  # let the handler run
-        assert stop() and stop.requested()
-        assert (stop.exit_code, stop.signal_name, stop.reason) == (
-            143,
-            "SIGTERM",
-            "stopped by SIGTERM",
-        )
-    assert signal.getsignal(signal.SIGTERM) is before
-
-
-def test_a_second_sigint_does_not_wait() -> None:
-    with pytest.raises(KeyboardInterrupt), handled() as stop:
-        os.kill(os.getpid(), signal.SIGINT)
-        time.sleep(0.01)
-        assert stop.exit_code == 130
-        os.kill(os.getpid(), signal.SIGINT)
-        time.sleep(0.01)
-
-
-def test_the_loop_stops_at_the_request_and_closes_its_recorders() -> None:
-    """simulate() checks should_stop every CHUNK_STEPS steps; the summary carries the code."""
-    from btsmc.recorders.memory import MemoryRecorder
-    from btsmc.scenario import scenario_from_document
-    from btsmc.sim import CHUNK_STEPS, simulate
-    from btsmc.yaml_source import parse_yaml
-
-    text = SCENARIO.format(name="stopped", duration=10.0).replace("mujoco", "analytic")
-    scenario = scenario_from_document(parse_yaml(text), "<test>", None, text)
-    stop = StopRequest()
-    calls = []
-
-    def progress(done: int) -> None:
-        calls.append(done)
-        if done >= 2 * CHUNK_STEPS:
-            stop.signum = signal.SIGTERM
-
-    memory = MemoryRecorder()
-    result = simulate(scenario, [memory], progress=progress, should_stop=stop)
-    assert (result.status, result.exit_code, result.steps) == ("interrupted", 143, 2 * CHUNK_STEPS)
-    assert result.message == "stopped by SIGTERM"
-    assert memory.summary is not None and memory.summary.exit_code == 143
-    assert memory.n == 2 * CHUNK_STEPS

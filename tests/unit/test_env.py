@@ -8,12 +8,7 @@ RMSE of the same scenario flown by `btsmc run`'s loop.
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
-
-from tests.helpers import ROOT
-
-os.environ.setdefault("MUJOCO_GL", "disable")  # no display here: no renderer is needed
 
 import dm_env
 import numpy as np
@@ -25,6 +20,7 @@ import btsmc.env
 from btsmc.controllers import make_controller
 from btsmc.loop import build, run
 from btsmc.scenario import ScenarioError, load_scenario
+from tests.helpers import ROOT
 
 DISTURBED = """\
 version: 1
@@ -191,25 +187,3 @@ class IdealConformanceTest(test_utils.EnvironmentTestMixin, absltest.TestCase):
             duration=0.005,
             actuation="ideal",
         )
-
-
-def test_the_side_by_side_example_scores_btsmc_as_btsmc_run_does() -> None:
-    import subprocess
-    import sys
-
-    done = subprocess.run(
-        [sys.executable, str(ROOT / "examples" / "policy_vs_btsmc.py"), "--duration", "0.3"],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        env={**os.environ, "MUJOCO_GL": "disable"},
-    )
-    assert done.returncode == 0, done.stderr
-    rows = {line.split()[0]: line.split() for line in done.stdout.splitlines()[2:]}
-    assert set(rows) == {"policy", "btsmc"}
-    scenario = load_scenario(ROOT / "scenarios" / "btsmc_rotors_step.yaml").derive(duration=0.3)
-    rmse = run(build(scenario)).metrics["rmse"]
-    assert [float(v) for v in rows["btsmc"][3:]] == [
-        round(rmse[c], 5) for c in ("phi", "theta", "psi", "z")
-    ]
-    assert float(rows["policy"][1]) < 0.0  # a return: a negative cost

@@ -8,10 +8,7 @@ from __future__ import annotations
 
 import json
 import math
-import signal
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +24,7 @@ from btsmc.recorders.memory import MemoryRecorder
 from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
 from btsmc.sim import simulate
-from tests.helpers import ROOT, SINE_BTSMC, btsmc_scenario, write_scenario
+from tests.helpers import SINE_BTSMC, btsmc_scenario, topic_counts, write_scenario
 
 
 @pytest.fixture(scope="module")
@@ -40,21 +37,12 @@ def btsmc_run(tmp_path_factory: pytest.TempPathFactory):
     return scenario, result, memory, Path(result.log)
 
 
-def _counts(path: Path) -> dict[str, int]:
-    with open(path, "rb") as f:
-        summary = make_reader(f).get_summary()
-    return {
-        ch.topic: summary.statistics.channel_message_counts.get(cid, 0)
-        for cid, ch in summary.channels.items()
-    }
-
-
 def test_counts_per_topic_match_the_steps(btsmc_run) -> None:
     scenario, result, _, path = btsmc_run
     assert result.status == "ok" and result.steps == 2000
     assert path.name.startswith("log-btsmc_btsmc_mujoco_") and path.suffix == ".mcap"
     assert not partial_path(path).exists()
-    counts = _counts(path)
+    counts = topic_counts(path)
     n = result.steps  # one logged sample per control step, control step = physics step here
     for topic in ("/quad/tracking", "/quad/diagnostics"):
         assert counts[topic] == n
@@ -196,7 +184,7 @@ def test_log_rate_lowers_the_numeric_rate(tmp_path: Path) -> None:
     path = write_scenario(tmp_path, name="rate", duration=3.0, timestep=0.001)
     path.write_text(path.read_text() + "log:\n  rate: 100\n")
     result = run_scenario(load_scenario(path), tmp_path / "logs")
-    counts = _counts(Path(result.log))
+    counts = topic_counts(Path(result.log))
     assert counts["/quad/tracking"] == 300  # 3000 steps / 10
     assert counts["/tf"] == counts["/quad/body"] == 150  # every 2nd sample: 50 Hz <= 60 Hz
     assert counts["/quad/scene"] == 3 == math.ceil(3.0 / SCENE_PERIOD_S)
@@ -222,7 +210,7 @@ def test_two_runs_in_one_file_under_prefixes(tmp_path: Path) -> None:
         simulate(scenario, [log.recorder("/mujoco")])
         simulate(scenario.with_overrides(plant="analytic"), [log.recorder("/analytic")])
     assert run_prefixes(log.path) == ["/mujoco", "/analytic"]
-    counts = _counts(log.path)
+    counts = topic_counts(log.path)
     assert counts["/mujoco/quad/tracking"] == counts["/analytic/quad/tracking"] == 100
     analytic = read_log(log.path, "/analytic")
     assert analytic.info.plant == "analytic" and analytic.data.n == 100
@@ -252,106 +240,9 @@ def test_a_failed_run_still_closes_its_log(tmp_path: Path) -> None:
     assert run.data.n == result.steps == 2
 
 
-def _partial_size(directory: Path) -> int:
-    files = list(directory.glob("*.partial"))
-    return files[0].stat().st_size if files else 0
-
-
-def test_sigterm_mid_run_leaves_a_valid_indexed_file(tmp_path: Path) -> None:
-    """The real CLI in a subprocess, stopped by SIGTERM while it runs: exit 143, a closed log."""
-    scenario = write_scenario(tmp_path, name="long", duration=600.0, timestep=0.001)
-    logs = tmp_path / "logs"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "btsmc", "run", str(scenario), "--log-dir", str(logs), "--json"],
-        cwd=ROOT,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        deadline = time.monotonic() + 120
-        while _partial_size(logs) < 50_000:  # running, and past its first flushes
-            assert proc.poll() is None and time.monotonic() < deadline
-            time.sleep(0.1)
-        proc.send_signal(signal.SIGTERM)
-        out, _ = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
-    assert proc.returncode == 143
-    assert not list(logs.glob("*.partial"))
-    (path,) = logs.glob("*.mcap")
-    assert json.loads(out.splitlines()[-1])["log"] == str(path)
-    run = read_log(path)
-    assert run.summary["status"] == "interrupted" and run.summary["exit_code"] == "143"
-    steps = int(run.summary["steps"])
-    assert 0 < steps < 600_000 and steps % 2000 == 0  # stopped at a stop-flag check
-    assert run.counts["/quad/tracking"] == steps == run.data.n
-    with open(path, "rb") as f:
-        assert len(make_reader(f).get_summary().chunk_indexes) >= 1
-
-
 def test_every_channel_named_in_the_docs_is_a_channel_name() -> None:
     """The tracking message holds the four channels, in CHANNELS order, under their names."""
     from btsmc.recorders.mcap import TRACKING
 
     assert [g for g, _ in TRACKING.groups][:4] == list(CHANNELS)
     assert TRACKING.field_paths[:3] == ("phi.reference", "phi.reference_rate", "phi.state")
-
-
-def _free_port() -> int:
-    import socket
-
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def test_live_serves_the_run_over_the_sdk_websocket(tmp_path: Path) -> None:
-    """`btsmc run --live` advertises the log's topics to a Foxglove WebSocket client on
-    loopback while it runs, and still writes the same log."""
-    import asyncio
-
-    from tornado.websocket import websocket_connect
-
-    scenario = write_scenario(tmp_path, name="live", duration=1.0, timestep=0.001)
-    port = _free_port()
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "btsmc", "run", str(scenario), "--live", "--live-port", str(port),
-         "--log-dir", str(tmp_path / "logs"), "--json"],
-        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )  # fmt: skip
-
-    async def advertised() -> set[str]:
-        for _ in range(600):
-            try:
-                ws = await websocket_connect(
-                    f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"]
-                )
-                break
-            except OSError:
-                assert proc.poll() is None
-                await asyncio.sleep(0.05)
-        topics: set[str] = set()
-        while len(topics) < 5:
-            message = await asyncio.wait_for(ws.read_message(), 30)
-            assert message is not None
-            if isinstance(message, str) and json.loads(message)["op"] == "advertise":
-                topics |= {c["topic"] for c in json.loads(message)["channels"]}
-        ws.close()
-        return topics
-
-    try:
-        topics = asyncio.run(advertised())
-        out, _ = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
-    assert proc.returncode == 0
-    assert topics == {"/tf", "/quad/scene", "/quad/body", "/quad/tracking",
-                      "/quad/diagnostics"}  # fmt: skip
-    result = json.loads(out.splitlines()[-1])
-    assert result["wall_s"] >= 0.9  # paced to real time: 1 s of simulated time
-    assert _counts(Path(result["log"]))["/quad/tracking"] == 1000

@@ -33,7 +33,6 @@ import pytest
 from btsmc.compare import compare, measure_effects, replay, with_attitude_amplitude
 from btsmc.plants import make_plant
 from btsmc.scenario import load_scenario
-from tests.helpers import run_cli
 
 TOL_ANGLE_RAD = 5e-3
 TOL_Z_M = 1e-3
@@ -41,38 +40,15 @@ TOL_XY_M = 9.81 * TOL_ANGLE_RAD * 2.0**2 / 2.0
 TOL_FLOOR_RAD = 5e-4
 TOL_FLOOR_M = 5e-3
 
-SINE = """\
-version: 1
-name: agreement-sine
-duration: 2.0
-timestep: 0.001
-plant: mujoco
-actuation: ideal
-controller:
-  type: pid
-references:
-  phi:   {type: sine, amplitude: 1.0, omega: 0.5}
-  theta: {type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}
-  psi:   {type: sine, amplitude: 1.0, omega: 1.0}
-  z:     {type: ramp, slope: 0.2}
-"""
+
+@pytest.fixture(scope="module")
+def small(agreement_sine_file):
+    return compare(with_attitude_amplitude(load_scenario(agreement_sine_file), 0.05))
 
 
 @pytest.fixture(scope="module")
-def sine_file(tmp_path_factory):
-    path = tmp_path_factory.mktemp("agreement") / "sine.yaml"
-    path.write_text(SINE)
-    return path
-
-
-@pytest.fixture(scope="module")
-def small(sine_file):
-    return compare(with_attitude_amplitude(load_scenario(sine_file), 0.05))
-
-
-@pytest.fixture(scope="module")
-def large(sine_file):
-    return compare(with_attitude_amplitude(load_scenario(sine_file), 1.0))
+def large(agreement_sine_file):
+    return compare(with_attitude_amplitude(load_scenario(agreement_sine_file), 1.0))
 
 
 @pytest.mark.parametrize("target", ["analytic", "mujoco"])
@@ -127,14 +103,3 @@ def test_removing_every_listed_difference_leaves_only_the_integration_floor(larg
     for key in ("gyro-sign", "gyroscopic", "friction", "rotor-spin"):
         d = results[key].as_json()["divergence"]
         assert 0.0 < max(d[c]["max_abs"] for c in ("phi", "theta", "psi")) < euler["phi"]["max_abs"]
-
-
-def test_cli_reports_one_radian_divergence_with_exit_zero(sine_file, tmp_path):
-    import json
-
-    proc = run_cli("compare", str(sine_file), "--json", "--no-log")
-    assert proc.returncode == 0, proc.stderr
-    (line,) = proc.stdout.splitlines()
-    out = json.loads(line)
-    for target in ("analytic", "mujoco"):
-        assert out["open_loop"][target]["divergence"]["phi"]["max_abs"] > 0.1

@@ -17,11 +17,11 @@ from btsmc.cli.main import main
 from btsmc.scenario import ScenarioError, load_scenario
 from btsmc.schema import DIALECT, scenario_schema, schema_text
 from btsmc.schema_check import check_file
-from tests.helpers import DATA, ROOT
+from tests.helpers import BAD_SCENARIOS, ROOT
 
 EXAMPLES = sorted(p for p in (ROOT / "examples").glob("**/*.yaml") if "sweep" not in p.name)
 BUNDLED = sorted((ROOT / "scenarios").glob("*.yaml")) + EXAMPLES
-BAD = DATA / "bad_scenarios"
+BAD = BAD_SCENARIOS
 
 SCHEMA_CANNOT_TELL = {
     "btsmc_finite_time_condition.yaml": "2 beta a > lambda relates three parameters",
