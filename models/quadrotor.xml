@@ -21,7 +21,7 @@
   Mass and inertia: Table 1 gives the whole vehicle (m = 1.4 kg, J = diag(0.0211, 0.0219, 0.0366)
   kg m^2). The frame body carries Table 1 minus the four rotor discs (4 * J_r/2 about x and y,
   4 * J_r about z), so that the composite vehicle equals Table 1 exactly; the rotors' mass (1e-9 kg
-  each) is negligible. tests/test_vehicle.py holds the composite to Table 1.
+  each) is negligible. tests/unit/test_vehicle.py holds the composite to Table 1.
 
   Drag (Eq. 5 and 8) is applied by the plant each step from the custom fields K_fd and K_fa.
   omega_max (Table 1 gives none) is our choice: 60 rad/s, a thrust-to-weight ratio of 3.1 with

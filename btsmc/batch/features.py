@@ -5,7 +5,7 @@ loop added later (a scenario field, a vehicle parameter, a controller parameter,
 plant option, a controller hook the loop calls) would be missing from the batch and its numbers
 would silently differ. So the batch names here every feature it implements; `unknown_features()`
 lists those of the running code base that it does not know, and while there are any the batch
-flies every case on the per-case loop instead (slower, never wrong), and tests/test_batch.py
+flies every case on the per-case loop instead (slower, never wrong), and tests/unit/test_batch.py
 fails to say that the batch needs porting.
 """
 

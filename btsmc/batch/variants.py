@@ -6,7 +6,7 @@ compiles again: about half of a case's set-up is the base part, the same for eve
 sweep. `variant` keeps, per model file, the parsed spec (copied for each case), the base model
 and its vehicle, and makes the same edits in the same order with the same arithmetic (the
 target values come from btsmc/variants.py's own `targets`), so the compiled model and the
-vehicle read back from it are the ones `make_variant` gives (tests/test_batch.py holds the two
+vehicle read back from it are the ones `make_variant` gives (tests/unit/test_batch.py holds the two
 equal). A set of vehicle parameters other than the one written for here goes to `make_variant`.
 """
 

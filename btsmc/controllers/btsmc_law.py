@@ -23,7 +23,7 @@ the interpreter it cost about 17 us a call, the largest share of a logged step (
 benchmarks/bench_step.py). The functions here are plain Python on floats and float64 arrays;
 `numba.njit` compiles them on first use and caches the machine code in __pycache__. Setting
 NUMBA_DISABLE_JIT=1 runs this very source in the interpreter instead, with the same numbers
-(tests/test_btsmc_law.py holds the two to each other bit for bit). Every function numba compiles
+(tests/integration/test_btsmc_law_cli.py holds the two to each other bit for bit). Every function numba compiles
 for the law lives in this one file on purpose: numba's cache notices edits to the file of the
 function it compiled, not to files it calls into.
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from tests.helpers import run_cli, write_scenario
 
 PUSH = """\
@@ -12,6 +14,7 @@ disturbances:
 """
 
 
+@pytest.mark.slow
 def test_a_push_past_the_spare_thrust_is_lost_with_exit_3(tmp_path):
     """A downward push of 60 N against 43 N of full thrust: the vehicle falls, the run ends
     `lost` at the step it leaves the envelope, one line says when and why, exit 3, and the log

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from btsmc import CHANNELS
 from tests.helpers import run_cli
 
 
+@pytest.mark.slow
 def test_cli_paper_json_logs_and_figures(tmp_path):
     figures, logs = tmp_path / "figs", tmp_path / "logs"
     proc = run_cli(

@@ -171,7 +171,7 @@ def test_a_bad_user_controller_is_one_line_exit_2(
 
 
 def test_the_example_keeps_the_contract_the_built_ins_keep(on_path, vehicle) -> None:
-    """The checks of tests/test_controller_contract.py, on the outside class."""
+    """The checks of tests/unit/test_controller_contract.py, on the outside class."""
     import math
 
     from btsmc.controllers import make_controller

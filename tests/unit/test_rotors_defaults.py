@@ -11,6 +11,7 @@ from btsmc.sim import simulate
 from tests.helpers import ROOT
 
 
+@pytest.mark.slow
 def test_defaults_fly_the_paper_experiments_on_rotors():
     runs = run_paper(plant="mujoco", actuation="rotors", log=False, duration_s=2.0)
     assert len(runs) == 12

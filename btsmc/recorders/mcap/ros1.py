@@ -8,7 +8,7 @@ size, so the ROS 1 wire format of a message is one `struct` record: little-endia
 the Header's empty `frame_id` as a zero length (wiki.ros.org/msg, "Serialization"). That is what
 makes logging every control step affordable (float64 values round-trip exactly, and packing 40
 of them costs about a microsecond, where JSON text costs about one microsecond per number).
-tests/test_mcap_log.py decodes these messages with the mcap library's own ROS 1 decoder
+tests/unit/test_mcap_log.py decodes these messages with the mcap library's own ROS 1 decoder
 (mcap-ros1-support) to hold the layout to the standard.
 """
 

@@ -1,5 +1,5 @@
 # The bad-input corpus: for each file, the field its error line must name (null: the file
-# itself is at fault, no field) and a piece of the message. Read by tests/test_bad_input.py.
+# itself is at fault, no field) and a piece of the message. Read by tests/integration/test_bad_input_cli.py.
 alias_bomb.yaml:
   field: null
   message: alias bomb
