@@ -12,7 +12,14 @@ import yaml
 from btsmc.compare import (
     DIVERGENCE_CHANNELS,
 )
-from tests.helpers import run_cli, sine_file, write_scenario
+from tests.helpers import (
+    first_messages,
+    plot_paths,
+    resolve_plot_path,
+    run_cli,
+    sine_file,
+    write_scenario,
+)
 
 
 def test_cli_json_has_open_and_closed_loop_for_both_plants(tmp_path):
@@ -146,20 +153,12 @@ def test_one_mcap_holds_both_runs_under_plant_prefixes(tmp_path):
 
 
 def test_compare_layout_is_the_single_layout_doubled_and_resolves_on_a_compare_log(tmp_path):
-    from mcap.reader import make_reader
-    from mcap_ros1.decoder import DecoderFactory
-
     from btsmc.compare.layout import COMPARE_LAYOUT, SINGLE_LAYOUT, compare_layout
 
     single = json.loads(SINGLE_LAYOUT.read_text(encoding="utf-8"))
     committed = json.loads(COMPARE_LAYOUT.read_text(encoding="utf-8"))
     assert committed == compare_layout(single)  # regenerate: python -m btsmc.compare.layout
-    paths = [
-        p["value"]
-        for pid, cfg in committed["configById"].items()
-        if pid.startswith("Plot!")
-        for p in cfg["paths"]
-    ]
+    paths = plot_paths(committed)
     assert any(p.startswith("/mujoco/") for p in paths)
     assert any(p.startswith("/analytic/") for p in paths)
     three_d = next(c for k, c in committed["configById"].items() if k.startswith("3D!"))
@@ -169,21 +168,11 @@ def test_compare_layout_is_the_single_layout_doubled_and_resolves_on_a_compare_l
     logs = str(tmp_path / "logs")
     proc = run_cli("compare", str(path), "--json", "--controller", "btsmc", "--log-dir", logs)
     assert proc.returncode == 0, proc.stderr
-    first: dict[str, object] = {}
-    decoder = DecoderFactory()
-    with open(json.loads(proc.stdout)["log"], "rb") as f:
-        for schema, channel, message in make_reader(f).iter_messages():
-            if channel.topic not in first and channel.message_encoding == "ros1":
-                first[channel.topic] = decoder.decoder_for("ros1", schema)(message.data)
+    first = first_messages(json.loads(proc.stdout)["log"])
     for topic in three_d["topics"]:
         assert topic in {c.topic for c in _channels(json.loads(proc.stdout)["log"])}
     for p in paths:
-        topic = max((t for t in first if p.startswith(t + ".")), key=len, default=None)
-        assert topic is not None, f"{p}: no such topic in the compare log"
-        value = first[topic]
-        for part in p[len(topic) + 1 :].split("."):
-            assert hasattr(value, part), f"{p}: no field {part!r}"
-            value = getattr(value, part)
+        value = resolve_plot_path(first, p)
         assert isinstance(value, float | bool), p
 
 

@@ -7,13 +7,11 @@ import re
 from pathlib import Path
 
 import pytest
-from mcap.reader import make_reader
-from mcap_ros1.decoder import DecoderFactory
 
 from btsmc import CHANNELS
 from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
-from tests.helpers import ROOT, btsmc_scenario
+from tests.helpers import ROOT, btsmc_scenario, first_messages, plot_paths, resolve_plot_path
 
 LAYOUT = ROOT / "foxglove" / "layout.json"
 
@@ -40,15 +38,6 @@ def _all_panels(layout: dict) -> list[str]:
     return ids
 
 
-def _plot_paths(layout: dict) -> list[str]:
-    return [
-        p["value"]
-        for pid, cfg in layout["configById"].items()
-        if pid.startswith("Plot!")
-        for p in cfg["paths"]
-    ]
-
-
 def test_classic_layout_format(layout: dict) -> None:
     assert set(layout) >= {"configById", "layout", "globalVariables", "userNodes"}
     panels = _all_panels(layout)
@@ -60,7 +49,7 @@ def test_classic_layout_format(layout: dict) -> None:
 
 
 def test_layout_plots_tracking_diagnostics_and_inputs(layout: dict) -> None:
-    paths = set(_plot_paths(layout))
+    paths = set(plot_paths(layout))
     for c in CHANNELS:
         assert {f"/quad/tracking.{c}.reference", f"/quad/tracking.{c}.state"} <= paths
         assert f"/quad/tracking.{c}.error" in paths
@@ -79,19 +68,9 @@ def test_every_plot_path_resolves_against_a_real_log(layout: dict, tmp_path: Pat
     """Write a BTSMC log on MuJoCo, decode each topic's first message with the mcap library's
     ROS 1 decoder, and follow every plot path of the layout down to a number."""
     result = run_scenario(load_scenario(btsmc_scenario(tmp_path, duration=0.15)), tmp_path)
-    first: dict[str, object] = {}
-    decoder = DecoderFactory()
-    with open(result.log, "rb") as f:
-        for schema, channel, message in make_reader(f).iter_messages():
-            if channel.topic not in first and channel.message_encoding == "ros1":
-                first[channel.topic] = decoder.decoder_for("ros1", schema)(message.data)
-    paths = _plot_paths(layout)
+    first = first_messages(result.log)
+    paths = plot_paths(layout)
     assert len(paths) == 36
     for path in paths:
-        topic = max((t for t in first if path.startswith(t + ".")), key=len, default=None)
-        assert topic is not None, f"{path}: no such topic in the log"
-        value = first[topic]
-        for part in path[len(topic) + 1 :].split("."):
-            assert hasattr(value, part), f"{path}: no field {part!r}"
-            value = getattr(value, part)
+        value = resolve_plot_path(first, path)
         assert isinstance(value, float | bool), f"{path}: not a number ({type(value).__name__})"
