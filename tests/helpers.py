@@ -71,6 +71,21 @@ def popen_cli(
     )
 
 
+def start_long_run(tmp: Path, name: str, **kw: Any) -> tuple[subprocess.Popen, Path]:
+    """Start `btsmc run --json` on a 600 s step scenario logging to tmp/logs, to be stopped
+    mid-run; `kw` goes to Popen. Returns the process and the log directory."""
+    scenario = write_scenario(tmp, name=name, duration=600.0, timestep=0.001)
+    logs = tmp / "logs"
+    return popen_cli(["run", str(scenario), "--log-dir", str(logs), "--json"], **kw), logs
+
+
+def kill_if_running(proc: subprocess.Popen) -> None:
+    """Kill a CLI process a test started if it still runs, and reap it (for `finally:`)."""
+    if proc.poll() is None:
+        proc.kill()
+        proc.communicate()
+
+
 def json_lines(stdout: str) -> list[dict]:
     """The `--json` objects on stdout, one per line (every line must be one)."""
     return [json.loads(line) for line in stdout.splitlines()]
@@ -111,7 +126,18 @@ def write_scenario(tmp: Path, **kw: object) -> Path:
     return path
 
 
-SINE_BTSMC = """\
+SINE_REFERENCES = """\
+references:
+  phi:   {type: sine, amplitude: 1.0, omega: 0.5}
+  theta: {type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}
+  psi:   {type: sine, amplitude: 1.0, omega: 1.0}
+  z:     {type: ramp, slope: 0.2}
+"""
+"""the paper's sine tracking references as scenario YAML"""
+_SINE_REFERENCES = SINE_REFERENCES.replace("{", "{{").replace("}", "}}")  # for str.format
+
+SINE_BTSMC = (
+    """\
 version: 1
 name: {name}
 duration: {duration}
@@ -120,15 +146,14 @@ plant: mujoco
 actuation: rotors
 controller:
   type: btsmc
-references:
-  phi:   {{type: sine, amplitude: 1.0, omega: 0.5}}
-  theta: {{type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}}
-  psi:   {{type: sine, amplitude: 1.0, omega: 1.0}}
-  z:     {{type: ramp, slope: 0.2}}
+"""
+    + _SINE_REFERENCES
+    + """\
 disturbances:
   - {{channel: phi, type: step, start: 0.1, magnitude: 0.1055}}
   - {{channel: z, type: step, start: 0.1, magnitude: 2.8}}
 """
+)
 
 
 def btsmc_scenario(tmp: Path, duration: float = 0.2, name: str = "log-btsmc") -> Path:
@@ -138,7 +163,8 @@ def btsmc_scenario(tmp: Path, duration: float = 0.2, name: str = "log-btsmc") ->
     return path
 
 
-COMPARE_SINE = """\
+COMPARE_SINE = (
+    """\
 version: 1
 name: cmp-sine
 duration: {duration}
@@ -147,14 +173,13 @@ plant: analytic
 actuation: {actuation}
 controller:
   type: pid
-references:
-  phi:   {{type: sine, amplitude: 1.0, omega: 0.5}}
-  theta: {{type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}}
-  psi:   {{type: sine, amplitude: 1.0, omega: 1.0}}
-  z:     {{type: ramp, slope: 0.2}}
+"""
+    + _SINE_REFERENCES
+    + """\
 disturbances:
   - {{channel: phi, type: step, start: 0.1, magnitude: 0.05}}
 """
+)
 
 
 def sine_file(tmp_path: Path, duration: float = 0.5, actuation: str = "ideal") -> Path:
@@ -347,7 +372,8 @@ def install_entry_point(site: Path, name: str = "pd", value: str = PD_PATH) -> P
     return site
 
 
-AGREEMENT_SINE = """\
+AGREEMENT_SINE = (
+    """\
 version: 1
 name: agreement-sine
 duration: 2.0
@@ -356,10 +382,7 @@ plant: mujoco
 actuation: ideal
 controller:
   type: pid
-references:
-  phi:   {type: sine, amplitude: 1.0, omega: 0.5}
-  theta: {type: sine, amplitude: 1.0, omega: 0.5, phase: 1.5707963267948966}
-  psi:   {type: sine, amplitude: 1.0, omega: 1.0}
-  z:     {type: ramp, slope: 0.2}
 """
+    + SINE_REFERENCES
+)
 """the paper's sine tracking, PID on MuJoCo with ideal actuation, for the plants' agreement"""

@@ -14,6 +14,7 @@ from btsmc.compare import (
 )
 from tests.helpers import (
     first_messages,
+    json_lines,
     plot_paths,
     resolve_plot_path,
     run_cli,
@@ -84,7 +85,7 @@ def test_cli_amplitude_sweep(tmp_path):
         str(figs),
     )
     assert proc.returncode == 0, proc.stderr
-    lines = [json.loads(line) for line in proc.stdout.splitlines()]
+    lines = json_lines(proc.stdout)
     assert len(lines) == 3
     assert [r["amplitude"] for r in lines[:2]] == [0.05, 0.5]
     for r in lines[:2]:

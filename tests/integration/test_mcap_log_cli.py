@@ -13,7 +13,7 @@ from pathlib import Path
 from mcap.reader import make_reader
 
 from btsmc.logread import read_log
-from tests.helpers import popen_cli, topic_counts, write_scenario
+from tests.helpers import kill_if_running, popen_cli, start_long_run, topic_counts, write_scenario
 
 
 def _partial_size(directory: Path) -> int:
@@ -23,13 +23,8 @@ def _partial_size(directory: Path) -> int:
 
 def test_sigterm_mid_run_leaves_a_valid_indexed_file(tmp_path: Path) -> None:
     """The real CLI in a subprocess, stopped by SIGTERM while it runs: exit 143, a closed log."""
-    scenario = write_scenario(tmp_path, name="long", duration=600.0, timestep=0.001)
-    logs = tmp_path / "logs"
-    proc = popen_cli(
-        ["run", str(scenario), "--log-dir", str(logs), "--json"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
+    proc, logs = start_long_run(
+        tmp_path, "long", stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
     try:
         deadline = time.monotonic() + 120
@@ -39,9 +34,7 @@ def test_sigterm_mid_run_leaves_a_valid_indexed_file(tmp_path: Path) -> None:
         proc.send_signal(signal.SIGTERM)
         out, _ = proc.communicate(timeout=120)
     finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
+        kill_if_running(proc)
     assert proc.returncode == 143
     assert not list(logs.glob("*.partial"))
     (path,) = logs.glob("*.mcap")
@@ -101,9 +94,7 @@ def test_live_serves_the_run_over_the_sdk_websocket(tmp_path: Path) -> None:
         topics = asyncio.run(advertised())
         out, _ = proc.communicate(timeout=120)
     finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
+        kill_if_running(proc)
     assert proc.returncode == 0
     assert topics == {"/tf", "/quad/scene", "/quad/body", "/quad/tracking",
                       "/quad/diagnostics"}  # fmt: skip

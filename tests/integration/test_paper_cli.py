@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import json
-
 import pytest
 
 from btsmc import CHANNELS
-from tests.helpers import run_cli
+from tests.helpers import json_lines, run_cli
 
 
 @pytest.mark.slow
@@ -26,7 +24,7 @@ def test_cli_paper_json_logs_and_figures(tmp_path):
         str(figures),
     )
     assert proc.returncode == 0, proc.stderr
-    lines = [json.loads(line) for line in proc.stdout.splitlines()]
+    lines = json_lines(proc.stdout)
     assert len(lines) == 12
     seen = {(o["scenario"], o["controller"]) for o in lines}
     assert seen == {

@@ -14,16 +14,12 @@ from mcap.reader import make_reader
 
 from btsmc.logread import read_log
 from btsmc.report import report_log, report_run
-from tests.helpers import flushed_messages, popen_cli, run_cli, write_scenario
+from tests.helpers import flushed_messages, run_cli, start_long_run
 
 
 def test_kill_9_file_is_recovered(tmp_path: Path) -> None:
-    scenario = write_scenario(tmp_path, name="killed", duration=600.0, timestep=0.001)
-    logs = tmp_path / "logs"
-    proc = popen_cli(
-        ["run", str(scenario), "--log-dir", str(logs), "--json"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+    proc, logs = start_long_run(
+        tmp_path, "killed", stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
     )
     try:
         deadline = time.monotonic() + 120
