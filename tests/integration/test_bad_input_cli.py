@@ -95,6 +95,13 @@ def run_forked(args: list[str], cwd: Path) -> tuple[int, str, str]:
     return os.waitstatus_to_exitcode(status), out, err
 
 
+@pytest.fixture(scope="module", autouse=True)
+def cli_imported() -> None:
+    from btsmc.cli.main import build_parser
+
+    build_parser()  # import every command once, before forking
+
+
 @pytest.fixture(scope="module")
 def outcomes(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Outcome]:
     """Every corpus file through `btsmc run`, each in its own process, cwd and log dir."""
