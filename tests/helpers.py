@@ -22,6 +22,7 @@ from btsmc.controllers.discovery import ENTRY_POINT_GROUP
 from btsmc.logread import LoggedRun, read_log
 from btsmc.recorders.memory import MemoryRecorder
 from btsmc.sim import simulate
+from btsmc.state import Reference, State
 from btsmc.sweep import scenario_with
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -386,3 +387,21 @@ controller:
     + SINE_REFERENCES
 )
 """the paper's sine tracking, PID on MuJoCo with ideal actuation, for the plants' agreement"""
+
+
+# --- the controller contract ----------------------------------------------------------------
+
+CONTRACT_DT = 1e-3
+"""the control period (s) the controller contract is checked at"""
+
+
+def contract_state(t: float, phi: float) -> State:
+    """A state off the hover in every channel, scaled by `phi` (rad), for the contract checks."""
+    return State(
+        t, phi, -0.5 * phi, 0.2 * phi, 0.1, -0.1, 0.05, 0.3 * phi, 0.0,
+        (0.0, 0.0, 0.3 * phi), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0),
+        (40.0, 40.0, 40.0, 40.0),
+    )  # fmt: skip
+
+
+CONTRACT_REF = Reference((0.1, 0.05, 0.02, 0.5), (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0))

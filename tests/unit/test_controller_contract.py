@@ -12,21 +12,8 @@ import pytest
 
 from btsmc.controllers import CONTROLLERS, make_controller
 from btsmc.registry import UnknownName
-from btsmc.state import Reference, State
 from btsmc.vehicle import Vehicle
-
-DT = 1e-3
-
-
-def _state(t: float, phi: float) -> State:
-    return State(
-        t, phi, -0.5 * phi, 0.2 * phi, 0.1, -0.1, 0.05, 0.3 * phi, 0.0,
-        (0.0, 0.0, 0.3 * phi), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0),
-        (40.0, 40.0, 40.0, 40.0),
-    )  # fmt: skip
-
-
-REF = Reference((0.1, 0.05, 0.02, 0.5), (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0))
+from tests.helpers import CONTRACT_DT, CONTRACT_REF, contract_state
 
 
 def test_the_built_ins_are_registered_in_order() -> None:
@@ -39,8 +26,8 @@ def test_the_built_ins_are_registered_in_order() -> None:
 def test_contract(name: str, vehicle: Vehicle) -> None:
     cls = CONTROLLERS[name]
     params = cls.Params()
-    controller = make_controller(name, params, vehicle, DT)
-    assert controller.params is params and controller.dt == DT
+    controller = make_controller(name, params, vehicle, CONTRACT_DT)
+    assert controller.params is params and controller.dt == CONTRACT_DT
     assert controller.model.mass == pytest.approx(vehicle.mass_kg)
     assert len(controller.diagnostics) == len(controller.diagnostic_names)
     assert len(set(controller.diagnostic_names)) == len(controller.diagnostic_names)
@@ -49,7 +36,7 @@ def test_contract(name: str, vehicle: Vehicle) -> None:
         controller.reset()
         out = []
         for k in range(50):
-            u = controller(k * DT, _state(k * DT, 0.01 * k), REF)
+            u = controller(k * CONTRACT_DT, contract_state(k * CONTRACT_DT, 0.01 * k), CONTRACT_REF)
             assert len(u) == 4 and all(math.isfinite(v) for v in u), (k, u)
             assert all(math.isfinite(v) for v in controller.diagnostics)
             out.append(tuple(u))

@@ -175,7 +175,9 @@ def test_the_example_keeps_the_contract_the_built_ins_keep(on_path, vehicle) -> 
     import math
 
     from btsmc.controllers import make_controller
-    from tests.test_controller_contract import DT, REF, _state
+    from tests.helpers import CONTRACT_DT as DT
+    from tests.helpers import CONTRACT_REF as REF
+    from tests.helpers import contract_state as _state
 
     params = resolve_controller(PD_PATH).Params()
     controller = make_controller(PD_PATH, params, vehicle, DT)
