@@ -1,7 +1,7 @@
 """Controller parameters: validated once when the scenario loads, per channel where they vary.
 
 A per-channel parameter is written in a scenario as a plain number (all four channels) or as a
-mapping naming some channels (the others keep their defaults), SCENARIOS.md `controller.params`.
+mapping naming some channels (the others keep their defaults): docs/scenarios.md#controller-params.
 """
 
 from __future__ import annotations
@@ -84,6 +84,11 @@ class ControllerParams(BaseModel):
         if partial:
             result._partial = partial
         return result
+
+    @classmethod
+    def file_keys(cls) -> frozenset[str]:
+        """The parameter names as a scenario file writes them (`lambda` for the field `lam`)."""
+        return frozenset(f.alias or n for n, f in cls.model_fields.items())
 
     def resolved(self) -> dict[str, Any]:
         """Every parameter with its value, for logs and reports."""
