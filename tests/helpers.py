@@ -1,5 +1,6 @@
 """Shared test helpers: the CLI in a subprocess, scenario YAML templates, what a closed log is,
-and the Foxglove layout's plot paths followed down to a logged number."""
+the Foxglove layout's plot paths followed down to a logged number, and the fixtures of tests
+that come in a unit and an integration half."""
 
 from __future__ import annotations
 
@@ -25,25 +26,20 @@ from btsmc.sim import simulate
 from btsmc.state import Reference, State
 from btsmc.sweep import scenario_with
 
-ROOT = Path(__file__).resolve().parent.parent
-"""the repository: scenarios/, examples/, foxglove/ and tests/data/ are read from here"""
+ROOT = Path(__file__).resolve().parent.parent  # the repository
 SCENARIOS = ROOT / "scenarios"
-DATA = ROOT / "tests" / "data"
-BAD_SCENARIOS = DATA / "bad_scenarios"
+BAD_SCENARIOS = ROOT / "tests" / "data" / "bad_scenarios"
 BAD_MANIFEST = yaml.safe_load((BAD_SCENARIOS / "cases.yaml").read_text(encoding="utf-8"))
-"""the bad-input corpus's manifest: each file, the field its error line names"""
-BTSMC = [sys.executable, "-m", "btsmc"]
-"""the CLI as a user runs it"""
+BTSMC = [sys.executable, "-m", "btsmc"]  # the CLI as a user runs it
 
 
 # --- the CLI in a subprocess ---------------------------------------------------------------------
 
 
-def cli_env(pythonpath: Iterable[Path] = ()) -> dict[str, str]:
+def _cli_env(pythonpath: Iterable[Path] = ()) -> dict[str, str]:
     """This process's environment without BTSMC_DEBUG; with PYTHONPATH (then ROOT) if given."""
     env = {k: v for k, v in os.environ.items() if k != "BTSMC_DEBUG"}
-    paths = list(pythonpath)
-    if paths:
+    if paths := list(pythonpath):
         env["PYTHONPATH"] = os.pathsep.join(str(p) for p in [*paths, ROOT])
     return env
 
@@ -58,7 +54,7 @@ def run_cli(
         capture_output=True,
         text=True,
         timeout=timeout,
-        env=cli_env(pythonpath),
+        env=_cli_env(pythonpath),
     )
 
 
@@ -68,7 +64,7 @@ def popen_cli(
 ) -> subprocess.Popen:  # fmt: skip
     """Start `python -m btsmc ARGS` in the background (to signal or kill it mid-run)."""
     return subprocess.Popen(
-        [*BTSMC, *args], cwd=cwd or ROOT, env=cli_env(), stdout=stdout, stderr=stderr, **kw
+        [*BTSMC, *args], cwd=cwd or ROOT, env=_cli_env(), stdout=stdout, stderr=stderr, **kw
     )
 
 
@@ -93,8 +89,15 @@ def json_lines(stdout: str) -> list[dict]:
 
 
 # --- scenario files --------------------------------------------------------------------------------
-
-SCENARIO_TEMPLATE = """\
+_STEP_REFERENCES = """\
+references:
+  phi:   {{type: step, value: 0.18}}
+  theta: {{type: step, value: 0.10}}
+  psi:   {{type: step, value: 0.15}}
+  z:     {{type: step, value: 0.02}}
+"""
+SCENARIO_TEMPLATE = (
+    """\
 version: 1
 name: {name}
 duration: {duration}
@@ -103,12 +106,9 @@ plant: {plant}
 actuation: {actuation}
 controller:
   type: {controller}
-references:
-  phi:   {{type: step, value: 0.18}}
-  theta: {{type: step, value: 0.10}}
-  psi:   {{type: step, value: 0.15}}
-  z:     {{type: step, value: 0.02}}
 """
+    + _STEP_REFERENCES
+)
 
 
 def write_scenario(tmp: Path, **kw: object) -> Path:
@@ -190,6 +190,22 @@ def sine_file(tmp_path: Path, duration: float = 0.5, actuation: str = "ideal") -
     return path
 
 
+PID_PHI_STEP = """\
+version: 1
+name: {name}
+duration: {duration}
+timestep: 0.001
+plant: mujoco
+controller: {{type: pid}}
+references:
+  phi: {{type: step, value: 0.1}}
+  theta: {{type: constant, value: 0.0}}
+  psi: {{type: constant, value: 0.0}}
+  z: {{type: constant, value: 0.0}}
+"""
+"""PID holding the hover but for a roll step, on MuJoCo: format with name and duration"""
+
+
 # --- logs ------------------------------------------------------------------------------------------
 
 
@@ -215,6 +231,28 @@ def assert_closed_log(path: Path | str) -> LoggedRun:
         assert run.run_summary is not None
         assert (run.run_summary.status, run.run_summary.steps) == ("interrupted", 0)
     return run
+
+
+def topic_counts(path: Path | str) -> dict[str, int]:
+    """Messages per topic, from the log's summary statistics."""
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    return {
+        ch.topic: summary.statistics.channel_message_counts.get(cid, 0)
+        for cid, ch in summary.channels.items()
+    }
+
+
+def flushed_messages(path: Path | str) -> int:
+    """Messages a reader can get from the file as it is now (complete chunks only)."""
+    count = 0
+    with open(path, "rb") as f:
+        try:
+            for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
+                count += isinstance(record, Message)
+        except Exception:
+            pass
+    return count
 
 
 # --- the Foxglove layout's plot paths --------------------------------------------------------------
@@ -252,8 +290,7 @@ def resolve_plot_path(first: dict[str, object], path: str) -> object:
     return value
 
 
-# --- the BTSMC law, compiled and interpreted -----------------------------------------------
-
+# --- the BTSMC law, compiled and interpreted: scenario changes through each of its branches
 LAW_STEP = SCENARIOS / "paper_step.yaml"
 LAW_CASES = {
     "sign_beta_half": {"duration": 0.6, "timestep": 0.0005},
@@ -279,7 +316,6 @@ LAW_CASES = {
         "limits.tilt_deg": 180.0,
     },
 }
-"""scenario changes that take the law through each of its branches"""
 
 
 def fly_law_case(changes: dict) -> MemoryRecorder:
@@ -290,50 +326,12 @@ def fly_law_case(changes: dict) -> MemoryRecorder:
     return rec
 
 
-def topic_counts(path: Path | str) -> dict[str, int]:
-    """Messages per topic, from the log's summary statistics."""
-    with open(path, "rb") as f:
-        summary = make_reader(f).get_summary()
-    return {
-        ch.topic: summary.statistics.channel_message_counts.get(cid, 0)
-        for cid, ch in summary.channels.items()
-    }
-
-
-def flushed_messages(path: Path | str) -> int:
-    """Messages a reader can get from the file as it is now (complete chunks only)."""
-    count = 0
-    with open(path, "rb") as f:
-        try:
-            for record in StreamReader(f, skip_magic=False, emit_chunks=False).records:
-                count += isinstance(record, Message)
-        except Exception:
-            pass
-    return count
-
-
-PID_PHI_STEP = """\
-version: 1
-name: {name}
-duration: {duration}
-timestep: 0.001
-plant: mujoco
-controller: {{type: pid}}
-references:
-  phi: {{type: step, value: 0.1}}
-  theta: {{type: constant, value: 0.0}}
-  psi: {{type: constant, value: 0.0}}
-  z: {{type: constant, value: 0.0}}
-"""
-"""PID holding the hover but for a roll step, on MuJoCo: format with name and duration"""
-
-
 # --- user controllers ------------------------------------------------------------------------
-
 EXAMPLE = ROOT / "examples" / "my_controller"
 PD_PATH = "my_controller:PDController"
 
-PLUGIN_TEMPLATE = """\
+PLUGIN_TEMPLATE = (
+    """\
 version: 1
 name: plugin-step
 duration: {duration}
@@ -342,12 +340,9 @@ plant: mujoco
 actuation: rotors
 controller:
   type: {type}
-{params}references:
-  phi:   {{type: step, value: 0.18}}
-  theta: {{type: step, value: 0.10}}
-  psi:   {{type: step, value: 0.15}}
-  z:     {{type: step, value: 0.02}}
-"""
+{params}"""
+    + _STEP_REFERENCES
+)
 
 
 def plugin_scenario_file(tmp: Path, type_: str, params: str = "", duration: float = 0.5) -> Path:
@@ -390,9 +385,7 @@ controller:
 
 
 # --- the controller contract ----------------------------------------------------------------
-
-CONTRACT_DT = 1e-3
-"""the control period (s) the controller contract is checked at"""
+CONTRACT_DT = 1e-3  # s, the control period the controller contract is checked at
 
 
 def contract_state(t: float, phi: float) -> State:
