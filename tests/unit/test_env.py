@@ -8,7 +8,10 @@ RMSE of the same scenario flown by `btsmc run`'s loop.
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "disable")  # no display here: no renderer is needed
 
 import dm_env
 import numpy as np
