@@ -1,7 +1,7 @@
 """The BTSMC controller (Eq. 18-27): zeta against the surface, the adaptation law, the barrier
 guard, the step on both plants, and its parameters' validation.
 
-Discrete-time conditions at the test steps (SPEC.md B§2.3): the beta = 1/2 runs use the exact
+Discrete-time conditions at the test steps (docs/btsmc.md#linear-core): the beta = 1/2 runs use the exact
 sign (no core, so the core >= b * timestep condition does not arise); the beta = 0.3 run uses the
 default linear core 1e-3, which needs no such condition.
 """

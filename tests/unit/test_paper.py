@@ -77,7 +77,7 @@ def fake_runs(table: dict[str, dict[str, float]], experiment: str) -> list[Paper
     ("experiment", "table"), [("paper-step", PAPER_TABLE_2), ("paper-sine", PAPER_TABLE_3)]
 )
 def test_improvement_reproduces_the_papers_averages(experiment, table):
-    """The paper's 'average' is the mean of the per-channel percentages (SPEC.md B§6)."""
+    """The paper's 'average' is the mean of the per-channel percentages (docs/btsmc.md#paper-tables)."""
     runs = fake_runs(table, experiment)
     for baseline in ("pid", "smc"):
         got = improvement(runs, experiment, baseline)

@@ -79,7 +79,7 @@ def test_pure_axis_command_gives_eq12_acceleration(name, axis):
 @pytest.mark.parametrize("name", PLANTS)
 def test_disturbance_is_the_same_physical_push(name):
     """A body torque of 0.1055 N m about x is phi'' = 0.1055 / J_x = 5 rad/s^2 on both plants
-    (SPEC.md Part A.8); a 2.8 N z force is z'' = 2 m/s^2."""
+    (docs/btsmc.md#section-4-experiments); a 2.8 N z force is z'' = 2 m/s^2."""
     dt = 1e-5
     plant = _plant(name, dt)
     w2 = plant.vehicle.hover_speed_rad_s**2

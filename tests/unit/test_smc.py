@@ -1,4 +1,4 @@
-"""The SMC baseline (SPEC.md B§5.3): its nominal drift is the plant's, it holds the step, and a
+"""The SMC baseline (docs/btsmc.md#smc): its nominal drift is the plant's, it holds the step, and a
 boundary layer trades chattering for a small error."""
 
 from __future__ import annotations

@@ -12,7 +12,7 @@ from btsmc.plants import AnalyticPlant
 from btsmc.variants import VariantError, make_variant
 from btsmc.vehicle import DEFAULT_MODEL, load_model, load_vehicle
 
-# Table 1 of the paper (SPEC.md B§1.6): the expected values, not a second source
+# Table 1 of the paper (docs/model.md#table-1-parameters): the expected values, not a second source
 TABLE_1 = {
     "m": 1.4,
     "J": (0.0211, 0.0219, 0.0366),
@@ -63,7 +63,7 @@ def test_rotor_layout_is_plus_with_full_rank_yaw(vehicle):
 
 
 def test_eq13_coefficients_match_spec_table(vehicle):
-    """SPEC.md B§1.4's table, computed from the MJCF."""
+    """The f1..f9, b1..b3 table of docs/model.md#control-affine-form-eq-13-14, computed from the MJCF."""
     c = ModelCoefficients.from_vehicle(vehicle, YawConvention.TORQUE)
     expected = {
         "f1": -0.6966825,
