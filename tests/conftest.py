@@ -1,17 +1,15 @@
-"""Shared fixtures: the bundled vehicle, scenario files written to a temp dir, the CLI."""
+"""Shared fixtures: the bundled vehicle. The helpers the tests import are in tests/helpers.py."""
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from btsmc.vehicle import DEFAULT_MODEL, Vehicle, load_vehicle
+from tests.helpers import AGREEMENT_SINE, ROOT, run_cli
 
-ROOT = Path(__file__).resolve().parent.parent
+__all__ = ["ROOT", "run_cli"]  # still imported from here by tests being edited elsewhere
 
 
 @pytest.fixture(scope="session")
@@ -19,49 +17,36 @@ def vehicle() -> Vehicle:
     return load_vehicle(DEFAULT_MODEL)
 
 
-def run_cli(
-    *args: str, cwd: Path | None = None, timeout: float = 300
-) -> subprocess.CompletedProcess:
-    """Run `python -m btsmc ARGS` in a subprocess, as a user would."""
-    env = {k: v for k, v in os.environ.items() if k != "BTSMC_DEBUG"}
-    return subprocess.run(
-        [sys.executable, "-m", "btsmc", *args],
-        cwd=cwd or ROOT,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-    )
-
-
-SCENARIO_TEMPLATE = """\
-version: 1
-name: {name}
-duration: {duration}
-timestep: {timestep}
-plant: {plant}
-actuation: {actuation}
-controller:
-  type: {controller}
-references:
-  phi:   {{type: step, value: 0.18}}
-  theta: {{type: step, value: 0.10}}
-  psi:   {{type: step, value: 0.15}}
-  z:     {{type: step, value: 0.02}}
-"""
-
-
-def write_scenario(tmp: Path, **kw: object) -> Path:
-    """A step scenario file (the paper's step references) with the given overrides."""
-    values = dict(
-        name="test-step",
-        duration=3.0,
-        timestep=0.001,
-        plant="mujoco",
-        actuation="rotors",
-        controller="pid",
-    )
-    values.update(kw)
-    path = tmp / f"{values['name']}.yaml"
-    path.write_text(SCENARIO_TEMPLATE.format(**values))
+@pytest.fixture(scope="module")
+def agreement_sine_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The plants' agreement sine scenario (`AGREEMENT_SINE`), written once per module."""
+    path = tmp_path_factory.mktemp("agreement") / "sine.yaml"
+    path.write_text(AGREEMENT_SINE)
     return path
+
+
+SLOW_ELSEWHERE = {
+    "tests/unit/test_sweep.py": (
+        "test_same_file_gives_the_same_table_whatever_the_workers",
+        "test_json_lines_and_per_case_mcap",
+    ),
+    "tests/integration/test_sweep_recovery.py": (
+        "test_resume_after_a_killed_sweep_writes_the_clean_table",
+        "test_a_killed_pool_worker_costs_nothing",
+        "test_resume_of_a_changed_sweep_is_refused",
+        "test_a_case_that_kills_its_worker_every_time_becomes_an_error_row",
+    ),
+    "tests/integration/test_sweep_dask.py": (
+        "test_local_cluster_listens_on_loopback_and_survives_a_killed_worker",
+        "test_cluster_address_gives_the_pool_table",
+    ),
+}
+"""Slow tests (more than ~5 s alone) in files being edited on another branch, marked from here
+until `@pytest.mark.slow` can be written on them; the other slow tests carry the decorator."""
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    for item in items:
+        path = item.path.relative_to(ROOT).as_posix()
+        if item.originalname in SLOW_ELSEWHERE.get(path, ()):
+            item.add_marker(pytest.mark.slow)

@@ -5,8 +5,8 @@ parse, compile and read-back done once per model file instead of once per case.
 compiles again: about half of a case's set-up is the base part, the same for every case of a
 sweep. `variant` keeps, per model file, the parsed spec (copied for each case), the base model
 and its vehicle, and makes the same edits in the same order (btsmc/variants.py's own `targets`
-and `_edit_body`, then the motor time constant), so the compiled model and the
-vehicle read back from it are the ones `make_variant` gives (tests/test_batch.py holds the two
+and `_edit_body`, then the motor time constant), so the compiled model and the vehicle read
+back from it are the ones `make_variant` gives (tests/unit/test_batch.py holds the two
 equal). A set of vehicle parameters other than the one written for here goes to `make_variant`.
 """
 
