@@ -1,7 +1,9 @@
 # Sweep throughput benchmark: scenarios/sweeps/paper_step_mass.yaml cut to 2 s per
 # case (200 cases x 20,000 steps at 1e-4 s = 4,000,000 physics steps), BTSMC on the analytic
-# plant as paper_step.yaml flies it. Run it on the pool and on a Dask LocalCluster:
-#   btsmc sweep benchmarks/sweep_paper_step_2s.yaml --out /tmp/sweep-pool
+# plant as paper_step.yaml flies it. Run it batched (the default), on the pool and on a Dask
+# LocalCluster:
+#   btsmc sweep benchmarks/sweep_paper_step_2s.yaml --out /tmp/sweep-batch
+#   btsmc sweep benchmarks/sweep_paper_step_2s.yaml --engine pool --out /tmp/sweep-pool
 #   btsmc sweep benchmarks/sweep_paper_step_2s.yaml --engine dask --out /tmp/sweep-dask
 version: 1
 name: paper-step-mass-2s

@@ -11,7 +11,7 @@ import importlib.util
 import pytest
 
 from btsmc.sweep import load_sweep, run_sweep, write_table
-from tests.conftest import ROOT, run_cli
+from tests.helpers import ROOT, run_cli
 
 distributed = pytest.importorskip("dask.distributed")
 
@@ -45,6 +45,7 @@ def cluster():
         yield c
 
 
+@pytest.mark.slow
 def test_cluster_address_gives_the_pool_table(tmp_path, cluster):
     sweep = tmp_path / "d.yaml"
     sweep.write_text(
@@ -79,6 +80,7 @@ def test_engine_dask_starts_its_own_local_cluster(tmp_path):
     assert [r["status"] for r in on_dask.rows] == ["ok"] * 4
 
 
+@pytest.mark.slow
 def test_local_cluster_listens_on_loopback_and_survives_a_killed_worker(tmp_path):
     """Scheduler, nannies, workers and dashboard bind 127.0.0.1 only; a worker killed with
     SIGKILL mid-sweep costs no case, and the sweep says which cases ran again."""

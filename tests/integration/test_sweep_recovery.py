@@ -15,9 +15,10 @@ import sys
 from pathlib import Path
 
 import psutil
+import pytest
 
 from btsmc.sweep import read_results, read_table
-from tests.conftest import ROOT, run_cli
+from tests.helpers import ROOT, run_cli
 
 CASES = 30
 SWEEP = f"""\
@@ -61,6 +62,7 @@ def pool_workers(proc: subprocess.Popen) -> list[psutil.Process]:
     ]
 
 
+@pytest.mark.slow
 def test_a_killed_pool_worker_costs_nothing(tmp_path):
     sweep = write(tmp_path)
     proc = start(str(sweep), "--jobs", "2", "--out", str(tmp_path / "o"))
@@ -85,6 +87,7 @@ def test_a_killed_pool_worker_costs_nothing(tmp_path):
     assert sorted(read_results(tmp_path / "o" / "results.jsonl")) == list(range(CASES))
 
 
+@pytest.mark.slow
 def test_resume_after_a_killed_sweep_writes_the_clean_table(tmp_path):
     sweep = write(tmp_path)
     clean = run_cli("sweep", str(sweep), "--jobs", "2", "--no-plot", "--out", str(tmp_path / "c"))
@@ -117,6 +120,7 @@ def test_resume_after_a_killed_sweep_writes_the_clean_table(tmp_path):
     assert (tmp_path / "k" / "r.csv").read_bytes() == (tmp_path / "c" / "r.csv").read_bytes()
 
 
+@pytest.mark.slow
 def test_resume_of_a_changed_sweep_is_refused(tmp_path):
     sweep = write(tmp_path, SWEEP.replace(f"samples: {CASES}", "samples: 2"))
     first = run_cli("sweep", str(sweep), "--jobs", "1", "--no-plot", "--out", str(tmp_path / "o"))
@@ -137,6 +141,7 @@ def die_on_case_1(task):  # type: ignore[no-untyped-def]
     return {"case": task.case, "status": "ok", "steps": 0, "message": ""}
 
 
+@pytest.mark.slow
 def test_a_case_that_kills_its_worker_every_time_becomes_an_error_row(tmp_path):
     from btsmc.sweep import load_sweep
     from btsmc.sweep.pool import MAX_ATTEMPTS, run_pool

@@ -18,7 +18,7 @@ from btsmc.sim import simulate
 from btsmc.sweep import build_case, load_sweep, read_table, run_sweep, scenario_with
 from btsmc.variants import make_variant
 from btsmc.vehicle import DEFAULT_MODEL, load_model
-from tests.conftest import ROOT, run_cli
+from tests.helpers import ROOT, run_cli
 
 PID_STEP = ROOT / "scenarios" / "pid_step.yaml"
 SMALL = """\
@@ -33,6 +33,7 @@ def write_sweep(tmp_path: Path, body: str, name: str = "s") -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_same_file_gives_the_same_table_whatever_the_workers(tmp_path):
     sweep = write_sweep(
         tmp_path,
@@ -163,6 +164,7 @@ def load_sweep_spec(extra: dict):  # type: ignore[no-untyped-def]
     return SweepSpec.model_validate({"version": 1, "name": "x", "base": "b.yaml", **extra})
 
 
+@pytest.mark.slow
 def test_json_lines_and_per_case_mcap(tmp_path):
     sweep = write_sweep(tmp_path, "grid:\n  seed: [1, 2]\n")
     out = run_cli(
