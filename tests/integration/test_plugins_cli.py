@@ -80,6 +80,8 @@ def test_a_sweep_flies_both_forms_on_pool_workers(tmp_path: Path) -> None:
     done = run_cli(
         "sweep",
         str(sweep),
+        "--engine",
+        "pool",  # the workers resolve the user types themselves (batch is the default)
         "--jobs",
         "2",
         "--out",
