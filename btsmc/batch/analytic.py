@@ -23,18 +23,14 @@ from btsmc.batch.control import (
     CTRL_BTSMC,
     CTRL_PID,
     CTRL_SMC,
-    command,
+    control_step,
     euler_body_rates,
-    inside,
     lag,
 )
 from btsmc.batch.laws import (
-    M_COUNT,
     MODEL_COLS,
     disturbance,
     healthy,
-    metrics_add,
-    reference,
 )
 
 # plant constants per case: pc[:]
@@ -189,45 +185,15 @@ def advance(
             if disturbed:
                 dist = disturbance(pushes[c], draws[c, n - n0 if noisy else 0], t)
             if n % sub == 0:
-                r0 = reference(refs[c, 0], t)
-                r1 = reference(refs[c, 1], t)
-                r2 = reference(refs[c, 2], t)
-                r3 = reference(refs[c, 3], t)
-                xd = (r0[0], r1[0], r2[0], r3[0])
-                dxd = (r0[1], r1[1], r2[1], r3[1])
-                ddxd = (r0[2], r1[2], r2[2], r3[2])
                 xs = (x[6], x[7], x[8], x[2])
                 dxs = (x[9], x[10], x[11], x[5])
                 sp = (spd[0], spd[1], spd[2], spd[3])
-                u, sat = command(
-                    ctype,
-                    t,
-                    control_dt,
-                    xs,
-                    dxs,
-                    sp,
-                    xd,
-                    dxd,
-                    ddxd,
-                    mix[c],
-                    model[c],
-                    gains[c],
-                    bt_params[c],
-                    bt_memory[c],
-                    integral[c],
-                    wsq,
-                )
-                k = int(acc[c, M_COUNT])
-                metrics_add(acc[c], plan[c], t, xs, xd, u, sat)
-                if keep and k % log_sub == 0:
-                    j = k // log_sub
-                    kept_t[c, j] = t
-                    for i in range(4):
-                        kept_x[c, j, i] = xs[i]
-                        kept_ref[c, j, i] = xd[i]
-                        kept_u[c, j, i] = u[i]
                 pqr = euler_body_rates(x[6], x[7], x[9], x[10], x[11])
-                if not inside(env[c], xs, x[5], pqr, xd):  # the flight envelope: lost
+                if not control_step(
+                    c, t, xs, dxs, sp, x[5], pqr, ctype, control_dt, refs, mix, model, gains,
+                    bt_params, bt_memory, integral, wsq, acc, plan, env, keep, log_sub,
+                    kept_t, kept_x, kept_ref, kept_u,
+                ):  # fmt: skip
                     status[c] = STATUS_LOST
                     break
             w1, w2, w3, w4 = lag(lag_k[c], acting[c], wsq)

@@ -27,7 +27,7 @@ import math
 import numpy as np
 from numba import njit
 
-from btsmc.batch.laws import input_gains, pid_law, smc_law
+from btsmc.batch.laws import M_COUNT, input_gains, metrics_add, pid_law, reference, smc_law
 from btsmc.controllers.base import GIVEN_UP_TOLERANCE
 from btsmc.controllers.btsmc_law import btsmc_law, btsmc_unwind
 
@@ -246,3 +246,72 @@ def inside(
         and abs(pqr[1]) <= rate
         and abs(pqr[2]) <= rate
     )
+
+
+@njit(cache=True)
+def control_step(
+    c: int,
+    t: float,
+    xs: tuple[float, float, float, float],
+    dxs: tuple[float, float, float, float],
+    sp: tuple[float, float, float, float],
+    z_rate: float,
+    pqr: tuple[float, float, float],
+    ctype: int,
+    control_dt: float,
+    refs: np.ndarray,
+    mix: np.ndarray,
+    model: np.ndarray,
+    gains: np.ndarray,
+    bt_params: np.ndarray,
+    bt_memory: np.ndarray,
+    integral: np.ndarray,
+    wsq: np.ndarray,
+    acc: np.ndarray,
+    plan: np.ndarray,
+    env: np.ndarray,
+    keep: bool,
+    log_sub: int,
+    kept_t: np.ndarray,
+    kept_x: np.ndarray,
+    kept_ref: np.ndarray,
+    kept_u: np.ndarray,
+) -> bool:
+    """One control step of case `c` at time t [s], for both plants' kernels, in the loop's order
+    (btsmc/loop.py): the references, the command (controller, mixer into `wsq`, anti-windup),
+    the metrics, the kept sample, then the flight envelope. False: the vehicle is lost."""
+    r0 = reference(refs[c, 0], t)
+    r1 = reference(refs[c, 1], t)
+    r2 = reference(refs[c, 2], t)
+    r3 = reference(refs[c, 3], t)
+    xd = (r0[0], r1[0], r2[0], r3[0])
+    dxd = (r0[1], r1[1], r2[1], r3[1])
+    ddxd = (r0[2], r1[2], r2[2], r3[2])
+    u, sat = command(
+        ctype,
+        t,
+        control_dt,
+        xs,
+        dxs,
+        sp,
+        xd,
+        dxd,
+        ddxd,
+        mix[c],
+        model[c],
+        gains[c],
+        bt_params[c],
+        bt_memory[c],
+        integral[c],
+        wsq,
+    )
+    k = int(acc[c, M_COUNT])
+    metrics_add(acc[c], plan[c], t, xs, xd, u, sat)
+    if keep and k % log_sub == 0:
+        j = k // log_sub
+        kept_t[c, j] = t
+        for i in range(4):
+            kept_x[c, j, i] = xs[i]
+            kept_ref[c, j, i] = xd[i]
+            kept_u[c, j, i] = u[i]
+    return inside(env[c], xs, z_rate, pqr, xd)

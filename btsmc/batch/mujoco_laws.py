@@ -20,8 +20,8 @@ import numpy as np
 from numba import njit
 
 from btsmc.batch.analytic import STATUS_FAILED, STATUS_LOST, STATUS_RUNNING
-from btsmc.batch.control import command, inside, lag
-from btsmc.batch.laws import M_COUNT, disturbance, healthy, metrics_add, reference
+from btsmc.batch.control import control_step, lag
+from btsmc.batch.laws import disturbance, healthy
 
 _TWO_PI = 2.0 * math.pi
 
@@ -135,45 +135,15 @@ def between(
             dist = disturbance(pushes[c], draws[c, draw_row], t)
         wsq = omega_sq[c]
         if n % sub == 0:
-            r0 = reference(refs[c, 0], t)
-            r1 = reference(refs[c, 1], t)
-            r2 = reference(refs[c, 2], t)
-            r3 = reference(refs[c, 3], t)
-            xd = (r0[0], r1[0], r2[0], r3[0])
-            dxd = (r0[1], r1[1], r2[1], r3[1])
-            ddxd = (r0[2], r1[2], r2[2], r3[2])
             xs = (r[R_PHI], r[R_THETA], r[R_PSI], r[R_Z])
             dxs = (r[R_DPHI], r[R_DTHETA], r[R_DPSI], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
-            u, sat = command(
-                ctype,
-                t,
-                control_dt,
-                xs,
-                dxs,
-                sp,
-                xd,
-                dxd,
-                ddxd,
-                mix[c],
-                model[c],
-                gains[c],
-                bt_params[c],
-                bt_memory[c],
-                integral[c],
-                wsq,
-            )
-            k = int(acc[c, M_COUNT])
-            metrics_add(acc[c], plan[c], t, xs, xd, u, sat)
-            if keep and k % log_sub == 0:
-                j = k // log_sub
-                kept_t[c, j] = t
-                for i in range(4):
-                    kept_x[c, j, i] = xs[i]
-                    kept_ref[c, j, i] = xd[i]
-                    kept_u[c, j, i] = u[i]
             pqr = (r[R_P], r[R_Q], r[R_R])
-            if not inside(env[c], xs, r[R_DZ], pqr, xd):  # the flight envelope: lost
+            if not control_step(
+                c, t, xs, dxs, sp, r[R_DZ], pqr, ctype, control_dt, refs, mix, model, gains,
+                bt_params, bt_memory, integral, wsq, acc, plan, env, keep, log_sub,
+                kept_t, kept_x, kept_ref, kept_u,
+            ):  # fmt: skip
                 status[c] = STATUS_LOST
                 running -= 1
                 continue
