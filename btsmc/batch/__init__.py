@@ -26,6 +26,7 @@ _SOURCES = (
     _HERE / "mujoco_laws.py",
     _HERE.parent / "controllers" / "btsmc_law.py",
     _HERE.parent / "controllers" / "base.py",
+    _HERE.parent / "rotations.py",
 )
 _COMPILED = ("laws", "control", "analytic", "mujoco_laws")
 

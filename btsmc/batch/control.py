@@ -30,6 +30,7 @@ from numba import njit
 from btsmc.batch.laws import M_COUNT, input_gains, metrics_add, pid_law, reference, smc_law
 from btsmc.controllers.base import GIVEN_UP_TOLERANCE
 from btsmc.controllers.btsmc_law import btsmc_law, btsmc_unwind
+from btsmc.rotations import body_from_euler_rates
 
 CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
 
@@ -210,18 +211,8 @@ def lag(k: float, acting: np.ndarray, wsq: np.ndarray) -> tuple[float, float, fl
     return (wsq[0], wsq[1], wsq[2], wsq[3])
 
 
-@njit(cache=True)
-def euler_body_rates(
-    phi: float, theta: float, dphi: float, dtheta: float, dpsi: float
-) -> tuple[float, float, float]:
-    """btsmc/rotations.py body_from_euler_rates (Eq. 3)."""
-    sphi, cphi = math.sin(phi), math.cos(phi)
-    stheta, ctheta = math.sin(theta), math.cos(theta)
-    return (
-        dphi - stheta * dpsi,
-        cphi * dtheta + sphi * ctheta * dpsi,
-        -sphi * dtheta + cphi * ctheta * dpsi,
-    )
+euler_body_rates = njit(cache=True)(body_from_euler_rates)
+"""Eq. 3, btsmc/rotations.py's own function compiled for the kernels: (p, q, r) [rad/s]."""
 
 
 @njit(cache=True)
