@@ -1,7 +1,7 @@
 """Speed of the batched engine (btsmc/batch/), as ratios of baselines measured in the same run.
 
 (a) sweep: the pool engine (`btsmc sweep --engine pool`, --jobs workers) against the batch
-    engine (btsmc.batch.engine.run_tasks, --jobs threads) on the same sweep:
+    engine (btsmc.sweep.batch_engine.run_tasks, --jobs threads) on the same sweep:
     benchmarks/sweep_paper_step_2s.yaml (BTSMC, paper_step on the analytic plant, 2 s at 1e-4 s,
     perturbed vehicles) cut to --cases cases. Steps/s of each, run alternately --repeat times;
     the ratio is the median of the adjacent pairs' ratios. The two tables are compared (every
@@ -43,9 +43,9 @@ import yaml
 
 from btsmc.batch.api import make_cases, run_cases
 from btsmc.batch.blocks import run_mujoco
-from btsmc.batch.engine import run_tasks
 from btsmc.batch.pack import pack
 from btsmc.sweep import load_sweep, run_sweep, scenario_with
+from btsmc.sweep.batch_engine import run_tasks
 from btsmc.vehicle import PROJECT_ROOT, load_model
 
 SWEEP = PROJECT_ROOT / "benchmarks" / "sweep_paper_step_2s.yaml"

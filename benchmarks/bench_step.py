@@ -37,8 +37,7 @@ from pathlib import Path
 
 import mujoco
 
-from btsmc.runner import run_scenario
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from btsmc.sweep import scenario_with
 from btsmc.vehicle import PROJECT_ROOT, load_model, vehicle_from_model
 
@@ -67,10 +66,7 @@ def bare_steps_per_s(model_path: Path, timestep_s: float, steps: int) -> float:
 
 def closed_loop_steps_per_s(scenario, log_dir: Path | None) -> float:  # type: ignore[no-untyped-def]
     t0 = time.perf_counter()
-    if log_dir is None:
-        result = simulate(scenario)
-    else:
-        result = run_scenario(scenario, log_dir=log_dir, log=True)
+    result = simulate(scenario, log=log_dir)
     wall = time.perf_counter() - t0
     if result.status != "ok":
         raise SystemExit(f"benchmark run {scenario.name} ended {result.status}: {result.message}")
@@ -85,7 +81,7 @@ def memory_child(args: argparse.Namespace) -> None:
     before = _rss_now_kib()
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        result = run_scenario(scenario, log_dir=Path(tmp), log=not args.no_log)
+        result = simulate(scenario, log=None if args.no_log else Path(tmp))
         wall = time.perf_counter() - t0
         size = sum(p.stat().st_size for p in Path(tmp).iterdir())
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # KiB on Linux

@@ -20,7 +20,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from btsmc.runner import run_scenario
+from btsmc.simulation import simulate
 from btsmc.sweep import scenario_with
 from btsmc.vehicle import PROJECT_ROOT
 
@@ -29,11 +29,11 @@ _LINE = re.compile(r":\d+\)$")
 
 
 def run(seconds: float, plant: str, log: bool) -> None:
-    run_scenario(scenario_with(SCENARIO, {"duration": 0.05, "plant": plant}), log=False)
+    simulate(scenario_with(SCENARIO, {"duration": 0.05, "plant": plant}))
     scenario = scenario_with(SCENARIO, {"duration": seconds, "plant": plant})
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        result = run_scenario(scenario, log_dir=Path(tmp), log=log)
+        result = simulate(scenario, log=Path(tmp) if log else None)
         wall = time.perf_counter() - t0
     print(f"{result.steps} steps in {wall:.2f} s: {result.steps / wall:.0f} steps/s")
 

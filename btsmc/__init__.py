@@ -4,6 +4,15 @@ Adaptive terminal sliding mode control with an RBF network and a barrier-functio
 (Zhu, Long, Yuan, *Mathematics* 2025, 13(8), 1344), PID and SMC baselines, on MuJoCo rigid-body
 physics and on the paper's analytic model (Eq. 12-13). The equations as implemented are in
 docs/model.md (Eq. 1-14) and docs/btsmc.md (Eq. 17-27).
+
+The front door:
+
+    import btsmc
+    result = btsmc.simulate(btsmc.load_scenario("scenarios/pid_step.yaml"))
+    print(result.metrics["rmse"])
+    many = btsmc.simulate_many("scenarios/sweeps/paper_step_mass.yaml")
+
+Everything here is imported on first use, so `import btsmc` stays light.
 """
 
 __version__ = "0.1.0"
@@ -12,6 +21,11 @@ CHANNELS: tuple[str, str, str, str] = ("phi", "theta", "psi", "z")
 """The controlled channels, in this order everywhere (docs/model.md#symbols)."""
 
 _PUBLIC = {
+    "load_scenario": "btsmc.simulation",
+    "simulate": "btsmc.simulation",
+    "simulate_many": "btsmc.many",
+    "RunResult": "btsmc.loop",
+    "BatchResult": "btsmc.batch.api",
     "Controller": "btsmc.controllers.base",
     "ControllerParams": "btsmc.controllers.params",
     "Channels": "btsmc.controllers.params",
@@ -19,8 +33,9 @@ _PUBLIC = {
     "State": "btsmc.state",
     "Reference": "btsmc.state",
 }
-"""the controller contract's names (docs/controllers.md), imported on first use: `from btsmc
-import Controller, ControllerParams, State, Reference`"""
+"""the front door (`load_scenario`, `simulate`, `simulate_many` and their results) and the
+controller contract's names (docs/controllers.md), imported on first use: `from btsmc import
+simulate, Controller, ControllerParams, State, Reference`"""
 
 
 def __getattr__(name: str) -> object:
@@ -34,10 +49,15 @@ def __getattr__(name: str) -> object:
 
 __all__ = [
     "CHANNELS",
+    "BatchResult",
     "Channels",
     "Controller",
     "ControllerParams",
     "ModelCoefficients",
     "Reference",
+    "RunResult",
     "State",
+    "load_scenario",
+    "simulate",
+    "simulate_many",
 ]

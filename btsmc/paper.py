@@ -2,7 +2,7 @@
 
 `run_paper` runs paper-step, paper-step-disturbed, paper-sine and paper-sine-disturbed (the bundled
 scenarios, docs/btsmc.md#section-4-experiments) with PID, SMC and BTSMC: 12 runs, each logged to
-MCAP by `btsmc.runner.run_scenario`. `rmse_table` prints Table 2 (step) or Table 3 (sine) with the
+MCAP by `btsmc.simulate`. `rmse_table` prints Table 2 (step) or Table 3 (sine) with the
 paper's value and our/paper ratio in every cell (docs/btsmc.md#paper-tables); `improvement_lines`
 gives the paper's "average improvement" (the mean of the per-channel percentages,
 docs/btsmc.md#paper-tables); `further_metrics_table` the rest of RunMetrics (max |e|, overshoot,
@@ -18,12 +18,12 @@ from pathlib import Path
 from typing import Any
 
 from btsmc import CHANNELS
+from btsmc.loop import RunResult
 from btsmc.recorders.base import Recorder
 from btsmc.recorders.decimated import DecimatedRecorder
 from btsmc.recorders.memory import MemoryRecorder
-from btsmc.runner import run_scenario
 from btsmc.scenario import Scenario, load_scenario
-from btsmc.sim import RunResult
+from btsmc.simulation import simulate
 from btsmc.vehicle import PROJECT_ROOT
 
 SCENARIO_DIR = PROJECT_ROOT / "scenarios"
@@ -137,11 +137,10 @@ def run_paper(
                 recordings[controller] = memory
             ctx = progress(scenario) if progress is not None else None
             with ctx if ctx is not None else nullcontext() as bar:
-                result = run_scenario(
+                result = simulate(
                     scenario,
-                    log_dir,
-                    log=log,
-                    extra_recorders=extra,
+                    log=(log_dir or True) if log else None,
+                    recorders=extra,
                     progress=bar,
                     should_stop=should_stop,
                 )

@@ -1,14 +1,15 @@
 """Controllers and plants registered by name, in one place.
 
-Modelled on dm_control's suite (`containers.TaggedTasks` and `@SUITE.add`): each built-in
-controller class and plant factory adds itself with a decorator, and everything that needs the
-names (the CLI's choices, scenario validation, `btsmc paper`, the tests) reads them from here.
+Modelled on dm_control's suite (`containers.TaggedTasks`): each built-in controller class and
+plant factory is added under its name by a call to `Registry.add(name)` (which returns a
+decorator, applied at once), and everything that needs the names (the CLI's choices, scenario
+validation, `btsmc paper`, the tests) reads them from here:
 
-    @CONTROLLERS.add("pid")
-    class PIDController(Controller): ...
+    CONTROLLERS.add("pid")(PIDController)          # btsmc/controllers/__init__.py
+    PLANTS.add("analytic")(analytic_plant)         # btsmc/plants/__init__.py (as a decorator)
 
-    @PLANTS.add("analytic")
-    def analytic_plant(model, model_path, timestep_s, actuation, **options) -> Plant: ...
+A controller from outside btsmc is not registered: it is named by an entry point or
+`package.module:ClassName` (btsmc/controllers/discovery.py, docs/controllers.md).
 """
 
 from __future__ import annotations

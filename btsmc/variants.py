@@ -22,13 +22,20 @@ The composite inertia: the frame body carries Table 1 minus the rotor discs (mod
 header), so a target composite J is reached by giving the frame J minus the rotors' share
 (J_composite - J_frame of the file, per axis). Mass: the frame carries the total minus the rotors'
 (negligible) mass; the CoM stays at the frame origin, so a mass change leaves J as it was.
+
+`cached_variant` gives what `make_variant` gives, with the base model's parse, compile and
+read-back done once per model file (about half of a case's set-up, the same for every case of a
+sweep): the parsed spec is copied for each case and edited in the same order, so the compiled
+model and the vehicle read back are the same (tests/unit/test_batch.py holds the two equal).
 """
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import mujoco
@@ -120,6 +127,34 @@ def make_variant(model_path: Path | str, changes: Mapping[str, float]) -> Vehicl
     base = vehicle_from_model(base_model, model_path)
     if not changes:
         return VehicleVariant(base_model, base)
+    return _apply(spec, base_model, base, model_path, changes)
+
+
+@lru_cache(maxsize=8)
+def _base(model_path: str) -> tuple[mujoco.MjSpec, mujoco.MjModel, Vehicle]:
+    spec = mujoco.MjSpec.from_file(model_path)
+    model = spec.compile()
+    return spec, model, vehicle_from_model(model, Path(model_path))
+
+
+def cached_variant(model_path: Path | str, changes: Mapping[str, float]) -> VehicleVariant:
+    """`make_variant(model_path, changes)`, from the cached base (see the module docstring);
+    the model returned is the caller's own (a copy, or a fresh compile)."""
+    model_path = Path(model_path)
+    template, base_model, base = _base(str(model_path))
+    if not changes:
+        return VehicleVariant(copy.copy(base_model), base)
+    return _apply(template.copy(), base_model, base, model_path, changes)
+
+
+def _apply(
+    spec: mujoco.MjSpec,
+    base_model: mujoco.MjModel,
+    base: Vehicle,
+    model_path: Path,
+    changes: Mapping[str, float],
+) -> VehicleVariant:
+    """Edit `spec` (the base model's) with `changes` and compile it."""
     want = targets(base, changes)
     if set(changes) - NON_NEGATIVE:  # the body: mass, inertia, drag
         _edit_body(spec, base_model, base, want)

@@ -22,7 +22,7 @@ from mcap_ros1.decoder import DecoderFactory
 from btsmc.controllers.discovery import ENTRY_POINT_GROUP
 from btsmc.logread import LoggedRun, read_log
 from btsmc.recorders.memory import MemoryRecorder
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from btsmc.state import Reference, State
 from btsmc.sweep import scenario_with
 
@@ -321,7 +321,7 @@ LAW_CASES = {
 def fly_law_case(changes: dict) -> MemoryRecorder:
     """The paper's step with `changes`, flown to the end; its recorded samples."""
     rec = MemoryRecorder()
-    result = simulate(scenario_with(LAW_STEP, changes), [rec])
+    result = simulate(scenario_with(LAW_STEP, changes), recorders=[rec])
     assert result.status == "ok", result.message
     return rec
 

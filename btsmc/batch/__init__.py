@@ -3,7 +3,7 @@
 The analytic plant's whole closed loop is compiled over a block of cases (btsmc/batch/
 analytic.py); the MuJoCo plant runs on `mujoco.batch.Batch` with the compiled controllers
 between its steps (btsmc/batch/mujoco_laws.py). The per-case numbers are those of
-`btsmc.sim.simulate`.
+`btsmc.simulate`.
 
 numba caches each compiled function keyed by its own file only, but the batch's loop links in
 the law of btsmc/controllers/btsmc_law.py (and a constant of btsmc/controllers/base.py) and
@@ -62,9 +62,6 @@ def _fresh_cache() -> None:
 
 _fresh_cache()
 
-from btsmc.batch.api import BatchResult, run_batch, run_sweep_file  # noqa: E402
-from btsmc.batch.engine import register  # noqa: E402
+from btsmc.batch.api import BatchResult, run_batch  # noqa: E402
 
-register()  # the sweep engine `batch`, where the sweep package has an engine registry
-
-__all__ = ["BatchResult", "run_batch", "run_sweep_file"]
+__all__ = ["BatchResult", "run_batch"]

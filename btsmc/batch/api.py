@@ -1,10 +1,10 @@
-"""Run many scenarios in batches, from Python (notebooks) or from a sweep file.
+"""Run many scenarios in batches (the front door is `btsmc.simulate_many`, btsmc/many.py).
 
     from btsmc.batch import run_batch
     from btsmc.scenario import load_scenario
     base = load_scenario("scenarios/paper_step.yaml")
     result = run_batch([base] * 8, threads=2)
-    result.results[0].metrics["rmse"]["phi"]      # as btsmc.sim.simulate's RunResult
+    result.results[0].metrics["rmse"]["phi"]      # as btsmc.simulate's RunResult
     result.samples[0]["x"]                         # (samples, 4): phi, theta, psi [rad], z [m]
 
 Cases are grouped by plant, controller, time step, duration, control and log periods (and the
@@ -29,20 +29,21 @@ from btsmc.batch.blocks import KEEP_FIELDS, BlockRun, run_analytic, run_mujoco
 from btsmc.batch.features import unknown_features
 from btsmc.batch.laws import M_COUNT
 from btsmc.batch.pack import CONTROLLER_CODES, Case, group_key, metrics_of, pack
+from btsmc.loop import RunResult
 from btsmc.scenario import Scenario
-from btsmc.sim import RunResult
 from btsmc.vehicle import Vehicle
 
 BLOCK_SIZE = 1024
 """the most cases stepped together (memory: about 1 MB per 1,000 analytic cases, plus 32 MB
 per noise disturbance for the block's draws; see docs/batch.md)"""
 
-PLANTS = ("analytic", "mujoco")
+BATCHED_PLANTS = ("analytic", "mujoco")
+"""the plants (btsmc.registry.PLANTS names) the batch has a compiled version of"""
 
 
 @dataclass
 class BatchResult:
-    """Per case, in the order given: `results` (btsmc.sim.RunResult, as `simulate` returns
+    """Per case, in the order given: `results` (btsmc.loop.RunResult, as `simulate` returns
     them; wall_s is the case's share of its block's time) and `samples` ({name: array} of the
     kept fields at the scenario's log rate: t (n,) [s], x (n, 4) = phi, theta, psi [rad], z [m],
     ref (n, 4) likewise, u (n, 4) = u1..u4). `params`: the sweep's varied values per case
@@ -73,13 +74,19 @@ class BatchResult:
 
 def supported(scenario: Scenario) -> str | None:
     """Why the batch cannot fly `scenario`, or None when it can."""
+    return unbatched_reason(scenario.plant, scenario.controller)
+
+
+def unbatched_reason(plant: str, controller: str | None) -> str | None:
+    """Why the batch cannot fly `plant` with `controller` (names, as a scenario gives them), or
+    None when it can."""
     unknown = unknown_features()
     if unknown:
         return f"the batch does not implement {', '.join(unknown)} yet"
-    if scenario.plant not in PLANTS:
-        return f"plant {scenario.plant!r} has no batched version"
-    if scenario.controller not in CONTROLLER_CODES:
-        return f"controller {scenario.controller!r} has no compiled law"
+    if plant not in BATCHED_PLANTS:
+        return f"plant {plant!r} has no batched version"
+    if controller not in CONTROLLER_CODES:
+        return f"controller {controller!r} has no compiled law"
     return None
 
 
@@ -116,7 +123,7 @@ def make_cases(
 def _simulate(case: Case) -> RunResult:
     """The case on the per-case loop (on a copy of its model: the MuJoCo plant edits the model
     it flies, and cases may share one)."""
-    from btsmc.sim import simulate
+    from btsmc.simulation import simulate
 
     model = copy.copy(case.model) if case.model is not None else None
     return simulate(case.scenario, model=model, controller_vehicle=case.controller_vehicle)
@@ -243,25 +250,10 @@ def run_batch(
     the controllers' nominal model is built from, one or one per scenario (default: each plant's
     own). threads: numba/MuJoCo threads (default: all cores). keep: the sampled fields to return
     (t, x, ref, u; () for metrics only, which saves memory: 104 bytes per sample per case).
-    The metrics equal `btsmc.sim.simulate`'s for the same scenario, model and controller
+    The metrics equal `btsmc.simulate`'s for the same scenario, model and controller
     vehicle (docs/batch.md says within what).
     """
     cases = make_cases(scenarios, models, controller_vehicle)
     return run_cases(
         cases, threads=threads, keep=keep, block_size=block_size, should_stop=should_stop
     )
-
-
-def run_sweep_file(
-    path: str | Path, *, threads: int | None = None, keep: Sequence[str] = ()
-) -> BatchResult:
-    """Every case of a sweep file (docs/scenarios.md "Sweep files"), in case order, in batches;
-    `params[i]` holds case i's varied values. Metrics only by default (keep as in run_batch)."""
-    from btsmc.batch.engine import task_case
-    from btsmc.sweep import load_sweep
-
-    sweep = load_sweep(path)
-    cases = [task_case(t) for t in sweep.tasks]
-    result = run_cases(cases, threads=threads, keep=keep)
-    result.params = [dict(t.values) for t in sweep.tasks[: len(result.results)]]
-    return result

@@ -9,7 +9,7 @@ so that a signal means the same thing everywhere. The pattern (as in btsmc/cli/r
         for scenario in scenarios:
             if stop.requested():
                 break                      # do not start another run
-            result = run_scenario(scenario, ..., should_stop=stop)
+            result = simulate(scenario, ..., should_stop=stop)
             ...print its JSON line / table row now, so a completed run is already reported...
             if result.status == "interrupted":
                 break
@@ -17,8 +17,8 @@ so that a signal means the same thing everywhere. The pattern (as in btsmc/cli/r
         signals.report(stop)               # one line on stderr
         return stop.exit_code              # 130 for SIGINT, 143 for SIGTERM
 
-`stop` is callable (`stop()` is `stop.requested()`), so it can be handed to `simulate` /
-`run_scenario` as `should_stop`; the loop checks it every CHUNK_STEPS physics steps, ends the
+`stop` is callable (`stop()` is `stop.requested()`), so it can be handed to `btsmc.simulate`
+as `should_stop`; the loop checks it every CHUNK_STEPS physics steps, ends the
 run with status 'interrupted' and closes its recorders (the MCAP log stays valid), and the log's
 summary carries `stop.exit_code`. A second signal of the same kind while stopping acts as the
 default would (SIGINT raises KeyboardInterrupt, SIGTERM raises `Terminated`), for a user who

@@ -3,7 +3,7 @@
 - core: `compare` (both plants in closed loop, each run's commands replayed on the other),
   `Comparison`, `divergence`
 - replay: the open-loop replay of a recorded command sequence
-- effects: each modelling difference on its own, and `study` (the whole command)
+- effects: each modelling difference on its own; study: `study` (the whole command)
 - amplitude: the attitude-amplitude sweep
 - log, layout, figures, text: the MCAP log, its Foxglove layout, the PNGs, the readable report
 
@@ -24,9 +24,9 @@ from btsmc.compare.amplitude import (
     with_attitude_amplitude,
 )
 from btsmc.compare.core import (
+    COMPARED_PLANTS,
     DEFAULT_THRESHOLD,
     DIVERGENCE_CHANNELS,
-    PLANTS,
     Comparison,
     OpenLoop,
     compare,
@@ -41,18 +41,18 @@ from btsmc.compare.effects import (
     measure_effects,
     rotor_limits,
     rotor_spin_closed_loop,
-    study,
 )
 from btsmc.compare.log import CompareLog, compare_log_name
 from btsmc.compare.replay import Replay, ReplayRecorder, every_control_step, replay
+from btsmc.compare.study import study
 
 __all__ = [
+    "COMPARED_PLANTS",
     "DEFAULT_AMPLITUDES",
     "DEFAULT_LIMIT",
     "DEFAULT_THRESHOLD",
     "DIVERGENCE_CHANNELS",
     "EFFECTS",
-    "PLANTS",
     "CompareLog",
     "Comparison",
     "Effect",

@@ -22,22 +22,23 @@ import numpy as np
 
 from btsmc import CHANNELS
 from btsmc.compare.replay import ReplayRecorder, every_control_step, replay
+from btsmc.loop import RunResult
 from btsmc.plants import make_plant
 from btsmc.recorders.base import Recorder
 from btsmc.scenario import Scenario
-from btsmc.sim import RunResult, simulate
+from btsmc.simulation import simulate
 
 DIVERGENCE_CHANNELS = ("phi", "theta", "psi", "z", "x", "y")
 """Compared outputs: the controlled channels [rad, rad, rad, m] and the uncontrolled x, y [m]."""
 DEFAULT_THRESHOLD = 0.01
 """|difference| whose first crossing is reported [rad on angles, m on z, x, y]"""
-PLANTS = ("mujoco", "analytic")
+COMPARED_PLANTS = ("mujoco", "analytic")
 """the two compared plants, in the order they run (and appear in the compare log)"""
 
 
 def other_plant(name: str) -> str:
     """'analytic' for 'mujoco' and the other way round."""
-    return PLANTS[1] if name == PLANTS[0] else PLANTS[0]
+    return COMPARED_PLANTS[1] if name == COMPARED_PLANTS[0] else COMPARED_PLANTS[0]
 
 
 # --- divergence --------------------------------------------------------------------------------
@@ -128,13 +129,13 @@ class Comparison:
     logs: list[str] = field(default_factory=list)
     extra: dict[str, Any] = field(default_factory=dict)
     stopped: str = ""
-    """where a study (btsmc.compare.effects.study) was stopped: 'comparison', 'effects' or ''"""
+    """where a study (btsmc.compare.study.study) was stopped: 'comparison', 'effects' or ''"""
 
     @property
     def status(self) -> str:
         states = {r.status for r in self.closed_loop.values()}
         states |= {o.status for o in self.open_loop.values() if o.status == "interrupted"}
-        if len(self.closed_loop) < len(PLANTS):
+        if len(self.closed_loop) < len(COMPARED_PLANTS):
             states.add("interrupted")
         for worst in ("interrupted", "failed", "lost"):  # a lost vehicle: btsmc/envelope.py
             if worst in states:
@@ -208,17 +209,19 @@ def compare(
     base = every_control_step(scenario)
     closed: dict[str, RunResult] = {}
     recordings: dict[str, ReplayRecorder] = {}
-    for i, name in enumerate(PLANTS):
+    for i, name in enumerate(COMPARED_PLANTS):
         s = base.with_overrides(plant=name)
         rec = ReplayRecorder()
         extra = list(log_recorders(name)) if log_recorders is not None else []
         counted = _offset(progress, i * base.n_steps) if progress is not None else None
-        closed[name] = simulate(s, [rec, *extra], progress=counted, should_stop=should_stop)
+        closed[name] = simulate(
+            s, recorders=[rec, *extra], progress=counted, should_stop=should_stop
+        )
         recordings[name] = rec
         if closed[name].status == "interrupted":
             break
     open_loop = {}
-    for target in PLANTS if len(closed) == len(PLANTS) else ():
+    for target in COMPARED_PLANTS if len(closed) == len(COMPARED_PLANTS) else ():
         source = other_plant(target)
         rec = recordings[source]
         plant = make_plant(base, name=target)

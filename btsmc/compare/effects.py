@@ -3,24 +3,22 @@
 The same recorded command sequence is replayed on plant variants that differ by one modelling
 choice each (AnalyticPlant's gyro_sign, friction, euler_as_body_rates; MujocoPlant's
 spin_rotors); the rotor limits and the spinning rotors are measured in closed loop as well
-(docs/analytic-vs-mujoco.md). `study` is the whole of `btsmc compare FILE`: the comparison with
-its MCAP log, the effects when asked, and the figures.
+(docs/analytic-vs-mujoco.md). btsmc/compare/study.py's `study` puts them together with the
+comparison and the figures (`btsmc compare FILE`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from btsmc.compare.core import (
+    COMPARED_PLANTS,
     DEFAULT_THRESHOLD,
-    PLANTS,
     Comparison,
-    compare,
     divergence,
     finite,
     rmse_relative_difference,
@@ -29,7 +27,7 @@ from btsmc.compare.replay import Replay, ReplayRecorder, every_control_step, rep
 from btsmc.plants import make_plant
 from btsmc.recorders.memory import MemoryRecorder
 from btsmc.scenario import Scenario
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from btsmc.vehicle import SPIN_ACTUATORS, load_model
 
 
@@ -161,10 +159,12 @@ def rotor_limits(
     scenario = comp.scenario
     other = "ideal" if scenario.actuation == "rotors" else "rotors"
     out: dict[str, dict[str, Any]] = {}
-    for name in PLANTS:
+    for name in COMPARED_PLANTS:
         rec = ReplayRecorder()
         run = simulate(
-            scenario.with_overrides(plant=name, actuation=other), [rec], should_stop=should_stop
+            scenario.with_overrides(plant=name, actuation=other),
+            recorders=[rec],
+            should_stop=should_stop,
         )
         runs = {
             scenario.actuation: (comp.closed_loop[name], comp.recordings[name]),
@@ -206,63 +206,3 @@ def rotor_spin_closed_loop(
         "rmse_analytic": analytic["rmse"],
         "rmse_relative_difference_at_rest": finite(rmse_relative_difference(analytic, run.metrics)),
     }
-
-
-# --- the whole study ---------------------------------------------------------------------------
-
-
-def study(
-    scenario: Scenario,
-    *,
-    log: bool = True,
-    log_dir: Path | None = None,
-    threshold: float = DEFAULT_THRESHOLD,
-    effects: bool = False,
-    figures: Path | None = None,
-    progress: Callable[[int], None] | None = None,
-    should_stop: Callable[[], bool] | None = None,
-) -> Comparison:
-    """`btsmc compare FILE`: compare `scenario` on both plants with both closed-loop runs in one
-    MCAP log (btsmc/compare/log.py; under `log_dir`, default the scenario's; none if not `log`),
-    then, if `effects`, measure each effect on MuJoCo's commands, the rotor limits and the
-    spinning rotors (`extra['effects']`, `['rotor_limits']`, `['rotor_spin_closed_loop']`),
-    then write the figures into `figures` if given (`extra['figures']`).
-
-    `progress(n)`: as for `compare`. The study stops early, with what it has, when the comparison is interrupted or
-    `should_stop()` holds after it (no effects then), or after the effects (no figures then).
-    """
-    from btsmc.compare.log import CompareLog
-
-    compare_log = CompareLog(scenario, log_dir) if log else None
-    try:
-        comp = compare(
-            scenario,
-            log_recorders=compare_log.recorders if compare_log is not None else None,
-            threshold=threshold,
-            progress=progress,
-            should_stop=should_stop,
-        )
-    finally:
-        if compare_log is not None:
-            compare_log.close()
-    if compare_log is not None:
-        comp.logs = compare_log.paths()
-        comp.log = comp.logs[0] if comp.logs else None
-    if comp.status == "interrupted" or (should_stop is not None and should_stop()):
-        comp.stopped = "comparison"
-        return comp
-    results: list[EffectResult] = []
-    if effects:
-        omega_sq = comp.recordings["mujoco"].omega_sq
-        results = measure_effects(scenario, omega_sq, threshold, should_stop=should_stop)
-        comp.extra["effects"] = {r.effect.key: r.as_json() for r in results}
-        comp.extra["rotor_limits"] = rotor_limits(comp, should_stop)
-        comp.extra["rotor_spin_closed_loop"] = rotor_spin_closed_loop(comp, should_stop)
-        if should_stop is not None and should_stop():
-            comp.stopped = "effects"
-            return comp
-    if figures is not None:
-        from btsmc.compare.figures import comparison_figures
-
-        comp.extra["figures"] = [str(p) for p in comparison_figures(comp, results, figures)]
-    return comp

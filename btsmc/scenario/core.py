@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import copy
 import math
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import yaml
 
@@ -31,6 +32,11 @@ class Scenario:
     `text` the file's text (or, for a derived scenario, the YAML of `data`), `controller_params`
     the controller's validated parameters.
     """
+
+    from_document: ClassVar[Callable[..., Scenario] | None] = None
+    """how `derive` validates a changed mapping again, as a file is validated:
+    btsmc/scenario/load.py's `scenario_from_document(doc, file, path, text)`, set when that
+    module loads (it builds Scenarios, so this module does not import it)"""
 
     def __init__(
         self,
@@ -65,8 +71,11 @@ class Scenario:
                 set_path(data, key, value)
         if data == self.data:
             return self
-        from btsmc.scenario.load import scenario_from_document
         from btsmc.yaml_source import YamlDocument
+
+        validate = type(self).from_document
+        if validate is None:  # only if btsmc.scenario.load was never imported
+            raise RuntimeError("Scenario.derive needs btsmc.scenario.load")
 
         origin = str(self.path) if self.path is not None else self.name
         said = ", ".join(f"{k}={v!r}" for k, v in changes.items())
@@ -74,7 +83,7 @@ class Scenario:
         earlier = [ln for ln in self.text.splitlines() if ln.startswith("# derived from ")]
         header = "".join(f"{ln}\n" for ln in earlier) + f"# derived from {origin}: {said}\n"
         text = header + yaml.safe_dump(data, sort_keys=False)
-        return scenario_from_document(YamlDocument(data), origin, self.path, text)
+        return validate(YamlDocument(data), origin, self.path, text)
 
     def with_overrides(
         self,

@@ -147,6 +147,9 @@ def log_dir_problem(path: Path) -> str | None:
     return None
 
 
+Scenario.from_document = staticmethod(scenario_from_document)  # what Scenario.derive validates with
+
+
 def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
     def fail(field: tuple, message: str) -> None:
         raise ScenarioError(file, message, doc.line_of(field), dotted(list(field)))

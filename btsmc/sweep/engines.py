@@ -53,7 +53,7 @@ class Engine(Protocol):
 
 EngineFactory = Callable[..., Engine]
 ENGINES: Registry[EngineFactory] = Registry("engine")
-PLUGINS = {"batch": "btsmc.batch"}
+PLUGINS = {"batch": "btsmc.sweep.batch_engine"}
 """engine name -> the module that registers it (imported on first use)"""
 
 
@@ -140,8 +140,9 @@ class DaskEngine:
         self.retried: dict[int, int] = {}
         self.dashboard: str | None = None
 
-    def _start(self) -> tuple[Any, Any]:
-        """The client, and the local cluster it runs on (None for an existing scheduler)."""
+    def start(self) -> tuple[Any, Any]:
+        """Connect: the client, and the local cluster it runs on (None for an existing
+        scheduler); the caller closes both (the batch engine's Dask path uses it too)."""
         import dask
         from dask.distributed import Client, LocalCluster
 
@@ -177,7 +178,7 @@ class DaskEngine:
     def run(self, tasks: Sequence[CaseTask], on_result: OnResult, should_stop: ShouldStop) -> None:
         from dask.distributed import as_completed
 
-        client, local = self._start()
+        client, local = self.start()
         try:
             self.workers = len(client.scheduler_info()["workers"])
             futures = client.map(run_case, list(tasks), pure=False)
@@ -186,12 +187,12 @@ class DaskEngine:
                 try:
                     row = fut.result()
                 except Exception as exc:  # KilledWorker: its workers died running it
-                    row = error_row(task_of[fut.key], _dask_failure(exc))
+                    row = error_row(task_of[fut.key], dask_failure(exc))
                 on_result(row)
                 if should_stop():
                     client.cancel(futures)
                     break
-            self.retried = _suspicious(client, task_of)
+            self.retried = suspicious(client, task_of)
             for case, n in sorted(self.retried.items()):
                 self.notice(f"case {case}: was on a dask worker that died ({n}x); it ran again")
         finally:
@@ -207,14 +208,15 @@ def _has_dashboard(local: Any) -> bool:
         return False
 
 
-def _dask_failure(exc: BaseException) -> str:
+def dask_failure(exc: BaseException) -> str:
+    """The error row's message for a Dask task that raised (KilledWorker: its workers died)."""
     name = type(exc).__name__
     if name == "KilledWorker":
         return f"worker process died {MAX_ATTEMPTS} times (KilledWorker)"
     return f"{name}: {exc}".splitlines()[0]
 
 
-def _suspicious(client: Any, task_of: dict[Any, CaseTask]) -> dict[int, int]:
+def suspicious(client: Any, task_of: dict[Any, CaseTask]) -> dict[int, int]:
     """case id -> how many workers died running it, as the scheduler counted them."""
 
     def count(dask_scheduler: Any, keys: list[Any]) -> dict[Any, int]:

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from btsmc.sweep.cases import CaseTask, case_scenario
-from btsmc.variants import make_variant
+from btsmc.variants import VehicleVariant, cached_variant, make_variant
 
 if TYPE_CHECKING:
     from btsmc.loop import RunResult
@@ -23,6 +23,23 @@ if TYPE_CHECKING:
 @lru_cache(maxsize=8)
 def _nominal_vehicle(model_path: str) -> Any:
     return make_variant(model_path, {}).vehicle
+
+
+def case_scenario_of(task: CaseTask) -> Scenario:
+    """The task's scenario, validated (btsmc.sweep.cases.case_scenario)."""
+    return case_scenario(task.scenario_data, task.label, Path(task.base_path))
+
+
+def case_parts(task: CaseTask) -> tuple[Scenario, VehicleVariant, Vehicle | None]:
+    """What a case flies, on every engine: its scenario, its vehicle variant (the compiled
+    model and the vehicle read back from it), and the nominal vehicle its controller is built
+    from (None: the variant's own, `controller_model: actual`)."""
+    scenario = case_scenario_of(task)
+    variant = cached_variant(scenario.model_path, task.vehicle)
+    nominal = (
+        _nominal_vehicle(str(scenario.model_path)) if task.controller_model == "nominal" else None
+    )
+    return scenario, variant, nominal
 
 
 def error_row(task: CaseTask, message: str) -> dict[str, Any]:
@@ -56,13 +73,9 @@ def run_case(task: CaseTask) -> dict[str, Any]:
 
 
 def _run_case(task: CaseTask) -> dict[str, Any]:
-    from btsmc.sim import simulate
+    from btsmc.simulation import simulate
 
-    scenario = case_scenario(task.scenario_data, task.label, Path(task.base_path))
-    variant = make_variant(scenario.model_path, task.vehicle)
-    nominal = (
-        _nominal_vehicle(str(scenario.model_path)) if task.controller_model == "nominal" else None
-    )
+    scenario, variant, nominal = case_parts(task)
     recorders = []
     log = None
     if task.mcap_dir is not None:
@@ -72,7 +85,9 @@ def _run_case(task: CaseTask) -> dict[str, Any]:
         log_path.parent.mkdir(parents=True, exist_ok=True)
         recorders.append(McapRecorder(log_path, compression=scenario.log_compression))
         log = str(log_path)
-    result = simulate(scenario, recorders, model=variant.model, controller_vehicle=nominal)
+    result = simulate(
+        scenario, recorders=recorders, model=variant.model, controller_vehicle=nominal
+    )
     result.log = str(recorders[0].path) if recorders else log  # the name taken (maybe '-1')
     return case_row(task, scenario, variant.vehicle, result)
 

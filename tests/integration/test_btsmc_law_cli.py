@@ -21,14 +21,14 @@ _CHILD = textwrap.dedent(
     import numpy as np
     from btsmc.controllers import btsmc_law
     from btsmc.recorders.memory import MemoryRecorder
-    from btsmc.sim import simulate
+    from btsmc.simulation import simulate
     from btsmc.sweep import scenario_with
     assert not hasattr(btsmc_law.btsmc_law, "signatures"), "NUMBA_DISABLE_JIT did not apply"
     cases = json.loads(sys.argv[1])
     out = {}
     for name, changes in cases.items():
         rec = MemoryRecorder()
-        simulate(scenario_with(sys.argv[2], changes), [rec])
+        simulate(scenario_with(sys.argv[2], changes), recorders=[rec])
         out[name + ".diag"] = rec.diagnostics
         out[name + ".u"] = rec.u_cmd
     np.savez(sys.argv[3], **out)

@@ -1,4 +1,4 @@
-"""The batched engine (btsmc/batch/) against the per-case loop (btsmc.sim.simulate): the same
+"""The batched engine (btsmc/batch/) against the per-case loop (btsmc.simulate): the same
 metrics, status and steps for every controller, both actuations and both plants, with
 disturbances (noise included) and perturbed vehicles; the sweep engine's rows equal the pool's."""
 
@@ -11,10 +11,10 @@ import pytest
 import yaml
 
 from btsmc.batch import run_batch
-from btsmc.batch.engine import run_tasks, unsupported
 from btsmc.recorders.memory import MemoryRecorder
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from btsmc.sweep import CaseTask, load_sweep, run_case, scenario_with
+from btsmc.sweep.batch_engine import run_tasks, unsupported
 from btsmc.variants import make_variant
 from btsmc.vehicle import DEFAULT_MODEL, PROJECT_ROOT
 
@@ -179,7 +179,7 @@ def test_kept_samples_are_the_metrics_samples() -> None:
     assert (n_control - 1) % sc.log_substeps == 0
     assert abs(s["x"][-1, 3] - s["ref"][-1, 3]) == final["z"]
     rec = MemoryRecorder()  # the per-case loop's log holds the same samples
-    simulate(sc, [rec])
+    simulate(sc, recorders=[rec])
     assert (s["t"] == rec.t).all() and (s["x"] == rec.x).all()
     assert (s["ref"] == rec.ref).all() and (s["u"] == rec.u_cmd).all()
 
@@ -318,7 +318,7 @@ def test_an_unknown_feature_sends_every_case_to_the_per_case_loop(monkeypatch) -
 def test_cached_variants_are_make_variant(changes: dict) -> None:
     import numpy as np
 
-    from btsmc.batch.variants import variant
+    from btsmc.variants import cached_variant as variant
 
     for _ in range(2):  # the second from the cache
         got, want = variant(DEFAULT_MODEL, changes), make_variant(DEFAULT_MODEL, changes)

@@ -20,7 +20,7 @@ from btsmc.controllers.btsmc import DIAGNOSTICS_PER_CHANNEL, BTSMCParams
 from btsmc.controllers.btsmc_law import barrier_gain
 from btsmc.recorders.memory import MemoryRecorder
 from btsmc.scenario import ScenarioError, load_scenario
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from btsmc.state import Reference, State
 from tests.helpers import SCENARIOS
 
@@ -58,7 +58,7 @@ def test_zeta_is_the_time_derivative_of_the_terminal_term(tmp_path, beta):
     """Eq. 20: s' = a e' + zeta + e'', i.e. zeta = d/dt (s - a e - e') along the trajectory."""
     scenario = load_scenario(write(tmp_path, f"beta: {beta}", duration=0.6, timestep=0.0002))
     rec = MemoryRecorder()
-    assert simulate(scenario, [rec]).status == "ok"
+    assert simulate(scenario, recorders=[rec]).status == "ok"
     h = rec.t[1] - rec.t[0]
     a = 50.0
     checked = 0
@@ -102,7 +102,7 @@ def test_adaptation_shrinks_a_known_f_mismatch(tmp_path):
     )
     scenario = load_scenario(write(tmp_path, params, zero, duration=3.0, timestep=0.001))
     rec = MemoryRecorder()
-    assert simulate(scenario, [rec]).status == "ok"
+    assert simulate(scenario, recorders=[rec]).status == "ok"
     f_true = -9.81 - 4.774286e-4 * rec.x_rate[:, 3]  # f_z of Eq. 14 with f9 of Table 1
     mismatch = np.abs(diag(rec, "z", "f_hat") - f_true)
     assert mismatch[0] == pytest.approx(9.81, rel=1e-3)  # W_hat(0) = 0
@@ -122,6 +122,7 @@ def test_barrier_gain_stays_finite_outside_its_domain(vehicle):
         assert math.isfinite(value) and value == pytest.approx(cap)
     # inside the controller: after t_a, a state far outside |s| < mu
     ctrl = make_controller("btsmc", BTSMCParams(), vehicle, 0.001)
+    ctrl.reset()
     ref = Reference((0.0,) * 4, (0.0,) * 4, (0.0,) * 4)
     ctrl(2.0, state(), ref)  # e = 0, 2 b exp(-8) < mu/2: t_a is set on every channel
     n = len(DIAGNOSTICS_PER_CHANNEL)
@@ -162,7 +163,7 @@ def test_btsmc_holds_the_step_on_both_plants(plant):
     spec = scenario.spec.model_copy(update={"duration": 2.5, "timestep": 0.0005})
     scenario = type(scenario)(spec, scenario.path, scenario.text, scenario.controller_params)
     rec = MemoryRecorder()
-    result = simulate(scenario, [rec])
+    result = simulate(scenario, recorders=[rec])
     assert result.status == "ok" and result.steps == 5000
     final = result.metrics["final_abs_error"]
     assert max(final[c] for c in ("phi", "theta", "psi")) < 2e-3  # rad, from 0.1-0.18 rad

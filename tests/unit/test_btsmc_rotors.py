@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from btsmc.paper import shortened
 from btsmc.scenario import load_scenario
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from tests.helpers import ROOT
 
 

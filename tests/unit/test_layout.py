@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from btsmc import CHANNELS
-from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
+from btsmc.simulation import simulate
 from tests.helpers import ROOT, btsmc_scenario, first_messages, plot_paths, resolve_plot_path
 
 LAYOUT = ROOT / "foxglove" / "layout.json"
@@ -67,7 +67,7 @@ def test_layout_plots_tracking_diagnostics_and_inputs(layout: dict) -> None:
 def test_every_plot_path_resolves_against_a_real_log(layout: dict, tmp_path: Path) -> None:
     """Write a BTSMC log on MuJoCo, decode each topic's first message with the mcap library's
     ROS 1 decoder, and follow every plot path of the layout down to a number."""
-    result = run_scenario(load_scenario(btsmc_scenario(tmp_path, duration=0.15)), tmp_path)
+    result = simulate(load_scenario(btsmc_scenario(tmp_path, duration=0.15)), log=tmp_path)
     first = first_messages(result.log)
     paths = plot_paths(layout)
     assert len(paths) == 36

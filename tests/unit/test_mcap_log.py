@@ -21,9 +21,8 @@ from btsmc import CHANNELS
 from btsmc.logread import read_log, run_prefixes
 from btsmc.recorders.mcap import SCENE_PERIOD_S, SCENE_RATE_HZ, McapLog, git_commit, partial_path
 from btsmc.recorders.memory import MemoryRecorder
-from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from tests.helpers import SINE_BTSMC, btsmc_scenario, topic_counts, write_scenario
 
 
@@ -33,7 +32,7 @@ def btsmc_run(tmp_path_factory: pytest.TempPathFactory):
     tmp = tmp_path_factory.mktemp("btsmc_log")
     scenario = load_scenario(btsmc_scenario(tmp))
     memory = MemoryRecorder()
-    result = run_scenario(scenario, tmp / "logs", extra_recorders=[memory])
+    result = simulate(scenario, log=tmp / "logs", recorders=[memory])
     return scenario, result, memory, Path(result.log)
 
 
@@ -69,7 +68,7 @@ def test_log_compression_is_the_scenario_s_and_reads_back_the_same(
     text = SINE_BTSMC.format(name="log-btsmc", duration=0.2) + f"log: {{compression: {kind}}}\n"
     path = tmp_path / "compressed.yaml"
     path.write_text(text)
-    result = run_scenario(load_scenario(path), tmp_path / "logs")
+    result = simulate(load_scenario(path), log=tmp_path / "logs")
     with open(result.log, "rb") as f:
         summary = make_reader(f).get_summary()
     assert summary.chunk_indexes and all(ci.compression == kind for ci in summary.chunk_indexes)
@@ -183,7 +182,7 @@ def test_json_schema_channels_carry_a_title(btsmc_run) -> None:
 def test_log_rate_lowers_the_numeric_rate(tmp_path: Path) -> None:
     path = write_scenario(tmp_path, name="rate", duration=3.0, timestep=0.001)
     path.write_text(path.read_text() + "log:\n  rate: 100\n")
-    result = run_scenario(load_scenario(path), tmp_path / "logs")
+    result = simulate(load_scenario(path), log=tmp_path / "logs")
     counts = topic_counts(Path(result.log))
     assert counts["/quad/tracking"] == 300  # 3000 steps / 10
     assert counts["/tf"] == counts["/quad/body"] == 150  # every 2nd sample: 50 Hz <= 60 Hz
@@ -196,19 +195,19 @@ def test_log_rate_lowers_the_numeric_rate(tmp_path: Path) -> None:
 def test_names_never_collide_and_no_log_writes_nothing(tmp_path: Path) -> None:
     scenario = load_scenario(write_scenario(tmp_path, name="twice", duration=0.05))
     logs = tmp_path / "logs"
-    first = run_scenario(scenario, logs)
-    second = run_scenario(scenario, logs)
+    first = simulate(scenario, log=logs)
+    second = simulate(scenario, log=logs)
     assert first.log != second.log and Path(first.log).is_file() and Path(second.log).is_file()
     quiet = tmp_path / "quiet"
-    assert run_scenario(scenario, quiet, log=False).log is None
+    assert simulate(scenario).log is None
     assert not quiet.exists()
 
 
 def test_two_runs_in_one_file_under_prefixes(tmp_path: Path) -> None:
     scenario = load_scenario(write_scenario(tmp_path, name="pair", duration=0.1))
     with McapLog(tmp_path / "pair.mcap") as log:
-        simulate(scenario, [log.recorder("/mujoco")])
-        simulate(scenario.with_overrides(plant="analytic"), [log.recorder("/analytic")])
+        simulate(scenario, recorders=[log.recorder("/mujoco")])
+        simulate(scenario.with_overrides(plant="analytic"), recorders=[log.recorder("/analytic")])
     assert run_prefixes(log.path) == ["/mujoco", "/analytic"]
     counts = topic_counts(log.path)
     assert counts["/mujoco/quad/tracking"] == counts["/analytic/quad/tracking"] == 100
@@ -233,7 +232,7 @@ def test_a_failed_run_still_closes_its_log(tmp_path: Path) -> None:
         # the flight envelope off: this run is about the numeric health check behind it
         + "limits: {tilt_deg: null, attitude_error: null, z_error: null, speed: null, rate: null}\n"
     )
-    result = run_scenario(load_scenario(path), tmp_path / "logs")
+    result = simulate(load_scenario(path), log=tmp_path / "logs")
     assert result.status == "failed" and result.exit_code == 3
     run = read_log(result.log)
     assert run.summary["status"] == "failed" and run.summary["exit_code"] == "3"

@@ -7,6 +7,7 @@ import math
 import pytest
 
 from btsmc import CHANNELS
+from btsmc.loop import RunResult
 from btsmc.metrics import RunMetrics
 from btsmc.paper import (
     PAPER_IMPROVEMENT,
@@ -18,7 +19,6 @@ from btsmc.paper import (
     rmse_table,
 )
 from btsmc.scenario import load_scenario
-from btsmc.sim import RunResult
 from tests.helpers import SCENARIOS
 
 

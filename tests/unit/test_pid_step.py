@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from btsmc.scenario import load_scenario
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from tests.helpers import write_scenario
 
 

@@ -20,14 +20,14 @@ from btsmc.logread import read_log
 from btsmc.recorders.mcap.stream import LogStream
 from btsmc.recorders.minmax import MinMaxEnvelope
 from btsmc.report import ZOOM_S, replay_log, report_log, report_run
-from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
+from btsmc.simulation import simulate
 from tests.helpers import btsmc_scenario, write_scenario
 
 
 def test_report_equals_btsmc_on_mujoco(tmp_path: Path) -> None:
     scenario = load_scenario(btsmc_scenario(tmp_path, duration=0.3))
-    result = run_scenario(scenario, tmp_path / "logs")
+    result = simulate(scenario, log=tmp_path / "logs")
     report = report_log(result.log, figures=True, out_dir=tmp_path / "fig")
     assert report.metrics == result.metrics and report.matches_run is True
     assert report_run(read_log(result.log), figures=False).metrics == result.metrics
@@ -40,7 +40,7 @@ def test_report_keeps_the_runs_overrides(tmp_path: Path) -> None:
     """A run with --plant analytic --controller smc over a mujoco/pid file reports as it ran."""
     scenario = load_scenario(write_scenario(tmp_path, name="over", duration=0.5))
     scenario = scenario.with_overrides(plant="analytic", controller="smc")
-    result = run_scenario(scenario, tmp_path / "logs")
+    result = simulate(scenario, log=tmp_path / "logs")
     report = report_run(read_log(result.log), figures=False)
     assert (report.plant, report.controller) == ("analytic", "smc")
     assert report.metrics == result.metrics
@@ -49,7 +49,7 @@ def test_report_keeps_the_runs_overrides(tmp_path: Path) -> None:
 def test_report_of_a_lower_log_rate_says_so(tmp_path: Path) -> None:
     path = write_scenario(tmp_path, name="slow", duration=0.5, timestep=0.001)
     path.write_text(path.read_text() + "log:\n  rate: 200\n")
-    result = run_scenario(load_scenario(path), tmp_path / "logs")
+    result = simulate(load_scenario(path), log=tmp_path / "logs")
     report = report_run(read_log(result.log), figures=False)
     assert report.samples == 100 and not report.every_control_step
     assert "every 5 control steps" in report.note
@@ -62,7 +62,7 @@ def long_run(tmp_path_factory: pytest.TempPathFactory):
     tmp = tmp_path_factory.mktemp("long_log")
     path = write_scenario(tmp, name="long", duration=4.0, timestep=0.0005, plant="analytic",
                           actuation="ideal", controller="btsmc")  # fmt: skip
-    result = run_scenario(load_scenario(path), tmp / "logs")
+    result = simulate(load_scenario(path), log=tmp / "logs")
     assert result.status == "ok"
     return result, Path(result.log)
 

@@ -7,7 +7,7 @@ import pytest
 
 from btsmc.paper import report, run_paper, shortened
 from btsmc.scenario import load_scenario
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from tests.helpers import ROOT
 
 

@@ -9,8 +9,8 @@ import yaml
 
 from btsmc.logread import read_log
 from btsmc.paper import SCENARIO_DIR, shortened
-from btsmc.runner import run_scenario
 from btsmc.scenario import ScenarioError, load_scenario
+from btsmc.simulation import simulate
 
 STEP = SCENARIO_DIR / "paper_step.yaml"
 DISTURBED = SCENARIO_DIR / "paper_step_disturbed.yaml"
@@ -55,7 +55,7 @@ def test_with_overrides_keeps_the_parameters_the_new_controller_has() -> None:
 def test_a_shortened_run_logs_the_scenario_it_ran(tmp_path: Path) -> None:
     """`btsmc paper --duration/--timestep` logs the scenario text of the shortened run."""
     short = shortened(load_scenario(DISTURBED), 12.0005, 1e-3)
-    result = run_scenario(short, tmp_path)
+    result = simulate(short, log=tmp_path)
     logged = yaml.safe_load(read_log(result.log).run["scenario_text"])
     assert logged["duration"] == 12.0005 and logged["timestep"] == 1e-3
     # the disturbances that start after the new end are gone from the text (they never act)

@@ -40,9 +40,10 @@ def test_a_second_sigint_does_not_wait() -> None:
 
 def test_the_loop_stops_at_the_request_and_closes_its_recorders() -> None:
     """simulate() checks should_stop every CHUNK_STEPS steps; the summary carries the code."""
+    from btsmc.loop import CHUNK_STEPS
     from btsmc.recorders.memory import MemoryRecorder
     from btsmc.scenario import scenario_from_document
-    from btsmc.sim import CHUNK_STEPS, simulate
+    from btsmc.simulation import simulate
     from btsmc.yaml_source import parse_yaml
 
     text = PID_PHI_STEP.format(name="stopped", duration=10.0).replace("mujoco", "analytic")
@@ -56,7 +57,7 @@ def test_the_loop_stops_at_the_request_and_closes_its_recorders() -> None:
             stop.signum = signal.SIGTERM
 
     memory = MemoryRecorder()
-    result = simulate(scenario, [memory], progress=progress, should_stop=stop)
+    result = simulate(scenario, recorders=[memory], progress=progress, should_stop=stop)
     assert (result.status, result.exit_code, result.steps) == ("interrupted", 143, 2 * CHUNK_STEPS)
     assert result.message == "stopped by SIGTERM"
     assert memory.summary is not None and memory.summary.exit_code == 143

@@ -9,7 +9,7 @@ from btsmc.controllers import make_controller
 from btsmc.controllers.smc import SMCParams
 from btsmc.plants.analytic import AnalyticPlant
 from btsmc.scenario import Scenario, load_scenario
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from btsmc.state import NO_DISTURBANCE, State
 from tests.helpers import SCENARIOS
 
@@ -22,6 +22,7 @@ def short(scenario: Scenario, duration: float, timestep: float) -> Scenario:
 def test_nominal_drift_is_the_analytic_models_drift(vehicle):
     """f_i of Eq. 14 from the controller equals Eq. 12's accelerations with no input."""
     ctrl = make_controller("smc", SMCParams(), vehicle, 1e-3)
+    ctrl.reset()
     rates = (0.7, -1.3, 2.1)
     s = State(
         t=0.0,

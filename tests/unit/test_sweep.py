@@ -14,7 +14,7 @@ import yaml
 from mcap.reader import make_reader
 
 from btsmc.plants import plant_from_model
-from btsmc.sim import simulate
+from btsmc.simulation import simulate
 from btsmc.sweep import build_case, load_sweep, read_table, run_sweep, scenario_with
 from btsmc.variants import make_variant
 from btsmc.vehicle import DEFAULT_MODEL, load_model

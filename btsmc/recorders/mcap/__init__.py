@@ -40,8 +40,8 @@ Several runs in one file (for `btsmc compare`): open one `McapLog` and take a re
 each with its own topic prefix; frames are prefixed too ('analytic/base_link'):
 
     with McapLog(Path("logs/compare.mcap")) as log:
-        simulate(scenario_a, [log.recorder("/mujoco")])
-        simulate(scenario_b, [log.recorder("/analytic")])
+        simulate(scenario_a, recorders=[log.recorder("/mujoco")])
+        simulate(scenario_b, recorders=[log.recorder("/analytic")])
     # log.path is the finished file; btsmc.logread.read_log(path, prefix="/analytic") reads one
 
 `McapRecorder(path)` alone is the one-run case: it opens its own `McapLog` and closes it.

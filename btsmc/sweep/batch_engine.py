@@ -1,4 +1,4 @@
-"""The sweep's batch engine: sweep tasks in, the pool engine's table rows out.
+"""The sweep engine `batch`: sweep tasks in, the pool engine's table rows out.
 
 `run_tasks(tasks, on_result, should_stop)` builds each task's case as the pool's worker does
 (the scenario from the task's mapping, its vehicle variant, the nominal or the case's own
@@ -9,25 +9,30 @@ per-case loop in this process; a task that raises while its case is built become
 row, as on the pool. Once `should_stop()` is true no further batch starts and the unfinished
 cases are not reported (as no further case starts on the pool). `BatchEngine` runs it in this
 process, or sends each batch to a Dask cluster as one task (`run_batch_tasks`).
+
+The sweep side depends on btsmc/batch one way: this adapter sits here, and btsmc/batch knows
+nothing of sweeps.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from functools import lru_cache
-from pathlib import Path
 from typing import Any
 
-from btsmc.batch.api import run_cases, supported
-from btsmc.batch.features import unknown_features
+from btsmc.batch.api import run_cases, unbatched_reason
 from btsmc.batch.pack import Case, group_key
-from btsmc.batch.variants import variant as cached_variant
-from btsmc.scenario import Scenario
-from btsmc.sim import RunResult
-from btsmc.sweep.cases import CaseTask, case_scenario
+from btsmc.loop import RunResult
+from btsmc.sweep.cases import CaseTask
+from btsmc.sweep.engines import (
+    DaskEngine,
+    dask_failure,
+    get_engine,
+    register_engine,
+    suspicious,
+)
+from btsmc.sweep.worker import case_parts, case_scenario_of, run_case
 from btsmc.sweep.worker import case_row as sweep_case_row
 from btsmc.sweep.worker import error_row as sweep_error_row
-from btsmc.variants import make_variant
 
 SWEEP_BLOCK_SIZE = 128
 """the most cases a sweep's batch holds: a block's rows are reported (and written to the
@@ -35,42 +40,24 @@ results file) when it ends, so smaller blocks lose less to a kill and move the p
 at 64 cases and more a block runs at full speed (docs/batch.md)"""
 
 
-@lru_cache(maxsize=8)
-def _nominal_vehicle(model_path: str) -> Any:
-    return make_variant(model_path, {}).vehicle
-
-
-def _scenario(task: CaseTask) -> Scenario:
-    """The task's scenario, built as the pool's worker builds it."""
-    return case_scenario(task.scenario_data, task.label, Path(task.base_path))
-
-
 def task_case(task: CaseTask) -> Case:
-    """The case a sweep task flies, built as the pool's worker builds it."""
-    scenario = _scenario(task)
-    variant = cached_variant(scenario.model_path, task.vehicle)
-    nominal = (
-        _nominal_vehicle(str(scenario.model_path)) if task.controller_model == "nominal" else None
-    )
+    """The case a sweep task flies, built as the pool's worker builds it
+    (btsmc.sweep.worker.case_parts)."""
+    scenario, variant, nominal = case_parts(task)
     vehicle = variant.vehicle
     return Case(scenario, vehicle, nominal if nominal is not None else vehicle, variant.model)
 
 
 def unsupported(task: CaseTask) -> str | None:
-    """Why the batch engine does not take `task` (the pool should), or None."""
+    """Why the batch engine does not take `task` (the pool should), or None: an MCAP log per
+    case, or what btsmc.batch.api.supported says of its scenario mapping."""
     if task.mcap_dir is not None:
         return "an MCAP log per case (--mcap) is written by the per-case loop"
-    unknown = unknown_features()
-    if unknown:
-        return f"the batch does not implement {', '.join(unknown)} yet"
     ctl = task.scenario_data.get("controller")
-    name = ctl.get("type") if isinstance(ctl, dict) else None
-    plant = task.scenario_data.get("plant", "mujoco")
-    if plant not in ("analytic", "mujoco"):
-        return f"plant {plant!r} has no batched version"
-    if name not in ("pid", "smc", "btsmc"):
-        return f"controller {name!r} has no compiled law"
-    return None
+    return unbatched_reason(
+        str(task.scenario_data.get("plant", "mujoco")),
+        ctl.get("type") if isinstance(ctl, dict) else None,
+    )
 
 
 def error_row(task: CaseTask, exc: Exception) -> dict[str, Any]:
@@ -81,13 +68,6 @@ def error_row(task: CaseTask, exc: Exception) -> dict[str, Any]:
 def case_row(task: CaseTask, case: Case, result: RunResult) -> dict[str, Any]:
     """The table row of a finished case (btsmc.sweep.worker.case_row, the pool's)."""
     return sweep_case_row(task, case.scenario, case.vehicle, result)
-
-
-def _per_case(task: CaseTask) -> dict[str, Any]:
-    """A task flown on the per-case loop in this process (what the pool's worker does)."""
-    from btsmc.sweep import run_case
-
-    return run_case(task)
 
 
 def run_tasks(
@@ -106,16 +86,16 @@ def run_tasks(
         if should_stop is not None and should_stop():
             return
         if unsupported(task) is not None:
-            on_result(_per_case(task))
+            on_result(run_case(task))  # the per-case loop, here
             continue
         try:
             case = task_case(task)
-            why = supported(case.scenario)
+            why = unbatched_reason(case.scenario.plant, case.scenario.controller)
         except Exception as exc:  # the pool's error row (btsmc.sweep.run_case)
             on_result(error_row(task, exc))
             continue
         if why is not None:
-            on_result(_per_case(task))
+            on_result(run_case(task))  # the per-case loop, here
             continue
         cases.append(case)
         owners.append(task)
@@ -158,13 +138,14 @@ def batches_of(tasks: Sequence[CaseTask], size: int) -> list[list[CaseTask]]:
     groups: dict[Any, list[CaseTask]] = {}
     for t in tasks:
         try:
-            key: Any = group_key(_scenario(t)) if unsupported(t) is None else ("per case",)
+            key: Any = group_key(case_scenario_of(t)) if unsupported(t) is None else ("per case",)
         except Exception:
             key = ("error", t.case)
         groups.setdefault(key, []).append(t)
     return [g[k : k + size] for g in groups.values() for k in range(0, len(g), size)]
 
 
+@register_engine("batch")
 class BatchEngine:
     """The sweep engine `batch` (btsmc/sweep/engines.py's protocol), the default of `btsmc
     sweep`. On this machine, the cases the batch takes run in batches on `jobs` threads in this
@@ -202,8 +183,6 @@ class BatchEngine:
         rest = [t for t in tasks if unsupported(t) is not None]
         self.workers = self.jobs
         if rest:
-            from btsmc.sweep.engines import get_engine
-
             other = "pool" if self.cluster is None else "dask"
             self.notice(f"{len(rest)} cases run on the {other} engine: {unsupported(rest[0])}")
             engine = get_engine(other)(jobs=self.jobs, cluster=self.cluster, notice=self.notice)
@@ -227,13 +206,7 @@ class BatchEngine:
         DaskEngine connects, and counts the worker deaths the scheduler saw)."""
         from dask.distributed import as_completed
 
-        from btsmc.sweep.engines import (
-            DaskEngine,
-            _dask_failure,
-            _suspicious,
-        )
-
-        client, local = DaskEngine(jobs=self.jobs, cluster=self.cluster)._start()
+        client, local = DaskEngine(jobs=self.jobs, cluster=self.cluster).start()
         try:
             workers = client.scheduler_info()["workers"]
             self.workers = len(workers)
@@ -246,14 +219,14 @@ class BatchEngine:
                 try:
                     rows = fut.result()
                 except Exception as exc:  # KilledWorker: its workers died running it
-                    why = _dask_failure(exc)
+                    why = dask_failure(exc)
                     rows = [sweep_error_row(t, why) for t in batch_of[fut.key]]
                 for row in rows:
                     on_result(row)
                 if should_stop():
                     client.cancel(futures)
                     break
-            for key, n in _suspicious(client, {k: b[0] for k, b in batch_of.items()}).items():
+            for key, n in suspicious(client, {k: b[0] for k, b in batch_of.items()}).items():
                 first = next(b for b in batch_of.values() if b[0].case == key)
                 for t in first:
                     self.retried[t.case] = n
@@ -265,15 +238,3 @@ class BatchEngine:
             client.close()
             if local is not None:
                 local.close()
-
-
-def register() -> bool:
-    """Register `BatchEngine` as the sweep engine `batch`, where the sweep package has an
-    engine registry; whether it did."""
-    try:
-        from btsmc.sweep.engines import ENGINES, register_engine
-    except ImportError:  # a circular import while btsmc.sweep itself loads: it registers later
-        return False
-    if "batch" not in ENGINES:
-        register_engine("batch")(BatchEngine)
-    return True
