@@ -1,5 +1,6 @@
 """The loop: `build` assembles a run's parts, `run` is the only code that knows their order.
 
+Before the first step: the controller's `reset()` (every run, on every engine: docs/controllers.md).
 Per physics step n (t = n * timestep):
   every control period: read state -> reference -> command (controller -> mixer, or a recorded
                         w_i^2) -> the realised u back to the controller when the mixer gave
@@ -51,6 +52,25 @@ class RunStopped(BtsmcError):
 class VehicleLost(RunError):
     """Raised inside the loop when the vehicle leaves the flight envelope; its text is the one
     line that says when and why (btsmc/envelope.py)."""
+
+
+class ControllerFailed(RunError):
+    """Raised inside the loop when a controller from outside btsmc raises in `reset`,
+    `__call__` or `realised`: the run ends with status `failed` (exit 3), its text the one line
+    naming the controller's class and the exception. A built-in's exception is btsmc's own bug
+    and goes on up (exit 1)."""
+
+
+def _controller_error(controller: Controller, method: str, t: float, exc: Exception) -> Exception:
+    """What a controller's exception becomes (ControllerFailed, or itself for a built-in)."""
+    cls = type(controller)
+    if cls.__module__ == "btsmc" or cls.__module__.startswith("btsmc."):
+        return exc
+    said = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+    return ControllerFailed(
+        f"controller {cls.__module__}.{cls.__qualname__} raised in {method} at t={t:.6g} s: "
+        f"{said.splitlines()[0]}"
+    )
 
 
 @dataclass
@@ -268,6 +288,11 @@ def run(
         for rec in recorders:
             rec.start(info)
             started.append(rec)
+        if controller is not None:  # the contract: reset before the first step of every run
+            try:
+                controller.reset()
+            except Exception as exc:
+                raise _controller_error(controller, "reset", 0.0, exc) from exc
         hover = vehicle.hover_speed_rad_s
         state = plant.reset(scenario.initial_state(), (hover, hover, hover, hover))
         dt = scenario.timestep_s
@@ -316,7 +341,10 @@ def run(
                 if n % sub == 0:
                     ref = references(t)
                     if recorded is None:
-                        u = controller(t, state, ref)  # type: ignore[misc]
+                        try:  # (no cost in Python 3.11+ until something raises)
+                            u = controller(t, state, ref)  # type: ignore[misc]
+                        except Exception as exc:
+                            raise _controller_error(controller, "__call__", t, exc) from exc  # type: ignore[arg-type]
                         mix = mixer(u)
                     else:
                         mix = recorded[control_count]
@@ -324,7 +352,10 @@ def run(
                     omega_sq = mix.omega_sq
                     sat = mix.saturated  # mix.any_saturated, without the property call
                     if (sat[0] or sat[1] or sat[2] or sat[3]) and realised is not None:
-                        realised(mix.realised_u)  # anti-windup (docs/allocation.md)
+                        try:
+                            realised(mix.realised_u)  # anti-windup (docs/allocation.md)
+                        except Exception as exc:
+                            raise _controller_error(controller, "realised", t, exc) from exc  # type: ignore[arg-type]
                     add_metrics(
                         t,
                         (state.phi, state.theta, state.psi, state.z),
@@ -357,6 +388,8 @@ def run(
         status, message, exit_code = "failed", str(exc), 3
     except VehicleLost as exc:  # status `lost`, exit 3, the log closed up to here
         status, message, exit_code = "lost", str(exc), 3
+    except ControllerFailed as exc:  # status `failed`, exit 3, the log closed up to here
+        status, message, exit_code = "failed", str(exc), 3
     except RunStopped:
         status, exit_code = "interrupted", getattr(should_stop, "exit_code", 130)  # cli/signals
         message = getattr(should_stop, "reason", "") or "stopped by a signal"

@@ -241,6 +241,7 @@ def pack(cases: Sequence[Case]) -> Packed:
         gains.append(_gains_row(name, params))
         if name == "btsmc":
             ctl = make_controller(name, params, case.controller_vehicle, sc.control_period_s)
+            ctl.reset()  # the state a run starts from, as the loop resets it
             bt_p.append(ctl.params_array)  # type: ignore[attr-defined]
             bt_m.append(np.array(ctl.memory))  # type: ignore[attr-defined]
         i0 = sc.initial_state()

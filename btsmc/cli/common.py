@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
@@ -18,6 +19,26 @@ EXIT_INTERNAL = 1
 EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
 EXIT_SIGINT = 130
+
+_SEVERITY = (EXIT_OK, EXIT_RUN_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL)
+"""the statuses of a multi-file command from the mildest to the worst: a bug in btsmc (1)
+outranks bad input (2), which outranks a run that failed or was lost (3)"""
+
+
+def worst(a: int, b: int) -> int:
+    """The worse of two exit statuses (`_SEVERITY`; a status outside it, a signal's, wins)."""
+
+    def rank(code: int) -> int:
+        return _SEVERITY.index(code) if code in _SEVERITY else len(_SEVERITY)
+
+    return a if rank(a) >= rank(b) else b
+
+
+def internal_error_line(exc: BaseException) -> str:
+    """The one line of a bug in btsmc (exit 1)."""
+    return (
+        f"btsmc: internal error: {type(exc).__name__}: {exc} (set BTSMC_DEBUG=1 for the traceback)"
+    )
 
 
 class BadInput(InputError):
@@ -35,9 +56,22 @@ def error(line: str) -> None:
     print(line, file=sys.stderr, flush=True)
 
 
+def json_safe(value: Any) -> Any:
+    """`value` with every non-finite float (NaN, +-inf: a lost run's errors) as None, which JSON
+    writes as null; mappings, lists and tuples are walked."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_safe(v) for v in value]
+    return value
+
+
 def emit_json(obj: dict[str, Any]) -> None:
-    """One JSON object on one line of stdout."""
-    sys.stdout.write(json.dumps(obj, separators=(",", ":"), allow_nan=False, default=str) + "\n")
+    """One JSON object on one line of stdout; a non-finite number goes out as null."""
+    text = json.dumps(json_safe(obj), separators=(",", ":"), allow_nan=False, default=str)
+    sys.stdout.write(text + "\n")
     sys.stdout.flush()
 
 

@@ -73,9 +73,7 @@ def _main(argv: list[str] | None) -> int:
     except Exception as exc:  # a bug: one line, the traceback only on request
         if os.environ.get("BTSMC_DEBUG"):
             raise
-        common.error(
-            f"btsmc: internal error: {type(exc).__name__}: {exc} (set BTSMC_DEBUG=1 for the traceback)"
-        )
+        common.error(common.internal_error_line(exc))
         return common.EXIT_INTERNAL
 
 

@@ -1,13 +1,21 @@
-"""`btsmc run FILE...`: run scenario files headless and report per-channel metrics."""
+"""`btsmc run FILE...`: run scenario files headless and report per-channel metrics.
+
+Every file is run in turn, whatever became of the one before: a file that is bad input (one
+line, exit 2), a run that fails or is lost (exit 3) or a bug in btsmc (exit 1) is reported and
+the next file runs. The exit status is the worst of the files' (`common.worst`: 1, then 2, then
+3, then 0); a signal ends the command at once with 130 or 143.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
+from pathlib import Path
 
 from btsmc.cli import common, signals
-from btsmc.runner import run_scenario
-from btsmc.scenario import ScenarioError
-from btsmc.sim import RunResult
+from btsmc.loop import RunResult
+from btsmc.scenario import Scenario, ScenarioError, load_scenario
+from btsmc.simulation import simulate
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -67,35 +75,45 @@ def check_live_port(port: int) -> None:
             ) from None
 
 
+def _scenario(path: str, args: argparse.Namespace) -> Scenario:
+    """The file's scenario with the command line's overrides; ScenarioError if it is bad."""
+    return load_scenario(Path(path)).with_overrides(args.plant, args.actuation, args.controller)
+
+
 def main(args: argparse.Namespace) -> int:
-    scenarios = common.load_all(args.files)
-    try:  # an override the file's parameters do not suit is bad input too, found before any run
-        scenarios = [
-            s.with_overrides(args.plant, args.actuation, args.controller) for s in scenarios
-        ]
-    except ScenarioError as exc:
-        raise common.BadInput([str(exc)]) from None
     common.check_log_dir(args.log_dir)
     if getattr(args, "live", False):
         check_live_port(args.live_port)
     status = common.EXIT_OK
     result: RunResult | None = None
     with signals.handled() as stop:
-        for scenario in scenarios:
+        for path in args.files:
             if stop.requested():
                 break  # a signal between runs: start no other run
+            try:
+                scenario = _scenario(path, args)
+            except ScenarioError as exc:  # bad input: one line, then the next file
+                common.error(str(exc))
+                status = common.worst(status, common.EXIT_BAD_INPUT)
+                continue
             label = f"{scenario.name} [{scenario.plant}/{scenario.controller}]"
             show = common.show_progress(args.json)
-            with common.progress_bar(scenario.n_steps, label, show) as bar:
-                result = run_scenario(
-                    scenario,
-                    args.log_dir,
-                    log=not args.no_log,
-                    progress=bar,
-                    should_stop=stop,
-                    live=getattr(args, "live", False),
-                    live_port=getattr(args, "live_port", None),
-                )
+            try:
+                with common.progress_bar(scenario.n_steps, label, show) as bar:
+                    result = simulate(
+                        scenario,
+                        log=None if args.no_log else (args.log_dir or True),
+                        progress=bar,
+                        should_stop=stop,
+                        live=getattr(args, "live", False),
+                        live_port=getattr(args, "live_port", None),
+                    )
+            except Exception as exc:  # a bug in btsmc: one line, then the next file
+                if os.environ.get("BTSMC_DEBUG"):
+                    raise
+                common.error(common.internal_error_line(exc))
+                status = common.worst(status, common.EXIT_INTERNAL)
+                continue
             if args.json:
                 common.emit_json(result.as_json())
             else:
@@ -103,10 +121,10 @@ def main(args: argparse.Namespace) -> int:
                 print(flush=True)
             if result.status == "failed":
                 common.error(f"{scenario.path}: run failed: {result.message}")
-                status = max(status, common.EXIT_RUN_FAILED)
+                status = common.worst(status, common.EXIT_RUN_FAILED)
             elif result.status == "lost":  # the flight envelope (btsmc/envelope.py), exit 3
                 common.error(f"{scenario.path}: vehicle lost: {result.message}")
-                status = max(status, common.EXIT_RUN_FAILED)
+                status = common.worst(status, common.EXIT_RUN_FAILED)
             elif result.status == "interrupted":
                 break
     if stop.requested():

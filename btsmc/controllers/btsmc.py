@@ -214,7 +214,6 @@ class BTSMCController(Controller):
         self._last_u: Vec4 = (0.0, 0.0, 0.0, 0.0)
         self._last_t = 0.0
         self._last_gains: Vec4 = (1.0, 1.0, 1.0, 1.0)
-        self.reset()
 
     def _diagnostic_names(self) -> tuple[str, ...]:
         return tuple(f"{c}.{d}" for c in CHANNELS for d in DIAGNOSTICS_PER_CHANNEL)

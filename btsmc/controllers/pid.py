@@ -47,7 +47,6 @@ class PIDController(Controller):
         self._kp = params.kp.as_tuple()
         self._ki = params.ki.as_tuple()
         self._kd = params.kd.as_tuple()
-        self.reset()
 
     def _diagnostic_names(self) -> tuple[str, ...]:
         return ("phi.integral", "theta.integral", "psi.integral", "z.integral")

@@ -11,6 +11,7 @@ also goes through a fresh `python -m btsmc` interpreter (`test_fresh_interpreter
 from __future__ import annotations
 
 import io
+import json
 import os
 import sys
 from dataclasses import dataclass
@@ -174,7 +175,7 @@ def test_no_tag_was_ever_constructed(outcomes: dict[str, Outcome]) -> None:
     assert not PWNED.exists()
 
 
-def test_a_good_file_is_not_run_when_another_is_bad(tmp_path: Path) -> None:
+def test_a_good_file_runs_when_another_is_bad(tmp_path: Path) -> None:
     good = tmp_path / "good.yaml"
     good.write_text(GOOD, encoding="utf-8")
     log_dir = tmp_path / "logs"
@@ -190,10 +191,11 @@ def test_a_good_file_is_not_run_when_another_is_bad(tmp_path: Path) -> None:
         timeout=120,
     )
     assert p.returncode == 2
-    assert p.stdout == ""  # the good file did not run either: everything is validated first
+    (run,) = (json.loads(line) for line in p.stdout.splitlines())  # the good file ran
+    assert run["status"] == "ok"
     lines = p.stderr.splitlines()
     assert [ln.split(":")[0] for ln in lines] == [str(b) for b in bad]  # one line per bad file
-    assert not log_dir.exists() or not any(log_dir.iterdir())
+    assert [f.name for f in log_dir.iterdir()] == [Path(run["log"]).name]
 
 
 def test_validate_reports_every_bad_file_and_passes_the_good(tmp_path: Path) -> None:

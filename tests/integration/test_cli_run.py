@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -63,19 +64,20 @@ def test_readable_table(tmp_path):
     assert "rmse" in out and "max_abs_error" in out and "final_abs_error" in out
 
 
-def test_one_bad_file_stops_before_any_run(tmp_path):
+def test_a_bad_file_does_not_stop_the_others(tmp_path):
     good = write_scenario(tmp_path, name="good", duration=0.2)
     bad = tmp_path / "bad.yaml"
     bad.write_text(good.read_text().replace("type: step, value: 0.18", "type: sin, value: 0.18"))
     logs = tmp_path / "logs"
-    proc = run_cli("run", str(good), str(bad), "--log-dir", str(logs))
-    assert proc.returncode == 2
-    assert proc.stdout == ""
+    proc = run_cli("run", str(bad), str(good), "--log-dir", str(logs), "--json")
+    assert proc.returncode == 2  # bad input is the worst of the two
     assert proc.stderr.strip() == (
         f"{bad}:10: references.phi.type: unknown reference type 'sin' "
         "(expected one of: constant, ramp, sine, step)"
     )
-    assert not logs.exists()
+    (run,) = (json.loads(line) for line in proc.stdout.splitlines())  # the good file ran
+    assert run["scenario"] == "good" and run["status"] == "ok"
+    assert [p.name for p in logs.iterdir()] == [Path(run["log"]).name]
 
 
 def test_validate_reports_each_file(tmp_path):

@@ -29,6 +29,7 @@ def _saturate(controller, steps: int, feed_back: bool) -> None:
 def test_pid_integral_stops_winding(vehicle):
     free = make_controller("pid", PIDParams(), vehicle, 1e-3)
     held = make_controller("pid", PIDParams(), vehicle, 1e-3)
+    free.reset(), held.reset()  # the contract: reset before the first call
     _saturate(free, 2000, feed_back=False)
     _saturate(held, 2000, feed_back=True)
     assert abs(free.diagnostics[0]) > 0.9  # 2 s of a 0.5 rad error: it winds
@@ -39,6 +40,7 @@ def test_btsmc_states_stop_winding(vehicle):
     params = BTSMCParams()
     free = make_controller("btsmc", params, vehicle, 1e-3)
     held = make_controller("btsmc", params, vehicle, 1e-3)
+    free.reset(), held.reset()
     _saturate(free, 2000, feed_back=False)
     _saturate(held, 2000, feed_back=True)
     nodes = params.rbf_nodes
@@ -58,6 +60,7 @@ def test_without_saturation_nothing_changes(vehicle):
     got what it asked changes no state."""
     a = make_controller("btsmc", BTSMCParams(), vehicle, 1e-3)
     b = make_controller("btsmc", BTSMCParams(), vehicle, 1e-3)
+    a.reset(), b.reset()
     small = Reference((0.01, 0.0, 0.0, 0.0), (0.0,) * 4, (0.0,) * 4)
     for n in range(100):
         ua = a(n * 1e-3, STATE, small)

@@ -56,6 +56,7 @@ def _fly(env, scenario) -> tuple[list[np.ndarray], dm_env.TimeStep, int]:
         env.physics.plant.vehicle,
         scenario.control_period_s,
     )
+    ctrl.reset()  # the contract: reset before the first call, as the loop does
     step = env.reset()
     errors, n = [], 0
     while not step.last():
@@ -112,6 +113,7 @@ def test_omega_sq_actions_are_the_mixers_output() -> None:
     ctrl = make_controller(
         scenario.controller, scenario.controller_params, by_u.physics.plant.vehicle, 0.001
     )
+    ctrl.reset()
     a, b = by_u.reset(), by_w.reset()
     while not a.last():
         u = ctrl(by_u.task.time, by_u.task.state, by_u.task.reference)

@@ -235,6 +235,7 @@ def test_controllers_never_command_non_finite(case: tuple, t0: float, n: int, da
     name, scenario = case
     dt = scenario.control_period_s
     controller = make_controller(scenario.controller, scenario.controller_params, VEHICLE, dt)
+    controller.reset()
     for k in range(n):
         t = t0 + k * dt
         state, ref = data.draw(state_and_reference(t))
