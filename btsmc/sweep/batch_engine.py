@@ -25,6 +25,8 @@ from btsmc.loop import RunResult
 from btsmc.sweep.cases import CaseTask
 from btsmc.sweep.engines import (
     DaskEngine,
+    OnResult,
+    ShouldStop,
     dask_failure,
     get_engine,
     register_engine,
@@ -176,8 +178,8 @@ class BatchEngine:
     def run(
         self,
         tasks: Sequence[CaseTask],
-        on_result: Callable[[dict[str, Any]], None],
-        should_stop: Callable[[], bool],
+        on_result: OnResult,
+        should_stop: ShouldStop,
     ) -> None:
         batched = [t for t in tasks if unsupported(t) is None]
         rest = [t for t in tasks if unsupported(t) is not None]
@@ -199,8 +201,8 @@ class BatchEngine:
     def _run_on_dask(
         self,
         tasks: Sequence[CaseTask],
-        on_result: Callable[[dict[str, Any]], None],
-        should_stop: Callable[[], bool],
+        on_result: OnResult,
+        should_stop: ShouldStop,
     ) -> None:
         """One Dask task per batch on the scheduler at `cluster` (btsmc/sweep/engines.py's
         DaskEngine connects, and counts the worker deaths the scheduler saw)."""
