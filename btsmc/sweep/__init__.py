@@ -2,8 +2,9 @@
 
 The package, by job: `spec` (the sweep file and its distributions), `cases` (every case as a
 validated scenario), `worker` (running one case: its table row), `engines` (how cases run: the
-process pool of `pool`, Dask, and any registered engine), `results` (each finished case written
-at once; `--resume`), `run` (`run_sweep`), `table` (columns, CSV, plot).
+process pool of `pool`, Dask, and any registered engine), `batch_engine` (the engine `batch`,
+the compiled batches of btsmc/batch, which knows nothing of sweeps), `results` (each finished
+case written at once; `--resume`), `run` (`run_sweep`), `table` (columns, CSV, plot).
 
 The table is sorted by case id and nothing in it depends on the machine (no wall times), so the
 same file gives the same table on any engine, on one core or many, resumed or not.

@@ -14,8 +14,9 @@ completion order, as soon as it finishes (the sweep writes it to its results fil
 starts no further case once `should_stop()` is true. It must not lose a case: a case whose
 worker dies runs again, and one that cannot be run ends as an `error` row (`error_row`).
 
-`pool` (a local process pool) and `dask` (Dask distributed) are built in. An engine elsewhere
-registers itself with `@register_engine("name")` in a module named in `PLUGINS`, which is
+`pool` (a local process pool) and `dask` (Dask distributed) are built in; `batch` (the
+compiled batches, btsmc/sweep/batch_engine.py) is imported on first use, as it loads numba.
+An engine elsewhere registers itself with `@register_engine("name")` in a module named in `PLUGINS`, which is
 imported the first time the name is asked for, so that `btsmc sweep --engine NAME` finds it.
 """
 
