@@ -13,6 +13,7 @@ import os
 from pathlib import Path
 
 from btsmc.cli import common, signals
+from btsmc.errors import InputError, RunError
 from btsmc.loop import RunResult
 from btsmc.scenario import Scenario, ScenarioError, load_scenario
 from btsmc.simulation import simulate
@@ -108,6 +109,14 @@ def main(args: argparse.Namespace) -> int:
                         live=getattr(args, "live", False),
                         live_port=getattr(args, "live_port", None),
                     )
+            except InputError as exc:  # found only once the run starts: bad input all the same
+                common.error(str(exc))
+                status = common.worst(status, common.EXIT_BAD_INPUT)
+                continue
+            except RunError as exc:
+                common.error(str(exc))
+                status = common.worst(status, common.EXIT_RUN_FAILED)
+                continue
             except Exception as exc:  # a bug in btsmc: one line, then the next file
                 if os.environ.get("BTSMC_DEBUG"):
                     raise
