@@ -53,6 +53,7 @@ class ModelCoefficients:
     def from_vehicle(
         cls, vehicle: Vehicle, yaw: YawConvention = YawConvention.TORQUE
     ) -> ModelCoefficients:
+        """The coefficients of Eq. 13-14 for `vehicle`, with u4 read in the `yaw` convention."""
         jx, jy, jz = vehicle.inertia_kgm2
         kfax, kfay, kfaz = vehicle.rotational_drag
         jr = vehicle.rotor_inertia_kgm2

@@ -71,6 +71,7 @@ class RunResult:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def as_json(self) -> dict[str, Any]:
+        """The run as `btsmc run --json` prints it (docs/commands.md)."""
         return {
             "scenario": self.scenario,
             "plant": self.plant,

@@ -59,10 +59,12 @@ class BatchResult:
 
     @property
     def steps(self) -> int:
+        """Physics steps flown, over every case."""
         return sum(r.steps for r in self.results)
 
     @property
     def steps_per_s(self) -> float:
+        """Physics steps per second of wall time, over every case."""
         return self.steps / max(self.wall_s, 1e-9)
 
     def metrics(self, name: str, channel: str) -> np.ndarray:

@@ -30,6 +30,7 @@ class Channels(BaseModel, Generic[T]):
 
     @classmethod
     def all(cls, value: Any) -> Channels[Any]:
+        """The same value on all four channels."""
         return cls(phi=value, theta=value, psi=value, z=value)
 
     def as_tuple(self) -> tuple[T, T, T, T]:

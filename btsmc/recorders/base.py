@@ -68,8 +68,13 @@ class RunSummary:
 
 
 class Recorder(Protocol):
-    def start(self, info: RunInfo) -> None: ...
+    """A sink for a run's samples: `start`, then `record` at each logged step, then `close`."""
 
-    def record(self, sample: Sample) -> None: ...
+    def start(self, info: RunInfo) -> None:
+        """The run begins: what it is (scenario, timing, diagnostic names)."""
 
-    def close(self, summary: RunSummary) -> None: ...
+    def record(self, sample: Sample) -> None:
+        """One logged control step; copy what you keep (the loop reuses `sample`)."""
+
+    def close(self, summary: RunSummary) -> None:
+        """The run ended (any status): its metrics and how it ended."""

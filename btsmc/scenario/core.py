@@ -102,30 +102,37 @@ class Scenario:
 
     @property
     def name(self) -> str:
+        """The scenario's `name` (it names the run and its log file)."""
         return self.spec.name
 
     @property
     def plant(self) -> str:
+        """The plant it flies on: 'mujoco' or 'analytic' (`plant`)."""
         return self.spec.plant
 
     @property
     def actuation(self) -> str:
+        """'rotors' (within the rotor limits) or 'ideal' (`actuation`)."""
         return self.spec.actuation
 
     @property
     def controller(self) -> str:
+        """The controller's type as the file names it (`controller.type`)."""
         return self.spec.controller.type
 
     @property
     def duration_s(self) -> float:
+        """The run's duration [s] (`duration`)."""
         return self.spec.duration
 
     @property
     def timestep_s(self) -> float:
+        """The physics step [s] (`timestep`)."""
         return self.spec.timestep
 
     @property
     def control_period_s(self) -> float:
+        """The control period [s] (`control_period`, default the physics step)."""
         return self.spec.control_period or self.spec.timestep
 
     @property
@@ -140,10 +147,12 @@ class Scenario:
 
     @property
     def seed(self) -> int:
+        """The seed of every random draw of the run (`seed`)."""
         return self.spec.seed
 
     @property
     def model_path(self) -> Path:
+        """The MJCF file (`model`, relative to the scenario file; default the bundled one)."""
         if self.spec.model is None:
             return DEFAULT_MODEL
         base = self.path.parent if self.path is not None else Path.cwd()
@@ -183,13 +192,16 @@ class Scenario:
     # --- the run's parts -----------------------------------------------------------------------
 
     def initial_state(self) -> InitialState:
+        """The state at t = 0 (`initial_state`; what it leaves out is 0)."""
         return self.spec.initial_state.value()
 
     def references(self) -> ReferenceSet:
+        """The four reference signals, phi, theta, psi [rad] and z [m] (`references`)."""
         refs = self.spec.references
         return ReferenceSet({c: getattr(refs, c).signal() for c in CHANNELS})
 
     def disturbances(self) -> DisturbanceSet:
+        """The summed disturbances (`disturbances`): torques [N m] and the z force [N]."""
         pushes = []
         for d in self.spec.disturbances:
             end = d.end if d.end is not None else math.inf

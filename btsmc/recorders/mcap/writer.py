@@ -238,6 +238,7 @@ class McapRecorder:
         return self.log.path
 
     def topic(self, name: str) -> str:
+        """The full topic name of `name` under this run's prefix."""
         return topic_name(self.prefix, name)
 
     # --- Recorder interface -------------------------------------------------------------------

@@ -1,0 +1,270 @@
+"""The README and docs/ stay right: the README's size and links, the command table and the code
+constants the docs quote, the examples' flags, and a docstring on every public name the API
+reference documents (docs/reference/). The slow half, which builds the site and reruns the
+quoted examples, is tests/integration/test_docs_site.py."""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import inspect
+import re
+import shlex
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import pytest
+
+from btsmc.cli.main import build_parser
+from tests.helpers import ROOT
+
+README = ROOT / "README.md"
+DOCS = ROOT / "docs"
+README_LIMIT_BYTES = 12 * 1024
+"""the README introduces; the rest lives under docs/"""
+
+
+def gen_docs() -> ModuleType:
+    """scripts/gen_docs.py, the writer of the generated blocks, as a module (loaded once)."""
+    if "gen_docs" in sys.modules:
+        return sys.modules["gen_docs"]
+    spec = importlib.util.spec_from_file_location("gen_docs", ROOT / "scripts" / "gen_docs.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["gen_docs"] = module  # its dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_readme_is_an_introduction() -> None:
+    size = len(README.read_bytes())
+    assert size <= README_LIMIT_BYTES, (
+        f"README.md is {size} bytes, the limit is {README_LIMIT_BYTES}"
+    )
+
+
+def test_readme_keeps_the_two_quick_start_commands() -> None:
+    text = README.read_text(encoding="utf-8")
+    run = "python3 -m venv .venv && .venv/bin/pip install -e . && .venv/bin/btsmc run scenarios/*.yaml"
+    test = "python3 -m venv .venv && .venv/bin/pip install -q -e '.[test]' && .venv/bin/python -m pytest"
+    assert run in text
+    assert test in text
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    assert ci[-1] == test, ".ci/run must run exactly the README's test command"
+
+
+def _links(text: str) -> list[str]:
+    return re.findall(r"\]\(([^)\s]+)\)", text)
+
+
+def test_readme_links_resolve() -> None:
+    text = README.read_text(encoding="utf-8")
+    missing = []
+    for link in _links(text):
+        if re.match(r"[a-z]+://", link):
+            continue
+        path, _, anchor = link.partition("#")
+        target = (ROOT / path) if path else README
+        broken_anchor = bool(anchor) and target.suffix == ".md" and anchor not in _anchors(target)
+        if not target.exists() or broken_anchor:
+            missing.append(link)
+    assert not missing, f"README.md links to what does not exist: {missing}"
+
+
+def _anchors(path: Path) -> set[str]:
+    """The anchors Python-Markdown's toc gives the headings of `path`."""
+    from markdown.extensions.toc import slugify
+
+    out = set()
+    for line in path.read_text(encoding="utf-8").splitlines():
+        m = re.match(r"#{1,6} (.*)", line)
+        if m:
+            title = re.sub(r"[`*]", "", m.group(1))
+            out.add(slugify(title, "-"))
+    return out
+
+
+def test_the_anchor_rule_matches_the_site() -> None:
+    assert "btsmc-paper" in _anchors(DOCS / "commands.md")
+    assert "editor-support-and-the-json-schema" in _anchors(DOCS / "scenarios.md")
+
+
+def test_the_command_table_is_the_parsers() -> None:
+    gen = gen_docs()
+    stale = gen.stale({"commands"})
+    assert not stale, f"run `python scripts/gen_docs.py --write`: stale {stale}"
+    table = gen.command_table()
+    for flag in (
+        "--duration",
+        "--timestep",
+        "--no-log",
+        "--dry-run",
+        "--threshold",
+        "--limit",
+        "--cluster",
+    ):
+        assert flag in table
+
+
+def test_every_generated_block_is_known() -> None:
+    gen = gen_docs()
+    found = {name for f in gen.FILES for name in gen.blocks_in((ROOT / f).read_text("utf-8"))}
+    assert found <= set(gen.BLOCKS)
+    assert {"commands", "json-example", "plugin-example", "quickstart-logs"} <= found
+
+
+def test_the_staleness_check_sees_a_change() -> None:
+    gen = gen_docs()
+    text = "<!-- gen:commands -->\n| a stale table |\n<!-- /gen:commands -->\n"
+    fresh = gen.regenerate(text, {"commands"}, {})
+    assert "btsmc run" in fresh
+    assert gen.normalized(fresh) != gen.normalized(text)
+    # wall-clock times are the only part left out of the comparison
+    assert gen.normalized('"wall_s":1.5,') == gen.normalized('"wall_s":21.25,')
+    assert gen.normalized("wall=0.75 s") == gen.normalized("wall=1.11 s")
+    assert gen.normalized('"rmse":0.0124') != gen.normalized('"rmse":0.0123')
+
+
+def _readme_commands() -> list[str]:
+    lines = []
+    for block in re.findall(r"```(?:sh|console)\n(.*?)```", README.read_text("utf-8"), re.S):
+        for line in block.splitlines():
+            line = line.removeprefix("$ ")
+            if line.startswith("btsmc "):
+                lines.append(line.split("  #")[0].strip())
+    return lines
+
+
+def test_the_readme_examples_parse() -> None:
+    """Every `btsmc ...` example in the README is accepted by the argument parser."""
+    commands = _readme_commands()
+    names = {shlex.split(c)[1] for c in commands}
+    assert names >= {"run", "validate", "paper", "compare", "report", "recover", "sweep", "schema"}
+    parser = build_parser()
+    for command in commands:
+        parser.parse_args(shlex.split(command)[1:])
+
+
+def _sci(value: float) -> str:
+    """1000.0 as the docs write it: 1e3."""
+    mantissa, exponent = f"{value:.0e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def _constants() -> list[tuple[str, str]]:
+    """(docs file, a phrase it must hold) for the code constants the docs quote."""
+    from btsmc import health, loop, metrics
+    from btsmc.compare import core
+
+    return [
+        ("docs/commands.md", f"every {loop.CHUNK_STEPS} steps"),
+        ("docs/commands.md", f"|rate| ≥ {_sci(health.MAX_RATE_RAD_S)} rad/s"),
+        ("docs/commands.md", f"|ψ| ≥ {_sci(health.MAX_YAW_RAD)} rad"),
+        ("docs/commands.md", f"|z| ≥ {_sci(health.MAX_POSITION_M)} m"),
+        ("docs/commands.md", f"|ż| ≥ {_sci(health.MAX_SPEED_M_S)} m/s"),
+        ("docs/metrics.md", f"{metrics.SETTLING_BAND:g}\\,\\lvert x_f - x_0\\rvert"),
+        ("docs/metrics.md", f"default {core.DEFAULT_THRESHOLD:g} rad or m"),
+    ]
+
+
+@pytest.mark.parametrize(("path", "phrase"), _constants())
+def test_the_docs_quote_the_code_constants(path: str, phrase: str) -> None:
+    assert phrase in (ROOT / path).read_text(encoding="utf-8")
+
+
+def test_the_metrics_glossary_defines_every_metric() -> None:
+    from btsmc.metrics import METRIC_NAMES
+
+    text = (DOCS / "metrics.md").read_text(encoding="utf-8")
+    for name in METRIC_NAMES:
+        assert f"| `{name}" in text, f"docs/metrics.md does not define {name}"
+
+
+# --- the API reference: a docstring on every public name ---------------------------------------
+
+
+def reference_names() -> list[str]:
+    """The dotted names the API reference pages render (`::: NAME` lines)."""
+    names = []
+    for page in sorted((DOCS / "reference").glob("*.md")):
+        names += re.findall(r"^::: ([\w.]+)$", page.read_text(encoding="utf-8"), re.M)
+    return names
+
+
+def _resolve(dotted: str) -> object:
+    module_name, _, attr = dotted.rpartition(".")
+    try:
+        return importlib.import_module(dotted)
+    except ModuleNotFoundError:
+        return getattr(importlib.import_module(module_name), attr)
+
+
+def _own_doc(obj: object) -> str:
+    """`obj`'s own docstring: a class's, not one it inherits (Protocol has one of its own)."""
+    doc = vars(obj).get("__doc__") if inspect.isclass(obj) else getattr(obj, "__doc__", None)
+    return (doc or "").strip()
+
+
+def _protocol_doc(attr: str) -> str:
+    """The docstring of the Recorder protocol's method `attr`, which its implementations keep."""
+    from btsmc.recorders.base import Recorder
+
+    method = vars(Recorder).get(attr)
+    return _own_doc(method) if method is not None else ""
+
+
+def _undocumented(obj: object, name: str) -> list[str]:
+    """`name` and its public members that have no docstring of their own."""
+    out = [] if _own_doc(obj) else [name]
+    if inspect.isclass(obj):
+        for attr, value in vars(obj).items():
+            if attr.startswith("_"):
+                continue
+            if isinstance(value, property):
+                target = value.fget
+            elif isinstance(value, (staticmethod, classmethod)):
+                target = value.__func__
+            elif inspect.isfunction(value):
+                target = value
+            else:
+                continue
+            if not (_own_doc(target) or _protocol_doc(attr)):
+                out.append(f"{name}.{attr}")
+    return out
+
+
+def test_the_reference_has_names() -> None:
+    names = reference_names()
+    assert {"btsmc.scenario.load_scenario", "btsmc.sim.simulate", "btsmc.batch.run_batch"} <= set(
+        names
+    )
+    assert "btsmc.controllers.base.Controller" in names
+    assert "btsmc.recorders.base.Recorder" in names
+
+
+@pytest.mark.parametrize("name", reference_names())
+def test_every_public_name_in_the_reference_has_a_docstring(name: str) -> None:
+    missing = _undocumented(_resolve(name), name)
+    assert not missing, f"no docstring: {missing}"
+
+
+def test_the_docstring_check_sees_a_missing_one() -> None:
+    class Bare:
+        """documented"""
+
+        def method(self) -> None:
+            pass
+
+        @property
+        def value(self) -> int:
+            return 1
+
+        def record(self, sample: object) -> None:
+            pass  # documented by the Recorder protocol
+
+    class Undocumented(Bare):
+        pass
+
+    assert _undocumented(Bare, "Bare") == ["Bare.method", "Bare.value"]
+    assert _undocumented(Undocumented, "Undocumented") == ["Undocumented"]
