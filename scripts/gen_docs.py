@@ -26,6 +26,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -148,23 +149,23 @@ def _paper_rows(lines: str) -> dict[tuple[str, str], dict]:
     return rows
 
 
-def _paper_markdown(command: tuple[str, ...]) -> str:
+def _paper_markdown(command: tuple[str, ...], output: str, measured: str) -> str:
     from btsmc import CHANNELS
     from btsmc.paper import CONTROLLER_LABELS, CONTROLLER_ORDER, PAPER_TABLES
 
-    rows = _paper_rows(btsmc(*command))
+    rows = _paper_rows(output)
     symbol = {"phi": "φ", "theta": "θ", "psi": "ψ", "z": "z"}
     out = [
-        f"Measured {_today()} with `btsmc {' '.join(command)}` "
-        "(`python scripts/gen_docs.py --write paper-tables`; not rerun by the tests). "
-        "Each cell: ours [paper, ×ours/paper].",
+        f"Measured {_today()} with `btsmc {' '.join(command)}`{measured} "
+        "(`python scripts/gen_docs.py --write NAME` writes these tables; the tests do not rerun "
+        "them). Each cell: ours [paper, ×ours/paper]; the disturbed runs have no paper value.",
         "",
     ]
     for experiment, (title, paper) in PAPER_TABLES.items():
         for disturbed in ("", "-disturbed"):
             name = experiment + disturbed
-            out.append(f"RMSE, `{name}`" + ("" if disturbed else f" (the paper's {title})") + ":")
-            out.append("")
+            caption = "" if disturbed else f" (the paper's {title})"
+            out += [f"RMSE, `{name}`{caption}:", ""]
             out.append(
                 "| channel | " + " | ".join(CONTROLLER_LABELS[c] for c in CONTROLLER_ORDER) + " |"
             )
@@ -187,22 +188,30 @@ def _paper_markdown(command: tuple[str, ...]) -> str:
                 out.append("| sat. % | " + " | ".join(f"{s:.2f}" for s in shares) + " |")
             status = [f"{c} {rows[(name, c)]['status']}" for c in CONTROLLER_ORDER]
             if any(not s.endswith(" ok") for s in status):
-                out.append("")
-                out.append("Status: " + ", ".join(status) + ".")
+                out += ["", "Status: " + ", ".join(status) + "."]
             out.append("")
     return "\n".join(out)
 
 
 def paper_tables() -> str:
-    """The paper's setting (analytic, ideal): `btsmc paper --json --no-log`."""
-    return _paper_markdown(("paper", "--json", "--no-log"))
+    """The paper's setting (analytic, ideal): `btsmc paper --json`, timed, its logs measured."""
+    command = ("paper", "--json")
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        output = btsmc(*command, "--log-dir", tmp)
+        wall = time.perf_counter() - t0
+        size = sum(p.stat().st_size for p in Path(tmp).glob("*.mcap"))
+    measured = (
+        f": the 12 runs took {wall:.0f} s on one core of this project's shared 2-core machine "
+        f"and wrote {_mb(size)} of logs (`--no-log` writes none)"
+    )
+    return _paper_markdown(command, output, measured)
 
 
 def rotors_tables() -> str:
     """MuJoCo with real rotors: `btsmc paper --plant mujoco --actuation rotors --json --no-log`."""
-    return _paper_markdown(
-        ("paper", "--plant", "mujoco", "--actuation", "rotors", "--json", "--no-log")
-    )
+    command = ("paper", "--plant", "mujoco", "--actuation", "rotors", "--json", "--no-log")
+    return _paper_markdown(command, btsmc(*command), "")
 
 
 def _mb(size: int) -> str:

@@ -168,9 +168,41 @@ def _constants() -> list[tuple[str, str]]:
     ]
 
 
-@pytest.mark.parametrize(("path", "phrase"), _constants())
+def _design_constants() -> list[tuple[str, str]]:
+    """(docs file, phrase) for the vehicle's, the envelope's and PID's numbers in design.md."""
+    from btsmc.controllers.pid import PIDParams
+    from btsmc.envelope import LimitsSpec
+    from btsmc.vehicle import load_vehicle
+
+    v = load_vehicle()
+    hover, top = v.hover_speed_rad_s, v.omega_max_rad_s
+    thrust_to_weight = 4.0 * v.thrust_coeff * top**2 / (v.mass_kg * v.gravity_m_s2)
+    limits, pid = LimitsSpec(), PIDParams()
+    return [
+        ("docs/design.md", f"ω_max = {top:g} rad/s"),
+        ("docs/design.md", f"thrust-to-weight ratio of {thrust_to_weight:.1f}"),
+        (
+            "docs/design.md",
+            f"hover is at {hover:.1f} rad/s, {100 * hover / top:.0f} % of the limit",
+        ),
+        ("docs/design.md", f"τ_m = {1e3 * v.motor_time_constant_s:g} ms"),
+        (
+            "docs/design.md",
+            f"tilt {limits.tilt_deg:g}°, attitude error {limits.attitude_error:g} rad, height "
+            f"error {limits.z_error:g} m, vertical speed {limits.speed:g} m/s, body rate "
+            f"{limits.rate:g} rad/s",
+        ),
+        (
+            "docs/design.md",
+            f"K_d = {pid.kd.phi:g}, K_p = {pid.kp.phi:g}, K_i = {pid.ki.phi:g}",
+        ),
+    ]
+
+
+@pytest.mark.parametrize(("path", "phrase"), _constants() + _design_constants())
 def test_the_docs_quote_the_code_constants(path: str, phrase: str) -> None:
-    assert phrase in (ROOT / path).read_text(encoding="utf-8")
+    text = " ".join((ROOT / path).read_text(encoding="utf-8").split())
+    assert phrase in text
 
 
 def test_the_metrics_glossary_defines_every_metric() -> None:
