@@ -300,3 +300,31 @@ def test_the_docstring_check_sees_a_missing_one() -> None:
 
     assert _undocumented(Bare, "Bare") == ["Bare.method", "Bare.value"]
     assert _undocumented(Undocumented, "Undocumented") == ["Undocumented"]
+
+
+def test_the_log_defaults_are_the_formats() -> None:
+    """docs/scenarios.md's `log` table gives the defaults the format has."""
+    from btsmc.scenario.spec import LogSpec
+
+    text = (DOCS / "scenarios.md").read_text(encoding="utf-8")
+    section = text[text.index("## Log") : text.index("## Limits")]
+    defaults = {
+        m.group(1): m.group(2).strip()
+        for m in re.finditer(r"^\| `(\w+)` \| [^|]+ \| ([^|]+) \|", section, re.M)
+    }
+    spec = LogSpec()
+    assert defaults["rate"] == ("every control step" if spec.rate is None else f"{spec.rate:g}")
+    assert defaults["compression"] == f"`{spec.compression}`"
+
+
+def test_the_readme_scenario_loads(tmp_path: Path) -> None:
+    """The README's scenario example is a valid scenario file."""
+    from btsmc.scenario import load_scenario
+
+    blocks = re.findall(r"```yaml\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
+    assert blocks
+    path = tmp_path / "readme.yaml"
+    path.write_text(blocks[0], encoding="utf-8")
+    scenario = load_scenario(path)
+    assert scenario.name == "my-step"
+    assert scenario.duration_s == 5.0
