@@ -201,9 +201,11 @@ def paper_tables() -> str:
         output = btsmc(*command, "--log-dir", tmp)
         wall = time.perf_counter() - t0
         size = sum(p.stat().st_size for p in Path(tmp).glob("*.mcap"))
+    load = os.getloadavg()[1]
     measured = (
-        f": the 12 runs took {wall:.0f} s on one core of this project's shared 2-core machine "
-        f"and wrote {_mb(size)} of logs (`--no-log` writes none)"
+        f": the 12 runs, one after another, took {wall:.0f} s on this project's shared 2-core "
+        f"machine (5-minute load average {load:.1f} at the end) and wrote {_mb(size)} of logs "
+        "(`--no-log` writes none)"
     )
     return _paper_markdown(command, output, measured)
 
@@ -215,6 +217,9 @@ def rotors_tables() -> str:
 
 
 def _mb(size: int) -> str:
+    """A file size as people read it: 1.1 GB, 167 MB, 4.2 MB."""
+    if size >= 1e9:
+        return f"{size / 1e9:.1f} GB"
     return f"{size / 1e6:.0f} MB" if size >= 10e6 else f"{size / 1e6:.1f} MB"
 
 
