@@ -8,6 +8,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import inspect
+import math
 import re
 import shlex
 import sys
@@ -328,3 +329,94 @@ def test_the_readme_scenario_loads(tmp_path: Path) -> None:
     scenario = load_scenario(path)
     assert scenario.name == "my-step"
     assert scenario.duration_s == 5.0
+
+
+# --- docs/model.md: the vehicle's numbers, from the bundled MJCF -------------------------------
+
+
+def _model_table(heading: str) -> dict[str, str]:
+    """{first cell: value cell} of the table under `heading` in docs/model.md."""
+    text = (DOCS / "model.md").read_text(encoding="utf-8")
+    section = text[text.index(heading) :]
+    section = section[: section.index("\n## ", 1)] if "\n## " in section[1:] else section
+    rows = {}
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("|") and len(cells) >= 3 and not set(cells[0]) <= {"-"}:
+            rows[cells[0]] = cells[1] if heading == "## Table 1 parameters" else cells[2]
+    return rows
+
+
+def _numbers(cell: str) -> list[float]:
+    return [
+        float(x) for x in re.findall(r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?", cell.replace("−", "-"))
+    ]
+
+
+def _agrees(quoted: float, value: float) -> bool:
+    """`quoted` is `value` to the digits it shows (a relative 1e-3 covers 4 and more)."""
+    return math.isclose(quoted, value, rel_tol=1e-3, abs_tol=0.0)
+
+
+def test_model_md_coefficients_are_the_bundled_vehicles() -> None:
+    from btsmc.dynamics import ModelCoefficients, YawConvention
+    from btsmc.vehicle import load_vehicle
+
+    v = load_vehicle()
+    torque = ModelCoefficients.from_vehicle(v)
+    paper = ModelCoefficients.from_vehicle(v, YawConvention.PAPER)
+    rows = _coefficient_rows()
+    for i in range(1, 10):
+        assert _agrees(_numbers(rows[f"$f_{i}$"])[0], getattr(torque, f"f{i}")), f"f{i}"
+    assert _agrees(_numbers(rows["$b_1$"])[0], torque.b1)
+    assert _agrees(_numbers(rows["$b_2$"])[0], torque.b2)
+    b3_torque, b3_paper = _numbers(rows["$b_3$"])[:2]
+    assert _agrees(b3_torque, torque.b3)
+    assert _agrees(b3_paper, paper.b3)
+
+
+def _coefficient_rows() -> dict[str, str]:
+    text = (DOCS / "model.md").read_text(encoding="utf-8")
+    start = text.index("| coefficient | definition | value | unit |")
+    rows = {}
+    for line in text[start:].splitlines()[2:]:
+        if not line.startswith("|"):
+            break
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        rows[cells[0]] = cells[2]
+    return rows
+
+
+def test_model_md_table_1_is_the_bundled_vehicle() -> None:
+    from btsmc.vehicle import load_vehicle
+
+    v = load_vehicle()
+    rows = _model_table("## Table 1 parameters")
+    expected = {
+        "$m$": [v.mass_kg],
+        "$d$": [v.arm_length_m],
+        "$J_x, J_y, J_z$": list(v.inertia_kgm2),
+        "$K_P$": [v.thrust_coeff],
+        "$C_d$": [v.yaw_drag_coeff],
+        "$J_r$": [v.rotor_inertia_kgm2],
+        "$K_{fax} = K_{fay}$, $K_{faz}$": [v.rotational_drag[0], v.rotational_drag[2]],
+        "$K_{fdx} = K_{fdy}$, $K_{fdz}$": [v.translational_drag[0], v.translational_drag[2]],
+        "$g$": [v.gravity_m_s2],
+        "$\\omega_{max}$": [v.omega_max_rad_s],
+    }
+    for name, values in expected.items():
+        quoted = _numbers(rows[name])[: len(values)]
+        assert len(quoted) == len(values), name
+        assert all(_agrees(q, x) for q, x in zip(quoted, values, strict=True)), (
+            name,
+            quoted,
+            values,
+        )
+    hover, top = v.hover_speed_rad_s, v.omega_max_rad_s
+    full = 4.0 * v.thrust_coeff * top**2
+    text = " ".join((DOCS / "model.md").read_text(encoding="utf-8").split())
+    assert f"= {hover:.1f} rad/s, {100 * hover / top:.0f} % of" in text
+    assert (
+        f"give {full:.1f} N, a thrust-to-weight ratio of {full / (v.mass_kg * v.gravity_m_s2):.1f}"
+        in text
+    )
