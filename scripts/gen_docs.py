@@ -117,6 +117,41 @@ def plugin_example() -> str:
     ).replace("\n\n", "\n")
 
 
+def paper_tuning_on_rotors() -> str:
+    """Section 4's gains (`tuning: paper`) on MuJoCo within the rotor limits, SMC and BTSMC."""
+    from btsmc.scenario import load_scenario
+
+    base = load_scenario(ROOT / "scenarios" / "paper_step.yaml")
+    said = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for controller in ("smc", "btsmc"):
+            scenario = base.derive(
+                plant="mujoco",
+                actuation="rotors",
+                controller={"type": controller, "params": {"tuning": "paper"}},
+            )
+            path = Path(tmp) / f"{controller}.yaml"
+            path.write_text(scenario.text, encoding="utf-8")
+            line = subprocess.run(
+                [sys.executable, "-m", "btsmc", "run", str(path), "--no-log", "--json"],
+                cwd=ROOT,
+                capture_output=True,
+                text=True,
+                check=False,
+            ).stdout
+            run = json.loads(line)
+            share = 100.0 * run["metrics"]["saturation_share"]["any_rotor"]
+            said.append(
+                f"{controller.upper()} `{run['status']}` ({run.get('message') or 'to the end'}), "
+                f"a rotor saturated {share:.1f} % of the time"
+            )
+    return (
+        "Measured with `btsmc run` on `scenarios/paper_step.yaml` changed to `plant: mujoco`, "
+        "`actuation: rotors`, `controller.params.tuning: paper` (scripts/gen_docs.py; the tests "
+        f"rerun it): {'; '.join(said)}.\n"
+    )
+
+
 POLICY_EXAMPLE = ("examples/policy_vs_btsmc.py", "--duration", "5")
 
 
@@ -250,6 +285,7 @@ BLOCKS: dict[str, Block] = {
     "json-example": Block(json_example, cheap=True),
     "plugin-example": Block(plugin_example, cheap=True),
     "policy-example": Block(policy_example, cheap=True),
+    "paper-tuning-on-rotors": Block(paper_tuning_on_rotors, cheap=True),
     "paper-tables": Block(paper_tables, cheap=False),
     "rotors-tables": Block(rotors_tables, cheap=False),
     "quickstart-logs": Block(quickstart_logs, cheap=False),

@@ -69,7 +69,9 @@ def test_a_broken_link_or_a_missing_page_fails_the_build(tmp_path: Path) -> None
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("block", ["json-example", "plugin-example", "policy-example"])
+@pytest.mark.parametrize(
+    "block", ["json-example", "plugin-example", "policy-example", "paper-tuning-on-rotors"]
+)
 def test_the_quoted_example_is_what_its_command_prints(block: str) -> None:
     stale = gen_docs().stale({block})
     assert not stale, f"run `python scripts/gen_docs.py --write`: stale {stale}"
