@@ -420,3 +420,17 @@ def test_model_md_table_1_is_the_bundled_vehicle() -> None:
         f"give {full:.1f} N, a thrust-to-weight ratio of {full / (v.mass_kg * v.gravity_m_s2):.1f}"
         in text
     )
+
+
+def test_every_name_btsmc_exports_is_in_the_reference() -> None:
+    """What `from btsmc import ...` offers (its classes and functions) has a reference entry."""
+    import btsmc
+
+    rendered = [_resolve(name) for name in reference_names()]
+    exported = [getattr(btsmc, name) for name in btsmc.__all__]
+    missing = [
+        name
+        for name, obj in zip(btsmc.__all__, exported, strict=True)
+        if (inspect.isclass(obj) or inspect.isfunction(obj)) and not any(obj is r for r in rendered)
+    ]
+    assert not missing, f"add to docs/reference/: {missing}"
