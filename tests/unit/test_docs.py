@@ -434,3 +434,25 @@ def test_every_name_btsmc_exports_is_in_the_reference() -> None:
         if (inspect.isclass(obj) or inspect.isfunction(obj)) and not any(obj is r for r in rendered)
     ]
     assert not missing, f"add to docs/reference/: {missing}"
+
+
+@pytest.mark.parametrize(
+    ("path", "heading", "column"),
+    [
+        ("docs/allocation.md", "## The flight envelope", 1),
+        ("docs/scenarios.md", "## Limits", 2),
+    ],
+)
+def test_the_envelope_defaults_are_the_formats(path: str, heading: str, column: int) -> None:
+    """The `limits:` tables give the defaults LimitsSpec has."""
+    from btsmc.envelope import LimitsSpec
+
+    text = (ROOT / path).read_text(encoding="utf-8")
+    text = text[text.index(heading) :]
+    quoted = {}
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) > column and re.fullmatch(r"`\w+`", cells[0]):
+            quoted.setdefault(cells[0].strip("`"), cells[column])
+    for key, value in LimitsSpec().model_dump().items():
+        assert float(quoted[key]) == value, f"{path}: limits.{key}"
