@@ -456,3 +456,13 @@ def test_the_envelope_defaults_are_the_formats(path: str, heading: str, column: 
             quoted.setdefault(cells[0].strip("`"), cells[column])
     for key, value in LimitsSpec().model_dump().items():
         assert float(quoted[key]) == value, f"{path}: limits.{key}"
+
+
+def test_no_escaped_pipe_inside_code_in_the_docs() -> None:
+    """`a\\|b` in a table cell shows its backslash on the site (Python-Markdown keeps it)."""
+    found = [
+        f"{page.name}: {m.group(0)}"
+        for page in sorted(DOCS.rglob("*.md"))
+        for m in re.finditer(r"`[^`\n]*\\\|[^`\n]*`", page.read_text(encoding="utf-8"))
+    ]
+    assert not found
