@@ -466,3 +466,16 @@ def test_no_escaped_pipe_inside_code_in_the_docs() -> None:
         for m in re.finditer(r"`[^`\n]*\\\|[^`\n]*`", page.read_text(encoding="utf-8"))
     ]
     assert not found
+
+
+def test_the_python_api_snippet_runs(monkeypatch: pytest.MonkeyPatch) -> None:
+    """docs/python-api.md's first example runs as written, from the repository's root."""
+    text = (DOCS / "python-api.md").read_text(encoding="utf-8")
+    snippet = re.findall(r"```python\n(.*?)```", text, re.S)[0]
+    monkeypatch.chdir(ROOT)
+    scope: dict[str, object] = {}
+    exec(compile(snippet, "docs/python-api.md", "exec"), scope)
+    result, memory = scope["result"], scope["memory"]
+    assert result.status == "ok"  # type: ignore[attr-defined]
+    assert result.metrics["rmse"]["phi"] > 0.0  # type: ignore[attr-defined]
+    assert 0 < len(memory.t) <= result.steps  # type: ignore[attr-defined]
