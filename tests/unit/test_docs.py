@@ -269,7 +269,7 @@ def _undocumented(obj: object, name: str) -> list[str]:
 
 def test_the_reference_has_names() -> None:
     names = reference_names()
-    assert {"btsmc.scenario.load_scenario", "btsmc.sim.simulate", "btsmc.batch.run_batch"} <= set(
+    assert {"btsmc.load_scenario", "btsmc.simulate", "btsmc.simulate_many", "btsmc.batch.run_batch"} <= set(
         names
     )
     assert "btsmc.controllers.base.Controller" in names
