@@ -5,6 +5,10 @@ Every function takes "recordings": objects with the MemoryRecorder attributes t 
 (n, 4) in CHANNELS order, u_cmd, u_real (n, 4) as (u1..u4), omega, diagnostics and
 diagnostic_names, keyed by controller name. `btsmc report` can hand it recordings read back from
 MCAP logs and get the same pictures.
+
+The recordings hold every sample or their min/max envelope (btsmc/recorders/envelope.py, what
+`btsmc paper` and `btsmc report` draw from), never one sample in k: a signal that alternates on
+every control step, like SMC's chattering input, is drawn as the band it spans.
 """
 
 from __future__ import annotations
@@ -139,10 +143,12 @@ def experiment_figures(
     directory: Path,
     setting: str = "",
     zoom_s: float | None = 3.0,
+    zoom: Mapping[str, Any] | None = None,
 ) -> list[Path]:
     """The tracking, error and input figures of one experiment, as
     `<directory>/<experiment>_<kind>.png`, and the tracking figure's first `zoom_s` seconds as
-    `<experiment>_tracking_zoom.png`; returns the paths written."""
+    `<experiment>_tracking_zoom.png` (drawn from `zoom`, recordings of those seconds alone, when
+    given: an envelope of the whole run is coarser there); returns the paths written."""
     suffix = f" ({setting})" if setting else ""
     makers = {
         "tracking": (tracking_figure, "tracking"),
@@ -156,7 +162,9 @@ def experiment_figures(
         out.append(save(fig, directory / f"{experiment}_{kind}.png"))
     if zoom_s is not None:
         fig = tracking_figure(
-            recordings, f"{experiment}: tracking, first {zoom_s:g} s{suffix}", t_max=zoom_s
+            zoom if zoom is not None else recordings,
+            f"{experiment}: tracking, first {zoom_s:g} s{suffix}",
+            t_max=zoom_s,
         )
         out.append(save(fig, directory / f"{experiment}_tracking_zoom.png"))
     return out

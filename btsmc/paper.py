@@ -19,11 +19,11 @@ from typing import Any
 
 from btsmc import CHANNELS
 from btsmc.recorders.base import Recorder
-from btsmc.recorders.decimated import DecimatedRecorder
-from btsmc.recorders.memory import MemoryRecorder
+from btsmc.recorders.envelope import EnvelopeRecorder
 from btsmc.runner import run_scenario
 from btsmc.scenario import Scenario, load_scenario
 from btsmc.sim import RunResult
+from btsmc.units import CHANNEL_UNITS, input_label
 from btsmc.vehicle import PROJECT_ROOT
 
 SCENARIO_DIR = PROJECT_ROOT / "scenarios"
@@ -58,8 +58,8 @@ PAPER_IMPROVEMENT = {
 }
 """the paper's average BTSMC improvement [%], the mean of the per-channel percentages"""
 
-FIGURE_RATE_HZ = 1000.0
-"""samples per second kept in memory for the figures (the MCAP log keeps every sample)"""
+ZOOM_S = 3.0
+"""the zoomed tracking figure shows each experiment's first this many seconds [s]"""
 
 
 @dataclass
@@ -123,7 +123,7 @@ def run_paper(
     scenarios = load_experiments()
     runs: list[PaperRun] = []
     for name in experiments:
-        recordings: dict[str, MemoryRecorder] = {}
+        recordings: dict[str, EnvelopeRecorder] = {}
         for controller in controllers:
             if should_stop is not None and should_stop():
                 return runs
@@ -131,10 +131,9 @@ def run_paper(
             scenario = shortened(scenario, duration_s, timestep_s)
             extra: list[Recorder] = []
             if figures_dir is not None:
-                memory = MemoryRecorder()
-                every = round(1.0 / (FIGURE_RATE_HZ * scenario.control_period_s))
-                extra.append(DecimatedRecorder(memory, every))
-                recordings[controller] = memory
+                envelope = EnvelopeRecorder(zoom_s=ZOOM_S)
+                extra.append(envelope)
+                recordings[controller] = envelope
             ctx = progress(scenario) if progress is not None else None
             with ctx if ctx is not None else nullcontext() as bar:
                 result = run_scenario(
@@ -156,7 +155,12 @@ def run_paper(
 
             first = scenarios[name].with_overrides(plant, actuation)
             experiment_figures(
-                recordings, name, figures_dir, setting=f"{first.plant}, {first.actuation}"
+                recordings,
+                name,
+                figures_dir,
+                setting=f"{first.plant}, {first.actuation}",
+                zoom_s=ZOOM_S,
+                zoom={c: r.zoom for c, r in recordings.items()},
             )
     return runs
 
@@ -198,7 +202,7 @@ def rmse_table(runs: Sequence[PaperRun], experiment: str) -> str:
     width = max([30 if paper else 12] + [len(_label(c)) + 2 for c in controllers])
     lines = [
         head,
-        f"{'channel':<8}" + "".join(f"{_label(c):>{width}}" for c in controllers),
+        f"{'channel':<12}" + "".join(f"{_label(c):>{width}}" for c in controllers),
     ]
     lost = [c for c in controllers if by[c].result.status == "lost"]
     for ch in CHANNELS:
@@ -211,12 +215,12 @@ def rmse_table(runs: Sequence[PaperRun], experiment: str) -> str:
                 cells.append(f"{mark}{ours:.5f} [{p:.5f}, x{ratio(ours, p):.2f}]".rjust(width))
             else:
                 cells.append(f"{mark}{ours:.5f}".rjust(width))
-        lines.append(f"{ch:<8}" + "".join(cells))
+        lines.append(f"{ch + ' [' + CHANNEL_UNITS[ch] + ']':<12}" + "".join(cells))
     if rotors:
         shares = [
             100.0 * by[c].result.metrics["saturation_share"]["any_rotor"] for c in controllers
         ]
-        lines.append(f"{'sat. %':<8}" + "".join(f"{x:.2f}".rjust(width) for x in shares))
+        lines.append(f"{'sat. [%]':<12}" + "".join(f"{x:.2f}".rjust(width) for x in shares))
     for c in lost:
         lines.append(f"! {_label(c)} lost: {by[c].result.message}")
     return "\n".join(lines)
@@ -240,16 +244,47 @@ def improvement(runs: Sequence[PaperRun], experiment: str, baseline: str) -> flo
     return 100.0 * sum((ref[c] - ours[c]) / ref[c] for c in CHANNELS if ref[c]) / len(CHANNELS)
 
 
+def rmse_ratios(runs: Sequence[PaperRun], experiment: str, baseline: str) -> dict[str, float]:
+    """{channel: RMSE_BTSMC / RMSE_baseline} (inf where the baseline's RMSE is 0); empty when
+    either controller did not run."""
+    by = _by_controller(runs, experiment)
+    if "btsmc" not in by or baseline not in by:
+        return {}
+    ours = by["btsmc"].result.metrics["rmse"]
+    ref = by[baseline].result.metrics["rmse"]
+    return {c: ratio(ours[c], ref[c]) for c in CHANNELS}
+
+
+def ratio_text(r: float) -> str:
+    """One RMSE ratio as a reader takes it: 'x0.791 (20.9 % lower)', 'x1.000 (equal)' or
+    'x139 worse'."""
+    if not math.isfinite(r):
+        return "no ratio (baseline RMSE 0)"
+    if r > 1.0005:
+        return f"×{r:.3g} worse"
+    if r < 0.9995:
+        return f"×{r:.3g} ({100.0 * (1.0 - r):.1f} % lower)"
+    return f"×{r:.3f} (equal)"
+
+
 def improvement_lines(runs: Sequence[PaperRun], experiment: str) -> list[str]:
+    """Per baseline: BTSMC's RMSE over the baseline's per channel, then the paper's average
+    improvement (the mean of per-channel percentages) beside the paper's own figure."""
     out = []
     for baseline in ("pid", "smc"):
-        value = improvement(runs, experiment, baseline)
-        if value is None:
+        ratios_ = rmse_ratios(runs, experiment, baseline)
+        if not ratios_:
             continue
+        name = CONTROLLER_LABELS[baseline]
+        cells = ", ".join(f"{c} {ratio_text(r)}" for c, r in ratios_.items())
+        line = f"BTSMC vs {name}, RMSE of BTSMC / {name} per channel: {cells}"
+        value = improvement(runs, experiment, baseline)
         paper = PAPER_IMPROVEMENT.get((experiment, baseline))
-        line = f"BTSMC vs {CONTROLLER_LABELS[baseline]}: mean per-channel RMSE improvement {value:+.2f} %"
-        if paper is not None:
-            line += f" (paper {paper:+.2f} %)"
+        if value is not None and paper is not None:
+            line += (
+                f"; the paper's average of the per-channel improvements {value:+.2f} % "
+                f"(paper {paper:+.2f} %)"
+            )
         out.append(line)
     return out
 
@@ -261,23 +296,26 @@ def _fmt(value: Any, spec: str) -> str:
 
 
 def further_metrics_table(runs: Sequence[PaperRun], experiment: str) -> str:
-    """max |e|, overshoot [%], 2 % settling time [s], effort, chattering, per controller and
-    channel, and the share of samples with a saturated rotor."""
+    """max |e| [rad or m], overshoot [%], 2 % settling time [s], effort [input² s], chattering
+    [input/s], per controller and channel, and the share of samples with a saturated rotor."""
     by = _by_controller(runs, experiment)
     head = (
-        f"{'':<14}{'max|e|':>11}{'overshoot%':>12}{'settle[s]':>11}{'effort':>13}{'chatter/s':>13}"
+        f"{'':<14}{'unit':<6}{'input':<14}{'max|e|':>11}{'overshoot[%]':>13}{'settle[s]':>11}"
+        f"{'effort[input² s]':>18}{'chatter[input/s]':>18}"
     )
     lines = [f"further metrics, {experiment}", head]
     for c in _order(by):
         m = by[c].result.metrics
+        yaw = by[c].scenario.controller_params.for_actuation(by[c].scenario.actuation)
         for ch in CHANNELS:
             lines.append(
-                f"{_label(c) + ' ' + ch:<14}"
+                f"{_label(c) + ' ' + ch:<14}{CHANNEL_UNITS[ch]:<6}"
+                f"{input_label(ch, str(getattr(yaw.yaw_convention, 'value', 'torque'))):<14}"
                 f"{_fmt(m['max_abs_error'][ch], '.4g'):>11}"
-                f"{_fmt(m['overshoot'].get(ch), '.3g'):>12}"
+                f"{_fmt(m['overshoot'].get(ch), '.3g'):>13}"
                 f"{_fmt(m['settling_time'].get(ch), '.3g'):>11}"
-                f"{_fmt(m['control_effort'][ch], '.4g'):>13}"
-                f"{_fmt(m['chattering'][ch], '.4g'):>13}"
+                f"{_fmt(m['control_effort'][ch], '.4g'):>18}"
+                f"{_fmt(m['chattering'][ch], '.4g'):>18}"
             )
         share = m["saturation_share"]["any_rotor"]
         status = by[c].result.status

@@ -74,6 +74,8 @@ class LogReport:
     every_control_step: bool
     figures: list[str] = field(default_factory=list)
     note: str = ""
+    yaw_convention: str | None = None
+    """the controller's `yaw_convention` as logged (u4's unit), None when the log has none"""
 
     @property
     def matches_run(self) -> bool | None:
@@ -279,12 +281,18 @@ def _report(header: RunHeader, replay: Replay, out_dir: Path | None) -> LogRepor
         run_metrics=header.summary_metrics,
         every_control_step=every,
         note=note,
+        yaw_convention=_yaw_convention(info.controller_params),
     )
     if replay.figures and replay.samples:
         directory = out_dir if out_dir is not None else header.path.parent
         whole, zoom = replay.recording(replay.whole), replay.recording(replay.zoom)
         report.figures = [str(p) for p in draw_figures(header, whole, zoom, directory)]
     return report
+
+
+def _yaw_convention(params: dict[str, Any]) -> str | None:
+    value = params.get("yaw_convention")
+    return str(getattr(value, "value", value)) if value is not None else None
 
 
 def figure_stem(run: RunHeader) -> str:
@@ -300,11 +308,9 @@ def draw_figures(run: RunHeader, whole: Recording, zoom: Recording, directory: P
     stem = figure_stem(run)
     info = run.info
     setting = f"{info.plant}/{info.actuation}"
-    paths = figures.experiment_figures({info.controller: whole}, stem, directory, setting, None)
-    fig = figures.tracking_figure(
-        {info.controller: zoom}, f"{stem}: tracking, first {ZOOM_S:g} s ({setting})", ZOOM_S
+    paths = figures.experiment_figures(
+        {info.controller: whole}, stem, directory, setting, ZOOM_S, {info.controller: zoom}
     )
-    paths.append(figures.save(fig, directory / f"{stem}_tracking_zoom.png"))
     surfaces = surface_figure(
         whole, f"{info.scenario}: {info.controller} on {setting}, sliding surfaces and gains"
     )

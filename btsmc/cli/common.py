@@ -89,13 +89,52 @@ def progress_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[in
         bar.close()
 
 
-def metrics_table(metrics: dict[str, dict[str, float]], names: Iterable[str] | None = None) -> str:
-    """A per-channel table of the metrics, one row per channel."""
+def file_size(path: str | Path) -> str:
+    """A file's size as a person reads it: '812 kB', '23.4 MB' (SI units); '?' when gone."""
+    try:
+        size = float(Path(path).stat().st_size)
+    except OSError:
+        return "?"
+    for unit in ("B", "kB", "MB"):
+        if size < 1000.0:
+            return f"{size:.0f} {unit}" if unit != "MB" else f"{size:.1f} {unit}"
+        size /= 1000.0
+    return f"{size:.2f} GB"
+
+
+def metrics_table(
+    metrics: dict[str, dict[str, float]],
+    names: Iterable[str] | None = None,
+    yaw_convention: str | None = "torque",
+) -> str:
+    """A per-channel table of the metrics, one row per channel, with units: a `unit` column (the
+    channel's, for the tracking errors) or an `input` column (the channel's input and its unit,
+    for effort and chattering), and each metric's unit in its head (btsmc/units.py).
+    `yaw_convention` gives u4's unit (None: not known)."""
+    from btsmc import units
+
     names = list(names or metrics.keys())
-    head = f"{'channel':<8}" + "".join(f"{n:>18}" for n in names)
+    heads = [units.metric_header(n) for n in names]
+    widths = [max(18, len(h) + 2) for h in heads]
+    by_input = any(n in units.INPUT_METRIC_UNITS for n in names)
+    by_channel = any(n in units.ERROR_METRICS for n in names)
+    cells: dict[str, list[str]] = {c: [] for c in CHANNELS}
+    head = f"{'channel':<8}"
+    if by_channel:
+        head += f"{'unit':<6}"
+        for c in CHANNELS:
+            cells[c].append(f"{units.CHANNEL_UNITS[c]:<6}")
+    if by_input:
+        labels = {c: units.input_label(c, yaw_convention) for c in CHANNELS}
+        width = max(len(v) for v in labels.values()) + 2
+        head += f"{'input':<{width}}"
+        for c in CHANNELS:
+            cells[c].append(f"{labels[c]:<{width}}")
+    head += "".join(f"{h:>{w}}" for h, w in zip(heads, widths, strict=True))
     rows = [head]
     for c in CHANNELS:
-        rows.append(f"{c:<8}" + "".join(f"{metrics[n][c]:>18.6g}" for n in names))
+        values = "".join(f"{metrics[n][c]:>{w}.6g}" for n, w in zip(names, widths, strict=True))
+        rows.append(f"{c:<8}" + "".join(cells[c]) + values)
     return "\n".join(rows)
 
 

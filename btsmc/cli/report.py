@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from btsmc import units
 from btsmc.cli import common
 
 TABLE = ("rmse", "max_abs_error", "final_abs_error")
@@ -51,15 +52,16 @@ def describe(report) -> str:  # type: ignore[no-untyped-def]
     m = report.metrics
     extra = [n for n in ("control_effort", "chattering") if n in m]
     if extra:
-        lines.append(common.metrics_table(m, extra))
+        lines.append(common.metrics_table(m, extra, report.yaw_convention))
     for name in ("overshoot", "settling_time"):
         if m.get(name):
             values = ", ".join(
                 f"{c} {v:.6g}" if v is not None else f"{c} not settled" for c, v in m[name].items()
             )
-            lines.append(f"{name}: {values}")
+            lines.append(f"{units.metric_header(name)}: {values}")
     if "saturation_share" in m:
-        lines.append(f"saturation_share: {m['saturation_share'].get('any_rotor', 0.0):.6g}")
+        share = m["saturation_share"].get("any_rotor", 0.0)
+        lines.append(f"{units.metric_header('saturation_share')} of samples: {share:.6g}")
     match = report.matches_run
     lines.append(
         "equal to the run's own metrics: "

@@ -38,7 +38,10 @@ def describe(result: RunResult) -> str:
     ]
     if result.message:
         lines.append(f"{result.status}: {result.message}")
-    lines.append(f"log: {result.log}" if result.log else "log: none (--no-log)")
+    if result.log:  # the path alone on its line (scripts read it), then the size
+        lines += [f"log: {result.log}", f"log size: {common.file_size(result.log)}"]
+    else:
+        lines.append("log: none (--no-log)")
     return "\n".join(lines)
 
 

@@ -47,9 +47,9 @@ class ReplayRecorder(MemoryRecorder):
 
 
 def every_control_step(scenario: Scenario) -> Scenario:
-    """The scenario with its log rate lifted (`log.rate` removed), so that every control step is
+    """The scenario with its log rate set to the control rate, so that every control step is
     recorded (the replay needs each applied command)."""
-    return scenario.derive(**{"log.rate": None})
+    return scenario.derive(**{"log.rate": 1.0 / scenario.control_period_s})
 
 
 @dataclass

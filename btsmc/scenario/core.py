@@ -159,7 +159,8 @@ class Scenario:
 
     @property
     def log_substeps(self) -> int:
-        """Control steps per logged sample (log.rate; default every control step)."""
+        """Control steps per logged sample: one in round(control rate / log.rate), at least 1
+        (log.rate left out: 1000 Hz; null: every control step)."""
         if self.spec.log.rate is None:
             return 1
         return max(1, round(1.0 / (self.spec.log.rate * self.control_period_s)))

@@ -7,6 +7,8 @@ file format (docs/scenarios.md); `dotted` writes a field path as `references.phi
 
 from __future__ import annotations
 
+import difflib
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 from btsmc.scenario.spec import DISTURBANCE_TYPES, REFERENCE_TYPES
@@ -90,6 +92,27 @@ def describe_error(err: dict[str, Any], data: Any) -> tuple[list[str | int], str
     if kind == "value_error":
         msg = msg.removeprefix("Value error, ")
     return path, msg
+
+
+def closest(name: str, choices: Iterable[str]) -> str | None:
+    """The choice `name` is most likely a typo of (difflib's ratio at least 0.6), or None."""
+    found = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
+    return found[0] if found else None
+
+
+def missing_beside_unknown(
+    errors: Sequence[dict[str, Any]],
+) -> tuple[list[str | int], str] | None:
+    """A missing required key and an unknown key beside it that is its likely typo, as
+    (the unknown key's path, its missing key's name); None when there is no such pair."""
+    missing = [e["loc"] for e in errors if e["type"] == "missing" and e["loc"]]
+    unknown = [e["loc"] for e in errors if e["type"] == "extra_forbidden" and e["loc"]]
+    for loc in missing:
+        beside = {str(u[-1]): u for u in unknown if u[:-1] == loc[:-1]}
+        match = closest(str(loc[-1]), beside)
+        if match is not None:
+            return list(beside[match]), str(loc[-1])
+    return None
 
 
 def type_name(value: Any) -> str:

@@ -9,6 +9,7 @@ controller's own parameters, the model file) before any physics runs. Every prob
 
 from __future__ import annotations
 
+import math
 import os
 from enum import Enum
 from pathlib import Path
@@ -20,8 +21,8 @@ from btsmc.controllers.params import ControllerParams
 from btsmc.errors import InputError
 from btsmc.registry import CONTROLLERS, PLANTS, UnknownName
 from btsmc.scenario.core import Scenario
-from btsmc.scenario.describe import describe_error, dotted, type_name
-from btsmc.scenario.spec import ScenarioSpec
+from btsmc.scenario.describe import describe_error, dotted, missing_beside_unknown, type_name
+from btsmc.scenario.spec import ConstantRef, RampRef, ScenarioSpec, SineRef, StepRef
 from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
 
 MAX_STEPS = 1_000_000_000
@@ -36,8 +37,18 @@ class ScenarioError(InputError):
 def _raise_validation(
     file: str, doc: YamlDocument, exc: ValidationError, prefix: tuple = ()
 ) -> None:
-    err = exc.errors(include_url=False)[0]
-    path, message = describe_error(err, _walk(doc.data, prefix))
+    errors = exc.errors(include_url=False)
+    typo = missing_beside_unknown(errors)
+    if typo is not None:  # `duraton: 20`: name the typo, at its line, and the key it misses
+        unknown, missing = typo
+        full = [*prefix, *unknown]
+        line = doc.line_of(tuple(full))
+        where = f" (line {line})" if line is not None else ""
+        message = (
+            f"{unknown[-1]!r}{where} is not a key; did you mean {missing!r}, which is missing?"
+        )
+        raise ScenarioError(file, message, line, dotted(full)) from None
+    path, message = describe_error(errors[0], _walk(doc.data, prefix))
     full = [*prefix, *path]
     raise ScenarioError(file, message, doc.line_of(tuple(full)), dotted(full)) from None
 
@@ -84,6 +95,7 @@ def scenario_from_document(doc: YamlDocument, file: str, path: Path | None, text
         raise ScenarioError(file, str(message), line, "controller.type") from None
     params = validate_params(params_cls, spec.controller.params, file, doc)
     _check_timing(file, doc, spec)
+    _check_angles(file, doc, spec)
     scenario = Scenario(spec, path, text, params, data)
     _check_model(file, doc, scenario)
     if spec.controller.type not in CONTROLLERS:  # a user controller: its first call, once
@@ -177,7 +189,11 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
         if problem:
             fail(("log", "dir"), problem)
     control_rate = 1.0 / (period or spec.timestep)
-    if spec.log.rate is not None and spec.log.rate > control_rate * (1 + TIME_TOLERANCE):
+    explicit = (
+        "rate" in spec.log.model_fields_set
+    )  # left out: the default, capped at the control rate
+    rate = spec.log.rate
+    if explicit and rate is not None and rate > control_rate * (1 + TIME_TOLERANCE):
         fail(
             ("log", "rate"),
             f"{spec.log.rate} Hz is faster than the control rate {control_rate:g} Hz",
@@ -190,6 +206,43 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
             )
         if d.end is not None and d.end <= d.start:
             fail(("disturbances", i, "end"), f"end ({d.end}) must come after start ({d.start})")
+
+
+def _angles(spec: ScenarioSpec) -> list[tuple[tuple, float]]:
+    """(field path, |angle| [rad]) of every attitude value the file sets: the references' step
+    values and `from`, constants, a sine's peak |offset| + |amplitude|, a ramp's offset, and
+    the initial angles."""
+    out: list[tuple[tuple, float]] = []
+    for c in ("phi", "theta", "psi"):
+        ref = getattr(spec.references, c)
+        at = ("references", c)
+        if isinstance(ref, StepRef):
+            out += [((*at, "value"), abs(ref.value)), ((*at, "from"), abs(ref.from_))]
+        elif isinstance(ref, ConstantRef):
+            out.append(((*at, "value"), abs(ref.value)))
+        elif isinstance(ref, SineRef):
+            out.append(((*at, "amplitude"), abs(ref.offset) + abs(ref.amplitude)))
+        elif isinstance(ref, RampRef):
+            out.append(((*at, "offset"), abs(ref.offset)))
+        out.append((("initial_state", c), abs(getattr(spec.initial_state, c))))
+    return out
+
+
+def _check_angles(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
+    """An attitude value past the flight envelope's `limits.attitude_error` would lose the
+    vehicle at once (btsmc/envelope.py): bad input, with the value in radians and degrees."""
+    limit = spec.limits.attitude_error
+    if limit is None:
+        return
+    for field, value in _angles(spec):
+        if value > limit:
+            raise ScenarioError(
+                file,
+                f"{value:g} rad ({math.degrees(value):.0f}°): angles are in radians; this is past "
+                f"limits.attitude_error ({limit:g} rad, {math.degrees(limit):.0f}°)",
+                doc.line_of(field),
+                dotted(list(field)),
+            )
 
 
 def _check_model(file: str, doc: YamlDocument, scenario: Scenario) -> None:

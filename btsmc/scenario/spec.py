@@ -159,15 +159,20 @@ class InitialStateSpec(BaseModel):
         return InitialState(**self.model_dump())
 
 
+DEFAULT_LOG_RATE_HZ = 1000.0
+"""the numeric topics' rate when `log.rate` is left out [Hz] (the control rate when slower)"""
+
+
 class LogSpec(BaseModel):
     model_config = STRICT
     dir: str | None = None
     """log directory, relative to the scenario file"""
-    rate: Positive | None = None
-    """numeric channels' rate [Hz], at most the control rate"""
-    compression: Literal["none", "lz4", "zstd"] = "none"
-    """the MCAP chunks' compression: `none` (default; the fastest to write), `lz4`
-    (about 30 % smaller) or `zstd` (about 45 % smaller, the slowest)"""
+    rate: Positive | None = DEFAULT_LOG_RATE_HZ
+    """numeric topics' rate [Hz], at most the control rate; left out: 1000 Hz (or the control
+    rate when that is slower), one control step in k kept; null: every control step"""
+    compression: Literal["none", "lz4", "zstd"] = "zstd"
+    """the MCAP chunks' compression: `zstd` (default; the smallest), `lz4` or `none` (the
+    fastest to write, the largest)"""
 
 
 class ScenarioSpec(BaseModel):

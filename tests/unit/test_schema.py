@@ -24,6 +24,8 @@ BUNDLED = sorted((ROOT / "scenarios").glob("*.yaml")) + EXAMPLES
 BAD = BAD_SCENARIOS
 
 SCHEMA_CANNOT_TELL = {
+    "attitude_in_degrees.yaml": "compared with limits.attitude_error",
+    "initial_angle_in_degrees.yaml": "compared with limits.attitude_error",
     "btsmc_finite_time_condition.yaml": "2 beta a > lambda relates three parameters",
     "control_period_not_multiple.yaml": "a whole multiple of another field",
     "control_period_shorter.yaml": "compared with another field",

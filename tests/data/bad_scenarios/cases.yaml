@@ -255,3 +255,12 @@ yaml11_exponent_typo.yaml:
 zero_timestep.yaml:
   field: timestep
   message: must be > 0
+typo_duration.yaml:
+  field: duraton
+  message: "'duraton' (line 4) is not a key; did you mean 'duration', which is missing?"
+attitude_in_degrees.yaml:
+  field: references.phi.value
+  message: "10 rad (573°): angles are in radians"
+initial_angle_in_degrees.yaml:
+  field: initial_state.theta
+  message: "30 rad (1719°): angles are in radians"
