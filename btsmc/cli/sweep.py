@@ -2,9 +2,9 @@
 
 The same sweep file runs batched (the default: many cases stepped together on `--jobs N` threads,
 docs/batch.md), on the local process pool (`--engine pool`, all cores by default) or on Dask
-distributed (`--engine dask` starts a LocalCluster on 127.0.0.1; `--cluster ADDRESS` uses an
-existing scheduler, `--engine batch --cluster ADDRESS` sends it batches), and gives the same
-table. Outputs go to `--out DIR` (default
+distributed (`--engine dask` starts a LocalCluster on 127.0.0.1), and gives the same table.
+`--cluster ADDRESS` uses an existing scheduler: the batch engine, still the default, sends it one
+task per batch; `--engine dask --cluster ADDRESS` one task per case. Outputs go to `--out DIR` (default
 logs/sweeps/NAME/): NAME.csv, one row per case sorted by case id, and NAME_rmse.png; with --mcap,
 one MCAP log per case under --log-dir (default DIR/mcap). Every finished case is written at once
 to DIR/results.jsonl; `--resume` runs only the cases missing there.
@@ -37,8 +37,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--cluster",
         metavar="ADDRESS",
-        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --engine "
-        "dask unless --engine batch)",
+        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786: the batch engine "
+        "sends it one task per batch; --engine dask sends one task per case",
     )
     p.add_argument("--out", type=Path, help="output directory (default: logs/sweeps/NAME/)")
     p.add_argument(
@@ -78,7 +78,7 @@ def main(args: argparse.Namespace) -> int:
 
     if args.jobs is not None and args.jobs < 1:
         raise common.BadInput([f"--jobs: must be >= 1, not {args.jobs}"])
-    engine = args.engine or ("dask" if args.cluster else "batch")
+    engine = args.engine or "batch"  # --cluster moves the batch engine onto the cluster
     if engine not in engine_names():
         raise common.BadInput(
             [f"--engine: unknown engine {engine!r} (expected one of: {', '.join(engine_names())})"]

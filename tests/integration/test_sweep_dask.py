@@ -7,6 +7,7 @@ this test starts) and must give the very table the local process pool gives.
 from __future__ import annotations
 
 import importlib.util
+import json
 
 import pytest
 
@@ -56,7 +57,14 @@ def test_cluster_address_gives_the_pool_table(tmp_path, cluster):
     pool = run_cli("sweep", str(sweep), "--jobs", "2", "--out", str(tmp_path / "pool"))
     assert pool.returncode == 0, pool.stderr
     dask = run_cli(
-        "sweep", str(sweep), "--cluster", cluster.scheduler_address, "--out", str(tmp_path / "dask")
+        "sweep",
+        str(sweep),
+        "--engine",
+        "dask",
+        "--cluster",
+        cluster.scheduler_address,
+        "--out",
+        str(tmp_path / "dask"),
     )
     assert dask.returncode == 0, dask.stderr
     assert "on dask" in dask.stdout
@@ -65,6 +73,29 @@ def test_cluster_address_gives_the_pool_table(tmp_path, cluster):
     assert len(table.splitlines()) == 1 + 4
     # the cluster had its two workers
     assert len(cluster.scheduler_info["workers"]) == 2
+
+
+def test_cluster_without_engine_keeps_the_batch_engine(tmp_path, cluster):
+    """`--cluster ADDRESS` alone moves the default batch engine onto the cluster (one task per
+    batch), with the table of the batch engine on this machine."""
+    sweep = tmp_path / "d.yaml"
+    sweep.write_text(SWEEP)
+    here = run_cli("sweep", str(sweep), "--no-plot", "--out", str(tmp_path / "here"))
+    assert here.returncode == 0, here.stderr
+    there = run_cli(
+        "sweep",
+        str(sweep),
+        "--cluster",
+        cluster.scheduler_address,
+        "--json",
+        "--no-plot",
+        "--out",
+        str(tmp_path / "there"),
+    )
+    assert there.returncode == 0, there.stderr
+    summary = json.loads(there.stdout.splitlines()[-1])
+    assert summary["engine"] == "batch" and summary["cases"] == 4
+    assert (tmp_path / "here" / "d.csv").read_text() == (tmp_path / "there" / "d.csv").read_text()
 
 
 def test_engine_dask_starts_its_own_local_cluster(tmp_path):
