@@ -5,7 +5,8 @@ docs/batch.md), on the local process pool (`--engine pool`, all cores by default
 distributed (`--engine dask` starts a LocalCluster on 127.0.0.1), and gives the same table.
 `--cluster ADDRESS` uses an existing scheduler: the batch engine, still the default, sends it one
 task per batch; `--engine dask --cluster ADDRESS` one task per case. Outputs go to `--out DIR` (default
-logs/sweeps/NAME/): NAME.csv, one row per case sorted by case id, and NAME_rmse.png; with --mcap,
+logs/sweeps/NAME/): NAME.csv, one row per case sorted by case id, NAME_rmse.png (box plots) and,
+for each swept parameter with numeric values, NAME_rmse_vs_PARAMETER.png; with --mcap,
 one MCAP log per case under --log-dir (default DIR/mcap). Every finished case is written at once
 to DIR/results.jsonl; `--resume` runs only the cases missing there.
 """
@@ -72,6 +73,7 @@ def main(args: argparse.Namespace) -> int:
         engine_names,
         load_sweep,
         plot_rmse,
+        plot_rmse_against,
         run_sweep,
         write_table,
     )
@@ -142,6 +144,7 @@ def main(args: argparse.Namespace) -> int:
     write_table(result, out / f"{sweep.name}.csv")
     if not args.no_plot:
         plot_rmse(result, out / f"{sweep.name}_rmse.png")
+        plot_rmse_against(result, sweep.keys, out)
     summary = result.summary()
     if args.json:
         common.emit_json(summary)
@@ -155,8 +158,9 @@ def main(args: argparse.Namespace) -> int:
             flush=True,
         )
         print(f"table: {summary['table']}")
-        if summary["plot"]:
-            print(f"plot: {summary['plot']}")
+        for plot in [summary["plot"], *summary["parameter_plots"]]:
+            if plot:
+                print(f"plot: {plot}")
     if result.retried:
         shown = ", ".join(f"{c} ({n}x)" for c, n in sorted(result.retried.items()))
         common.error(f"{args.file}: re-ran after their worker died: case {shown}")

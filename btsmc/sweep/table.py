@@ -1,4 +1,5 @@
-"""A sweep's outcome: its rows, the table's columns, the CSV and the RMSE box plots.
+"""A sweep's outcome: its rows, the table's columns, the CSV, the RMSE box plots and the RMSE
+against each swept parameter.
 
 The table is sorted by case id and holds nothing that depends on the machine (no wall times), so
 the same file gives the same table, on any engine and after any number of resumes.
@@ -7,6 +8,7 @@ the same file gives the same table, on any engine and after any number of resume
 from __future__ import annotations
 
 import csv
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -46,6 +48,8 @@ class SweepResult:
     workers: int
     table: Path | None = None
     plot: Path | None = None
+    parameter_plots: list[Path] = field(default_factory=list)
+    """RMSE against each swept parameter (`plot_rmse_against`)"""
     resumed: frozenset[int] = frozenset()
     """case ids whose rows come from an earlier, interrupted run of the sweep (`--resume`)"""
     retried: dict[int, int] = field(default_factory=dict)
@@ -85,6 +89,7 @@ class SweepResult:
             "steps_per_s": round(ran_steps / wall, 1),
             "table": str(self.table) if self.table else None,
             "plot": str(self.plot) if self.plot else None,
+            "parameter_plots": [str(p) for p in self.parameter_plots],
             "resumed": len(self.resumed),
             "retried": [{"case": c, "worker_deaths": n} for c, n in sorted(self.retried.items())],
         }
@@ -120,37 +125,108 @@ def read_table(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
-def plot_rmse(result: SweepResult, path: Path) -> Path | None:
-    """Box plots of RMSE per channel, one box per controller (per plant/actuation when varied)."""
-    ok = [r for r in result.rows if r["status"] == "ok"]
-    if not ok:
-        return None
+CHANNEL_UNITS = {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m"}
+
+
+def _pyplot() -> Any:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    return plt
+
+
+def _grouping(ok: Sequence[dict[str, Any]]) -> tuple[list[str], Any]:
+    """The groups of the plots (a controller, with the plant and actuation when those vary) and
+    the function giving a row's group."""
     varied = [k for k in ("plant", "actuation") if len({r[k] for r in ok}) > 1]
 
     def group(r: dict[str, Any]) -> str:
         return "/".join([r["controller"], *(r[k] for k in varied)])
 
-    groups = sorted({group(r) for r in ok})
-    units = {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m"}
+    return sorted({group(r) for r in ok}), group
+
+
+def _write(fig: Any, path: Path) -> Path:
+    plt = _pyplot()
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_rmse(result: SweepResult, path: Path) -> Path | None:
+    """Box plots of RMSE per channel, one box per controller (per plant/actuation when varied)."""
+    ok = [r for r in result.rows if r["status"] == "ok"]
+    if not ok:
+        return None
+    plt = _pyplot()
+    groups, group = _grouping(ok)
     fig, axes = plt.subplots(1, 4, figsize=(4 + 2.2 * len(groups) * 1.2, 3.6), squeeze=False)
     for ax, c in zip(axes[0], CHANNELS, strict=True):
         data = [[r[f"rmse.{c}"] for r in ok if group(r) == g] for g in groups]
         ax.boxplot(data)
         ax.set_xticks(range(1, len(groups) + 1), groups, rotation=30 if len(groups) > 3 else 0)
-        ax.set_title(f"RMSE {c} [{units[c]}]")
+        ax.set_title(f"RMSE {c} [{CHANNEL_UNITS[c]}]")
         ax.grid(True, axis="y", alpha=0.3)
     fig.suptitle(f"{result.name}: {len(ok)} cases")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    result.plot = path
+    result.plot = _write(fig, path)
     return path
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def parameter_plot_path(directory: Path, name: str, key: str) -> Path:
+    """<directory>/<sweep>_rmse_vs_<parameter>.png, the parameter's characters other than
+    letters, digits, '.', '-' and '_' written as '-'."""
+    safe = re.sub(r"[^A-Za-z0-9._-]", "-", key)
+    return directory / f"{name}_rmse_vs_{safe}.png"
+
+
+def swept_numbers(result: SweepResult, keys: Sequence[str]) -> list[str]:
+    """The swept parameters worth an RMSE-against figure: numeric in every ok row, more than
+    one value, and not the seed."""
+    ok = [r for r in result.rows if r["status"] == "ok"]
+    return [
+        k
+        for k in keys
+        if k != "seed" and ok and all(_number(r.get(k)) for r in ok) and len({r[k] for r in ok}) > 1
+    ]
+
+
+def rmse_against_figure(result: SweepResult, key: str) -> Any:
+    """Each channel's RMSE against the value of the swept parameter `key`, one panel per
+    channel, one colour per controller (per plant/actuation when varied), ok cases only."""
+    plt = _pyplot()
+    ok = [r for r in result.rows if r["status"] == "ok"]
+    groups, group = _grouping(ok)
+    fig, axes = plt.subplots(1, 4, figsize=(15, 3.8), squeeze=False)
+    for ax, c in zip(axes[0], CHANNELS, strict=True):
+        for k, g in enumerate(groups):
+            points = sorted((r[key], r[f"rmse.{c}"]) for r in ok if group(r) == g)
+            x, y = zip(*points, strict=True)
+            ax.plot(x, y, ".", color=f"C{k}", ms=4, label=g)
+        ax.set_title(f"RMSE {c} [{CHANNEL_UNITS[c]}]")
+        ax.set_xlabel(key)
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(f"{result.name}: RMSE against {key}, {len(ok)} cases")
+    return fig
+
+
+def plot_rmse_against(result: SweepResult, keys: Sequence[str], directory: Path) -> list[Path]:
+    """`rmse_against_figure` for each of `swept_numbers`, as `parameter_plot_path`; returns
+    the paths written."""
+    paths = [
+        _write(rmse_against_figure(result, key), parameter_plot_path(directory, result.name, key))
+        for key in swept_numbers(result, keys)
+    ]
+    result.parameter_plots = paths
+    return paths
 
 
 def default_out_dir(sweep: Sweep) -> Path:

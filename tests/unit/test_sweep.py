@@ -267,3 +267,26 @@ def test_sigterm_keeps_the_finished_cases_and_exits_143(tmp_path):
     rows = read_table(tmp_path / "o" / "s.csv")
     assert 1 <= len(rows) < 60
     assert sorted(int(r["case"]) for r in rows) == sorted(c["case"] for c in done if "case" in c)
+
+
+def test_a_mass_sweep_draws_rmse_against_mass(tmp_path):
+    """Next to the box plots, each channel's RMSE against the swept mass, one colour per
+    controller, in a file named after the parameter (the seed gets none)."""
+    import matplotlib.pyplot as plt
+
+    from btsmc.sweep import plot_rmse_against
+    from btsmc.sweep.table import rmse_against_figure
+
+    body = "grid:\n  vehicle.mass_scale: [0.9, 1.0, 1.1]\n  seed: [1, 2]\n"
+    sweep = load_sweep(write_sweep(tmp_path, body, name="m"))
+    result = run_sweep(sweep, jobs=1)
+    paths = plot_rmse_against(result, sweep.keys, tmp_path)
+    assert paths == [tmp_path / "m_rmse_vs_vehicle.mass_scale.png"] and paths[0].stat().st_size
+    fig = rmse_against_figure(result, "vehicle.mass_scale")
+    (line,) = fig.axes[0].get_lines()  # one controller: one colour
+    assert line.get_label() == "pid" and sorted(set(line.get_xdata())) == [0.9, 1.0, 1.1]
+    assert list(line.get_ydata()) == [
+        r["rmse.phi"]
+        for r in sorted(result.rows, key=lambda r: (r["vehicle.mass_scale"], r["rmse.phi"]))
+    ]
+    plt.close(fig)
