@@ -3,7 +3,8 @@
 One `McapLog` (btsmc.recorders.mcap) holds the MuJoCo run under `/mujoco/...` and the
 analytic run under `/analytic/...` (frames 'mujoco/base_link', 'analytic/base_link'), each with
 its own `btsmc.run` and `btsmc.summary` metadata. The file is named
-`<scenario>_<controller>_compare[_ideal]_<UTC yyyymmddThhmmss>.mcap`.
+`<scenario>_<controller>_compare[_ideal]_<UTC yyyymmddThhmmss>.mcap`, the controller's name
+written as `btsmc run` writes it (btsmc/filenames.py: no ':').
 
 The comparison records every control step (the open-loop replay needs each applied command);
 the log keeps the scenario's own `log.rate` by passing on every k-th sample only, and its
@@ -17,6 +18,7 @@ import dataclasses
 from datetime import UTC, datetime
 from pathlib import Path
 
+from btsmc.filenames import safe_name
 from btsmc.recorders.base import Recorder, RunInfo
 from btsmc.recorders.decimated import DecimatedRecorder
 from btsmc.scenario import Scenario
@@ -25,7 +27,8 @@ from btsmc.scenario import Scenario
 def compare_log_name(scenario: Scenario, when: datetime | None = None) -> str:
     stamp = (when or datetime.now(UTC)).strftime("%Y%m%dT%H%M%S")
     actuation = "_ideal" if scenario.actuation == "ideal" else ""
-    return f"{scenario.name}_{scenario.controller}_compare{actuation}_{stamp}.mcap"
+    controller = safe_name(scenario.controller)  # `pkg.mod:Class` as `pkg.mod-Class`
+    return f"{scenario.name}_{controller}_compare{actuation}_{stamp}.mcap"
 
 
 class CompareLog:

@@ -8,13 +8,13 @@ the same file gives the same table, on any engine and after any number of resume
 from __future__ import annotations
 
 import csv
-import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from btsmc import CHANNELS
+from btsmc.filenames import safe_name
 from btsmc.sweep.cases import Sweep, show_value
 from btsmc.vehicle import PROJECT_ROOT
 
@@ -183,8 +183,7 @@ def _number(value: Any) -> bool:
 def parameter_plot_path(directory: Path, name: str, key: str) -> Path:
     """<directory>/<sweep>_rmse_vs_<parameter>.png, the parameter's characters other than
     letters, digits, '.', '-' and '_' written as '-'."""
-    safe = re.sub(r"[^A-Za-z0-9._-]", "-", key)
-    return directory / f"{name}_rmse_vs_{safe}.png"
+    return directory / f"{name}_rmse_vs_{safe_name(key)}.png"
 
 
 def swept_numbers(result: SweepResult, keys: Sequence[str]) -> list[str]:

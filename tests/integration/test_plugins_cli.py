@@ -107,6 +107,10 @@ def test_compare_and_paper_take_a_user_controller(tmp_path: Path) -> None:
     )
     assert done.returncode == 0, done.stderr
     assert PD_PATH in done.stdout
+    log = Path(json.loads(done.stdout.splitlines()[-1])["log"])  # named as `run` names it
+    assert (
+        log.exists() and ":" not in log.name and "_my_controller-PDController_compare_" in log.name
+    )
     done = run_cli(
         "paper", "--duration", "0.1", "--timestep", "0.001", "--no-log", "--controller-extra",
         PD_PATH, timeout=600, pythonpath=[EXAMPLE],

@@ -21,7 +21,6 @@ WebSocket" connection to ws://localhost:8765. `McapLog(None, live=True)` serves 
 from __future__ import annotations
 
 import os
-import re
 import time
 from datetime import UTC, datetime
 from pathlib import Path
@@ -30,6 +29,7 @@ from typing import Any
 from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
 import foxglove
+from btsmc.filenames import safe_name
 from btsmc.recorders.base import RunInfo, RunSummary, Sample
 from btsmc.recorders.mcap.metadata import (
     RUN_METADATA,
@@ -66,7 +66,7 @@ def log_file_name(scenario: Any, when: datetime | None = None) -> str:
     """
     stamp = (when or datetime.now(UTC)).strftime("%Y%m%dT%H%M%S")
     actuation = "_ideal" if getattr(scenario, "actuation", "rotors") == "ideal" else ""
-    controller = re.sub(r"[^A-Za-z0-9_.-]", "-", scenario.controller)  # `pkg.mod:Class` too
+    controller = safe_name(scenario.controller)  # `pkg.mod:Class` too
     return f"{scenario.name}_{controller}_{scenario.plant}{actuation}_{stamp}.mcap"
 
 
