@@ -18,9 +18,11 @@ _PUBLIC = {
     "ModelCoefficients": "btsmc.dynamics",
     "State": "btsmc.state",
     "Reference": "btsmc.state",
+    "bundled": "btsmc.data",
 }
 """the controller contract's names (docs/controllers.md), imported on first use: `from btsmc
-import Controller, ControllerParams, State, Reference`"""
+import Controller, ControllerParams, State, Reference`; and `btsmc.bundled(name)`, the path of a
+bundled scenario from any directory (btsmc/data.py)"""
 
 
 def __getattr__(name: str) -> object:
@@ -40,4 +42,5 @@ __all__ = [
     "ModelCoefficients",
     "Reference",
     "State",
+    "bundled",
 ]

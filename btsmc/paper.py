@@ -18,15 +18,15 @@ from pathlib import Path
 from typing import Any
 
 from btsmc import CHANNELS
+from btsmc.data import data_root
 from btsmc.recorders.base import Recorder
 from btsmc.recorders.envelope import EnvelopeRecorder
 from btsmc.runner import run_scenario
 from btsmc.scenario import Scenario, load_scenario
 from btsmc.sim import RunResult
 from btsmc.units import CHANNEL_UNITS, input_label
-from btsmc.vehicle import PROJECT_ROOT
 
-SCENARIO_DIR = PROJECT_ROOT / "scenarios"
+SCENARIO_DIR = data_root() / "scenarios"
 EXPERIMENT_FILES = {
     "paper-step": "paper_step.yaml",
     "paper-step-disturbed": "paper_step_disturbed.yaml",

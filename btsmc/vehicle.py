@@ -14,8 +14,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from btsmc.data import data_root
+
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_MODEL = PROJECT_ROOT / "models" / "quadrotor.xml"
+DEFAULT_MODEL = data_root() / "models" / "quadrotor.xml"
+"""the bundled MJCF: the checkout's, or the installed package's copy (btsmc/data.py)"""
 
 ROTOR_ACTUATORS = ("rotor1", "rotor2", "rotor3", "rotor4")
 SPIN_ACTUATORS = ("spin1", "spin2", "spin3", "spin4")

@@ -15,10 +15,10 @@ import json
 from pathlib import Path
 from typing import Any
 
-from btsmc.vehicle import PROJECT_ROOT
+from btsmc.data import data_root
 
-SINGLE_LAYOUT = PROJECT_ROOT / "foxglove" / "layout.json"
-COMPARE_LAYOUT = PROJECT_ROOT / "foxglove" / "compare-layout.json"
+SINGLE_LAYOUT = data_root() / "foxglove" / "layout.json"
+COMPARE_LAYOUT = data_root() / "foxglove" / "compare-layout.json"
 PREFIXES = ("/mujoco", "/analytic")
 
 
