@@ -41,19 +41,27 @@ def _save(fig: plt.Figure, path: Path) -> Path:
     return path
 
 
-def open_loop_figure(comp: Comparison, directory: Path) -> Path:
-    """|difference| over time per channel, both replay directions, log scale, threshold line."""
+def open_loop_plot(comp: Comparison) -> plt.Figure:
+    """|difference| over time per channel, both replay directions, log scale, threshold line;
+    a replay that ended early (lost past the flight envelope, or failed) is marked where it
+    ended: a dashed vertical line in the target plant's colour and a cross on its last point."""
     fig, axes = plt.subplots(3, 2, figsize=(9, 7), sharex=True)
     for i, (ax, c) in enumerate(zip(axes.T.flat, DIVERGENCE_CHANNELS, strict=True)):
         for target, o in comp.open_loop.items():
-            d = np.abs(o.difference[:, i])
-            ax.semilogy(
-                o.t,
-                np.maximum(d, 1e-12),
-                color=COLOURS[target],
-                lw=0.8,
-                label=f"{o.source} commands on {target}",
-            )
+            d = np.maximum(np.abs(o.difference[:, i]), 1e-12)
+            colour = COLOURS[target]
+            ax.semilogy(o.t, d, color=colour, lw=0.8, label=f"{o.source} commands on {target}")
+            if o.status != "ok" and len(o.t):
+                end = float(o.t[-1])
+                ax.axvline(end, color=colour, ls="--", lw=1.0)
+                ax.plot(
+                    [end],
+                    [d[-1]],
+                    "x",
+                    color=colour,
+                    ms=7,
+                    label=f"{target} {o.status} at {end:.3g} s",
+                )
             thr = o.threshold
         ax.axhline(thr, color="k", ls=":", lw=0.8, label=f"threshold {thr:g}")
         ax.set_ylabel(f"|Δ{c}| [{UNITS[c]}]")
@@ -61,20 +69,38 @@ def open_loop_figure(comp: Comparison, directory: Path) -> Path:
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
     axes[0, 0].legend(fontsize=7)
-    fig.suptitle(f"{comp.scenario.name}: open-loop replay, difference between the plants")
-    return _save(fig, figure_path(directory, comp.scenario, "open-loop"))
+    ended = [
+        f"{t} replay {o.status}: {o.message}" for t, o in comp.open_loop.items() if o.status != "ok"
+    ]
+    title = f"{comp.scenario.name}: open-loop replay, difference between the plants"
+    fig.suptitle(title + "".join(f"\n{line}" for line in ended), fontsize=10 if ended else None)
+    return fig
 
 
-def closed_loop_figure(comp: Comparison, directory: Path) -> Path:
+def open_loop_figure(comp: Comparison, directory: Path) -> Path:
+    """`open_loop_plot` as compare-<scenario>-open-loop.png."""
+    return _save(open_loop_plot(comp), figure_path(directory, comp.scenario, "open-loop"))
+
+
+PLANT_LINES = {
+    "mujoco": {"ls": "-", "lw": 2.2, "alpha": 0.55, "zorder": 2},
+    "analytic": {"ls": "--", "lw": 1.0, "alpha": 1.0, "zorder": 3},
+}
+"""the closed-loop lines: MuJoCo's wide and light underneath, the analytic one thin and dashed
+on top, so that each shows where the two lie on one another"""
+
+
+def closed_loop_plot(comp: Comparison) -> plt.Figure:
     """Each channel of both closed-loop runs over the reference, and their tracking errors."""
     fig, axes = plt.subplots(4, 2, figsize=(10, 8), sharex=True)
     for i, c in enumerate(CHANNELS):
         ax, ae = axes[i, 0], axes[i, 1]
         for name, rec in comp.recordings.items():
-            ax.plot(rec.t, rec.x[:, i], color=COLOURS[name], lw=0.9, label=name)
-            ae.plot(rec.t, rec.error[:, i], color=COLOURS[name], lw=0.8, label=name)
+            style = PLANT_LINES.get(name, {})
+            ax.plot(rec.t, rec.x[:, i], color=COLOURS.get(name), label=name, **style)
+            ae.plot(rec.t, rec.error[:, i], color=COLOURS.get(name), label=name, **style)
         rec = next(iter(comp.recordings.values()))
-        ax.plot(rec.t, rec.ref[:, i], "k--", lw=0.7, label="reference")
+        ax.plot(rec.t, rec.ref[:, i], "k:", lw=0.8, label="reference", zorder=4)
         ax.set_ylabel(f"{c} [{UNITS[c]}]")
         ae.set_ylabel(f"e_{c} [{UNITS[c]}]")
         ax.grid(True, alpha=0.3)
@@ -86,7 +112,12 @@ def closed_loop_figure(comp: Comparison, directory: Path) -> Path:
         f"{comp.scenario.name}: closed loop, {comp.scenario.controller} on both plants "
         f"({comp.scenario.actuation})"
     )
-    return _save(fig, figure_path(directory, comp.scenario, "closed-loop"))
+    return fig
+
+
+def closed_loop_figure(comp: Comparison, directory: Path) -> Path:
+    """`closed_loop_plot` as compare-<scenario>-closed-loop.png."""
+    return _save(closed_loop_plot(comp), figure_path(directory, comp.scenario, "closed-loop"))
 
 
 def xy_figure(comp: Comparison, directory: Path) -> Path:

@@ -130,3 +130,38 @@ def test_a_study_stopped_in_the_comparison_says_so_and_keeps_its_log(tmp_path):
     assert comp.status == "interrupted" and comp.stopped == "comparison"
     assert "effects" not in comp.extra and comp.open_loop == {}
     assert len(comp.logs) == 1 and Path(comp.logs[0]).is_file()
+
+
+def test_compare_figures_show_both_plants_and_where_a_replay_was_lost(tmp_path):
+    """The closed-loop figure draws MuJoCo wide underneath and the analytic plant thin and
+    dashed on top (both visible where they agree); an open-loop replay lost past the flight
+    envelope (here a tight limits.z_error that the closed loops keep) is marked where it ended."""
+    import matplotlib.pyplot as plt
+
+    from btsmc.compare import compare
+    from btsmc.compare.figures import closed_loop_plot, open_loop_plot
+
+    path = sine_file(tmp_path, duration=2.0)
+    path.write_text(path.read_text() + "limits: {z_error: 0.1}\n")
+    comp = compare(load_scenario(path))
+    assert {r.status for r in comp.closed_loop.values()} == {"ok"}
+    lost = {t: o for t, o in comp.open_loop.items() if o.status == "lost"}
+    assert lost, {t: o.status for t, o in comp.open_loop.items()}
+    fig = open_loop_plot(comp)
+    for target, o in lost.items():
+        end = float(o.t[-1])
+        assert end < 2.0
+        for ax in fig.axes:  # every channel's panel marks it
+            marks = [ln for ln in ax.get_lines() if ln.get_label().startswith(f"{target} lost at")]
+            assert len(marks) == 1 and marks[0].get_xdata()[0] == end
+            verticals = [ln for ln in ax.get_lines() if list(ln.get_xdata()) == [end, end]]
+            assert verticals
+    assert "replay lost" in fig.texts[0].get_text()
+    plt.close(fig)
+    fig = closed_loop_plot(comp)
+    for ax in fig.axes:
+        lines = {ln.get_label(): ln for ln in ax.get_lines()}
+        mujoco, analytic = lines["mujoco"], lines["analytic"]
+        assert mujoco.get_linewidth() > analytic.get_linewidth()
+        assert analytic.get_zorder() > mujoco.get_zorder() and analytic.get_linestyle() == "--"
+    plt.close(fig)
