@@ -1,7 +1,7 @@
 """The figures are drawn from every sample or its min/max envelope, never one sample in k.
 
 A controller whose inputs alternate between two values on every control step (SMC's chattering,
-docs/scenarios.md#logs) flies the real loop on the analytic plant; `btsmc paper`'s figure
+docs/scenarios.md#log) flies the real loop on the analytic plant; `btsmc paper`'s figure
 recorder keeps the run, and the input figure's lines, read back from the matplotlib artists, span
 both values everywhere in the run.
 """
