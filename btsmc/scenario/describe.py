@@ -8,6 +8,8 @@ file format (docs/scenarios.md); `dotted` writes a field path as `references.phi
 from __future__ import annotations
 
 import difflib
+import types
+import typing
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -100,18 +102,71 @@ def closest(name: str, choices: Iterable[str]) -> str | None:
     return found[0] if found else None
 
 
+def model_keys(model: Any, path: Sequence[str | int], data: Any) -> list[str]:
+    """The keys (aliases where set) the pydantic `model` allows at `path` of `data`, following
+    nested models, lists and tagged unions (by the data's `type`); empty where unknown."""
+    node: Any = model
+    for part in path:
+        if isinstance(part, int):
+            data = data[part] if isinstance(data, list) and part < len(data) else None
+            node = _item_type(node)
+            node = _pick(node, data)
+            continue
+        fields = getattr(node, "model_fields", None)
+        if not fields:
+            return []
+        by_key = {info.alias or name: info for name, info in fields.items()}
+        info = by_key.get(str(part))
+        if info is None:
+            return []
+        data = data.get(part) if isinstance(data, dict) else None
+        node = _pick(info.annotation, data)
+    fields = getattr(_pick(node, data), "model_fields", None) or {}
+    return [info.alias or name for name, info in fields.items()]
+
+
+def _options(kind: Any) -> list[Any]:
+    """The types a (possibly Annotated, Optional or union) annotation stands for."""
+    if typing.get_origin(kind) is typing.Annotated:
+        return _options(typing.get_args(kind)[0])
+    if typing.get_origin(kind) in (typing.Union, types.UnionType):
+        return [o for a in typing.get_args(kind) for o in _options(a)]
+    return [kind]
+
+
+def _item_type(kind: Any) -> Any:
+    for option in _options(kind):
+        if typing.get_origin(option) is list:
+            return typing.get_args(option)[0]
+    return None
+
+
+def _pick(kind: Any, data: Any) -> Any:
+    """The model among `kind`'s options that `data` is (by its `type` tag when there are many)."""
+    models = [o for o in _options(kind) if hasattr(o, "model_fields")]
+    if len(models) <= 1:
+        return models[0] if models else kind
+    tag = data.get("type") if isinstance(data, dict) else None
+    for m in models:
+        field = m.model_fields.get("type")
+        if field is not None and tag in typing.get_args(field.annotation):
+            return m
+    return None
+
+
 def missing_beside_unknown(
-    errors: Sequence[dict[str, Any]],
+    errors: Sequence[dict[str, Any]], data: Any
 ) -> tuple[list[str | int], str] | None:
     """A missing required key and an unknown key beside it that is its likely typo, as
-    (the unknown key's path, its missing key's name); None when there is no such pair."""
+    (the unknown key's field path, the missing key's name); None when there is no such pair."""
     missing = [e["loc"] for e in errors if e["type"] == "missing" and e["loc"]]
-    unknown = [e["loc"] for e in errors if e["type"] == "extra_forbidden" and e["loc"]]
+    unknown = [e for e in errors if e["type"] == "extra_forbidden" and e["loc"]]
     for loc in missing:
-        beside = {str(u[-1]): u for u in unknown if u[:-1] == loc[:-1]}
+        beside = {str(e["loc"][-1]): e for e in unknown if e["loc"][:-1] == loc[:-1]}
         match = closest(str(loc[-1]), beside)
         if match is not None:
-            return list(beside[match]), str(loc[-1])
+            path, _ = describe_error(beside[match], data)  # without the union tags
+            return path, str(loc[-1])
     return None
 
 

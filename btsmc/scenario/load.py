@@ -21,7 +21,14 @@ from btsmc.controllers.params import ControllerParams
 from btsmc.errors import InputError
 from btsmc.registry import CONTROLLERS, PLANTS, UnknownName
 from btsmc.scenario.core import Scenario
-from btsmc.scenario.describe import describe_error, dotted, missing_beside_unknown, type_name
+from btsmc.scenario.describe import (
+    closest,
+    describe_error,
+    dotted,
+    missing_beside_unknown,
+    model_keys,
+    type_name,
+)
 from btsmc.scenario.spec import ConstantRef, RampRef, ScenarioSpec, SineRef, StepRef
 from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
 
@@ -35,10 +42,11 @@ class ScenarioError(InputError):
 
 
 def _raise_validation(
-    file: str, doc: YamlDocument, exc: ValidationError, prefix: tuple = ()
+    file: str, doc: YamlDocument, exc: ValidationError, prefix: tuple = (), model: Any = None
 ) -> None:
     errors = exc.errors(include_url=False)
-    typo = missing_beside_unknown(errors)
+    data = _walk(doc.data, prefix)
+    typo = missing_beside_unknown(errors, data)
     if typo is not None:  # `duraton: 20`: name the typo, at its line, and the key it misses
         unknown, missing = typo
         full = [*prefix, *unknown]
@@ -48,7 +56,12 @@ def _raise_validation(
             f"{unknown[-1]!r}{where} is not a key; did you mean {missing!r}, which is missing?"
         )
         raise ScenarioError(file, message, line, dotted(full)) from None
-    path, message = describe_error(errors[0], _walk(doc.data, prefix))
+    path, message = describe_error(errors[0], data)
+    if errors[0]["type"] == "extra_forbidden" and path:  # `timestap`: the key it stands for
+        keys = model_keys(model or ScenarioSpec, path[:-1], data)
+        match = closest(str(path[-1]), keys)
+        if match is not None:
+            message = f"unknown key {path[-1]!r} (not part of the format; did you mean {match!r}?)"
     full = [*prefix, *path]
     raise ScenarioError(file, message, doc.line_of(tuple(full)), dotted(full)) from None
 
@@ -138,7 +151,7 @@ def validate_params(
     try:
         return params_cls.model_validate(data)
     except ValidationError as exc:
-        _raise_validation(file, doc, exc, ("controller", "params"))
+        _raise_validation(file, doc, exc, ("controller", "params"), params_cls)
     raise AssertionError("unreachable")
 
 

@@ -264,3 +264,9 @@ attitude_in_degrees.yaml:
 initial_angle_in_degrees.yaml:
   field: initial_state.theta
   message: "30 rad (1719°): angles are in radians"
+typo_optional_key.yaml:
+  field: timestap
+  message: "unknown key 'timestap' (not part of the format; did you mean 'timestep'?)"
+typo_disturbance_key.yaml:
+  field: disturbances[0].magnitud
+  message: "'magnitud' (line 14) is not a key; did you mean 'magnitude', which is missing?"
