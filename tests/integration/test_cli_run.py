@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -61,6 +62,22 @@ def test_readable_table(tmp_path):
     for channel in ("phi", "theta", "psi", "z"):
         assert any(line.split()[:1] == [channel] for line in out.splitlines())
     assert "rmse" in out and "max_abs_error" in out and "final_abs_error" in out
+
+
+def test_the_table_has_units_and_the_summary_the_log_s_size(tmp_path):
+    path = write_scenario(tmp_path, duration=0.2)
+    proc = run_cli("run", str(path), "--log-dir", str(tmp_path / "logs"))
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[1].split()[:3] == ["channel", "unit", "rmse"] and "rmse [unit]" in lines[1]
+    units = {line.split()[0]: line.split()[1] for line in lines[2:6]}
+    assert units == {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m"}
+    log = Path(next(x for x in lines if x.startswith("log: ")).removeprefix("log: "))
+    size = next(x for x in lines if x.startswith("log size: ")).removeprefix("log size: ")
+    number, unit = size.split()
+    scale = {"B": 1, "kB": 1e3, "MB": 1e6}[unit]
+    last_digit = scale * (0.1 if unit == "MB" else 1.0)  # MB with one decimal, the others none
+    assert abs(float(number) * scale - log.stat().st_size) <= 0.5 * last_digit
 
 
 def test_one_bad_file_stops_before_any_run(tmp_path):

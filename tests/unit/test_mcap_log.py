@@ -26,12 +26,18 @@ from btsmc.scenario import load_scenario
 from btsmc.sim import simulate
 from tests.helpers import SINE_BTSMC, btsmc_scenario, topic_counts, write_scenario
 
+EVERY_STEP = "log: {rate: null, compression: none}\n"
+"""every control step, uncompressed: the log's every sample against the run's"""
+
 
 @pytest.fixture(scope="module")
 def btsmc_run(tmp_path_factory: pytest.TempPathFactory):
-    """A 0.2 s BTSMC run on MuJoCo (2000 samples), logged, with a memory copy beside it."""
+    """A 0.2 s BTSMC run on MuJoCo (2000 samples), logged at every control step without
+    compression (`log: {rate: null, compression: none}`), with a memory copy beside it."""
     tmp = tmp_path_factory.mktemp("btsmc_log")
-    scenario = load_scenario(btsmc_scenario(tmp))
+    path = btsmc_scenario(tmp)
+    path.write_text(path.read_text() + EVERY_STEP)
+    scenario = load_scenario(path)
     memory = MemoryRecorder()
     result = run_scenario(scenario, tmp / "logs", extra_recorders=[memory])
     return scenario, result, memory, Path(result.log)
@@ -66,7 +72,8 @@ def test_log_compression_is_the_scenario_s_and_reads_back_the_same(
 ) -> None:
     """`log.compression` compresses every chunk and changes nothing a reader sees."""
     _, plain_result, _, plain_path = btsmc_run
-    text = SINE_BTSMC.format(name="log-btsmc", duration=0.2) + f"log: {{compression: {kind}}}\n"
+    text = SINE_BTSMC.format(name="log-btsmc", duration=0.2)
+    text += f"log: {{rate: null, compression: {kind}}}\n"
     path = tmp_path / "compressed.yaml"
     path.write_text(text)
     result = run_scenario(load_scenario(path), tmp_path / "logs")
@@ -78,6 +85,28 @@ def test_log_compression_is_the_scenario_s_and_reads_back_the_same(
     assert np.array_equal(plain.data.x, packed.data.x)
     assert np.array_equal(plain.data.diagnostics, packed.data.diagnostics)
     assert result.metrics == plain_result.metrics
+
+
+def test_the_default_log_keeps_1_khz_in_zstd_chunks_and_the_metrics_of_every_step(
+    tmp_path: Path, btsmc_run
+) -> None:
+    """Without a `log:` block a 1e-4 s run logs one control step in 10 (1 kHz) in zstd chunks;
+    its metrics are still those of every control step, the every-step log's exactly."""
+    _, every_result, _, every_path = btsmc_run
+    path = tmp_path / "default.yaml"
+    path.write_text(SINE_BTSMC.format(name="log-btsmc", duration=0.2))
+    scenario = load_scenario(path)
+    assert scenario.log_substeps == 10 and scenario.log_compression == "zstd"
+    result = run_scenario(scenario, tmp_path / "logs")
+    assert result.steps == 2000 and result.metrics == every_result.metrics
+    counts = topic_counts(result.log)
+    assert counts["/quad/tracking"] == counts["/quad/diagnostics"] == 200
+    with open(result.log, "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary.chunk_indexes and all(ci.compression == "zstd" for ci in summary.chunk_indexes)
+    assert Path(result.log).stat().st_size < 0.1 * every_path.stat().st_size
+    kept, every = read_log(Path(result.log)).data, read_log(every_path).data
+    assert np.array_equal(kept.t, every.t[::10]) and np.array_equal(kept.x, every.x[::10])
 
 
 def test_summary_index_and_metadata_present(btsmc_run) -> None:
