@@ -31,6 +31,7 @@ import numpy as np
 
 from btsmc import CHANNELS
 from btsmc.metrics import RunMetrics
+from btsmc.recorders.envelope import EnvelopeSeries
 from btsmc.recorders.mcap.reader import (
     OMEGA,
     REF,
@@ -52,7 +53,8 @@ from btsmc.yaml_source import parse_yaml
 ZOOM_S = 3.0
 """the zoomed tracking figure shows the run's first this many seconds [s]"""
 _SERIES = (STATE, REF, U_CMD, U_REAL, OMEGA)
-"""the tracking fields behind Recording.x, ref, u_cmd, u_real, omega, in that order"""
+"""the tracking fields behind Recording.x, ref, u_cmd, u_real, omega, in that order (the
+columns of btsmc/recorders/envelope.py's SERIES)"""
 
 
 @dataclass
@@ -126,18 +128,12 @@ def scenario_of(run: RunHeader) -> Scenario:
 
 
 @dataclass
-class Recording:
+class Recording(EnvelopeSeries):
     """A run's series for figures, as figures.py takes them (the MemoryRecorder attributes):
     t [s]; x, ref (p, 4) in CHANNELS order; u_cmd, u_real (p, 4) as (u1..u4); omega (p, 4)
     [rad/s]; diagnostics (q, k) named by diagnostic_names, at diagnostics_t [s]. Envelopes of
     the logged samples, so p, q <= the report's max_points."""
 
-    t: np.ndarray
-    x: np.ndarray
-    ref: np.ndarray
-    u_cmd: np.ndarray
-    u_real: np.ndarray
-    omega: np.ndarray
     diagnostic_names: tuple[str, ...]
     diagnostics_t: np.ndarray
     diagnostics: np.ndarray
@@ -204,10 +200,11 @@ class Replay:
 
     def recording(self, envelope: MinMaxEnvelope) -> Recording:
         """The series of `envelope` (self.whole or self.zoom) and the diagnostics, for figures."""
-        t, v = envelope.points()
-        x, ref, u_cmd, u_real, omega = (v[:, 4 * k : 4 * k + 4] for k in range(len(_SERIES)))
+        series = EnvelopeSeries.of(envelope)
         dt, dv = self.diag.points()
-        return Recording(t, x, ref, u_cmd, u_real, omega, self.names, dt, dv)
+        return Recording(
+            **vars(series), diagnostic_names=self.names, diagnostics_t=dt, diagnostics=dv
+        )
 
 
 def replay_log(

@@ -157,6 +157,16 @@ disturbances:
 )
 
 
+EVERY_STEP_LOG = "log: {rate: null}\n"
+"""a scenario's `log:` block that keeps every control step (the default keeps 1 kHz)"""
+
+
+def every_step_log(path: Path) -> Path:
+    """The scenario file at `path` (which has no `log:` block) logging every control step."""
+    path.write_text(path.read_text() + EVERY_STEP_LOG)
+    return path
+
+
 def btsmc_scenario(tmp: Path, duration: float = 0.2, name: str = "log-btsmc") -> Path:
     """The paper's sine tracking with BTSMC on MuJoCo at 1e-4 s, disturbed from 0.1 s."""
     path = tmp / f"{name}.yaml"

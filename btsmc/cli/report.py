@@ -63,10 +63,15 @@ def describe(report) -> str:  # type: ignore[no-untyped-def]
         share = m["saturation_share"].get("any_rotor", 0.0)
         lines.append(f"{units.metric_header('saturation_share')} of samples: {share:.6g}")
     match = report.matches_run
-    lines.append(
-        "equal to the run's own metrics: "
-        + ("yes" if match else "unknown (no summary record)" if match is None else "NO")
-    )
+    if match is None:
+        said = "unknown (no summary record)"
+    elif match:
+        said = "yes"
+    elif not report.every_control_step:  # expected: the run's are of every control step
+        said = "no, as expected of a log thinned by log.rate (the run's are of every step)"
+    else:
+        said = "NO"
+    lines.append(f"equal to the run's own metrics: {said}")
     if report.note:
         lines.append(f"note: {report.note}")
     lines.append(f"log: {report.log}")

@@ -22,11 +22,11 @@ from btsmc.recorders.minmax import MinMaxEnvelope
 from btsmc.report import ZOOM_S, replay_log, report_log, report_run
 from btsmc.runner import run_scenario
 from btsmc.scenario import load_scenario
-from tests.helpers import btsmc_scenario, write_scenario
+from tests.helpers import btsmc_scenario, every_step_log, write_scenario
 
 
 def test_report_equals_btsmc_on_mujoco(tmp_path: Path) -> None:
-    scenario = load_scenario(btsmc_scenario(tmp_path, duration=0.3))
+    scenario = load_scenario(every_step_log(btsmc_scenario(tmp_path, duration=0.3)))
     result = run_scenario(scenario, tmp_path / "logs")
     report = report_log(result.log, figures=True, out_dir=tmp_path / "fig")
     assert report.metrics == result.metrics and report.matches_run is True
@@ -53,6 +53,8 @@ def test_report_of_a_lower_log_rate_says_so(tmp_path: Path) -> None:
     report = report_run(read_log(result.log), figures=False)
     assert report.samples == 100 and not report.every_control_step
     assert "every 5 control steps" in report.note
+    assert report.matches_run is False
+    assert "no, as expected of a log thinned by log.rate" in describe_report(report)
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +64,7 @@ def long_run(tmp_path_factory: pytest.TempPathFactory):
     tmp = tmp_path_factory.mktemp("long_log")
     path = write_scenario(tmp, name="long", duration=4.0, timestep=0.0005, plant="analytic",
                           actuation="ideal", controller="btsmc")  # fmt: skip
-    result = run_scenario(load_scenario(path), tmp / "logs")
+    result = run_scenario(load_scenario(every_step_log(path)), tmp / "logs")
     assert result.status == "ok"
     return result, Path(result.log)
 
