@@ -4,9 +4,12 @@
 scenarios, docs/btsmc.md#section-4-experiments) with PID, SMC and BTSMC: 12 runs, each logged to
 MCAP by `btsmc.runner.run_scenario`. `rmse_table` prints Table 2 (step) or Table 3 (sine) with the
 paper's value and our/paper ratio in every cell (docs/btsmc.md#paper-tables); `improvement_lines`
-gives the paper's "average improvement" (the mean of the per-channel percentages,
-docs/btsmc.md#paper-tables); `further_metrics_table` the rest of RunMetrics (max |e|, overshoot,
-settling, effort, chattering, saturation).
+gives BTSMC's RMSE over each baseline's per channel ("×0.72 (28.0 % lower)", "×94.6 worse") and,
+beside the paper's, its "average improvement" (the mean of the per-channel percentages,
+docs/btsmc.md#paper-tables), a number that one channel much worse can drive to -10^4 %;
+`further_metrics_table` the rest of RunMetrics (max |e|, overshoot, settling, effort, chattering,
+saturation), each with its unit (btsmc/units.py). The figures are drawn from a min/max envelope
+of every control step (btsmc/recorders/envelope.py).
 """
 
 from __future__ import annotations
