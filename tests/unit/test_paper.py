@@ -14,6 +14,7 @@ from btsmc.paper import (
     PAPER_TABLE_3,
     PaperRun,
     improvement,
+    improvement_lines,
     load_experiments,
     rmse_table,
 )
@@ -84,3 +85,20 @@ def test_improvement_reproduces_the_papers_averages(experiment, table):
         assert got == pytest.approx(PAPER_IMPROVEMENT[(experiment, baseline)], abs=0.006)
     text = rmse_table(runs, experiment)
     assert text.count("x1.00]") == 12  # each cell: ours [paper, ratio 1]
+
+
+def test_improvement_lines_give_a_ratio_per_channel_and_say_worse():
+    """BTSMC's RMSE over each baseline's, per channel: a ratio below 1 with how much lower, one
+    above as "×N worse"; the paper's average beside the paper's own."""
+    table = {c: dict(v) for c, v in PAPER_TABLE_2.items()}
+    table["btsmc"]["z"] = 100.0 * table["smc"]["z"]  # one channel far worse
+    lines = improvement_lines(fake_runs(table, "paper-step"), "paper-step")
+    smc = next(line for line in lines if line.startswith("BTSMC vs SMC"))
+    phi = PAPER_TABLE_2["btsmc"]["phi"] / PAPER_TABLE_2["smc"]["phi"]
+    assert f"phi ×{phi:.3g} ({100 * (1 - phi):.1f} % lower)" in smc
+    assert "z ×100 worse" in smc
+    assert "(paper +6.57 %)" in smc
+    text = rmse_table(fake_runs(table, "paper-step"), "paper-step")
+    assert [line.split()[:2] for line in text.splitlines()[2:6]] == [
+        ["phi", "[rad]"], ["theta", "[rad]"], ["psi", "[rad]"], ["z", "[m]"]
+    ]  # fmt: skip
