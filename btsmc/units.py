@@ -12,6 +12,8 @@ from __future__ import annotations
 
 CHANNEL_UNITS = {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m"}
 """the unit of each channel's output, reference and error"""
+OUTPUT_UNITS = {**CHANNEL_UNITS, "x": "m", "y": "m"}
+"""the channels' units and those of the uncontrolled position x, y (btsmc compare's outputs)"""
 INPUT_NAMES = {"phi": "u2", "theta": "u3", "psi": "u4", "z": "u1"}
 """each channel's own input"""
 YAW_INPUT_UNITS = {"torque": "N m", "paper": "rad²/s²"}

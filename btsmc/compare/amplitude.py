@@ -22,6 +22,7 @@ from btsmc import CHANNELS
 from btsmc.compare.core import DEFAULT_THRESHOLD, Comparison, compare
 from btsmc.errors import BtsmcError
 from btsmc.scenario import Scenario, SineRef
+from btsmc.units import CHANNEL_UNITS
 
 DEFAULT_AMPLITUDES = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
 """attitude amplitudes [rad] of the sweep"""
@@ -128,7 +129,8 @@ class Sweep:
         """A Markdown table: amplitude, per channel RMSE analytic / mujoco / relative difference,
         and the open-loop largest attitude difference."""
         head = "| A [rad] | " + " | ".join(
-            f"{c} RMSE an. | {c} RMSE mj. | {c} Δrel" for c in CHANNELS
+            f"{c} RMSE an. [{CHANNEL_UNITS[c]}] | {c} RMSE mj. [{CHANNEL_UNITS[c]}] | {c} Δrel"
+            for c in CHANNELS
         )
         head += " | open loop: first t > thr. [s] | status |"
         sep = "|" + "---|" * (2 + 3 * len(CHANNELS) + 1)

@@ -19,12 +19,12 @@ from btsmc import CHANNELS
 from btsmc.compare.core import DIVERGENCE_CHANNELS, Comparison
 from btsmc.compare.effects import EffectResult
 from btsmc.scenario import Scenario
+from btsmc.units import OUTPUT_UNITS as UNITS
 
 if TYPE_CHECKING:
     from btsmc.compare.amplitude import Sweep
 
 DPI = 100
-UNITS = {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m", "x": "m", "y": "m"}
 COLOURS = {"analytic": "tab:blue", "mujoco": "tab:orange"}
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from btsmc import CHANNELS
 from btsmc.compare.amplitude import Sweep, SweepRow
 from btsmc.compare.core import DIVERGENCE_CHANNELS, Comparison
+from btsmc.units import OUTPUT_UNITS as UNITS
 
 
 def closed_loop_table(comp: Comparison) -> str:
@@ -12,13 +13,13 @@ def closed_loop_table(comp: Comparison) -> str:
     a, m = comp.closed_loop["analytic"].metrics, comp.closed_loop["mujoco"].metrics
     rel = comp.rmse_relative_difference()
     head = (
-        f"{'channel':<8}{'rmse analytic':>15}{'rmse mujoco':>15}{'rel. diff':>11}"
+        f"{'channel':<8}{'unit':<6}{'rmse analytic':>15}{'rmse mujoco':>15}{'rel. diff':>11}"
         f"{'max|e| analytic':>17}{'max|e| mujoco':>15}"
     )
     rows = [head]
     for c in CHANNELS:
         rows.append(
-            f"{c:<8}{a['rmse'][c]:>15.6g}{m['rmse'][c]:>15.6g}{100 * rel[c]:>10.1f}%"
+            f"{c:<8}{UNITS[c]:<6}{a['rmse'][c]:>15.6g}{m['rmse'][c]:>15.6g}{100 * rel[c]:>10.1f}%"
             f"{a['max_abs_error'][c]:>17.6g}{m['max_abs_error'][c]:>15.6g}"
         )
     return "\n".join(rows)
@@ -26,11 +27,11 @@ def closed_loop_table(comp: Comparison) -> str:
 
 def divergence_table(div: dict[str, dict[str, float | None]]) -> str:
     """Per channel: the largest and the RMS difference, the first time past the threshold."""
-    rows = [f"{'channel':<8}{'max |diff|':>14}{'rms diff':>14}{'first > thr [s]':>17}"]
+    rows = [f"{'channel':<8}{'unit':<6}{'max |diff|':>14}{'rms diff':>14}{'first > thr [s]':>17}"]
     for c, d in div.items():
         te = d["t_exceed"]
         rows.append(
-            f"{c:<8}{d['max_abs']:>14.6g}{d['rms']:>14.6g}"
+            f"{c:<8}{UNITS[c]:<6}{d['max_abs']:>14.6g}{d['rms']:>14.6g}"
             f"{(f'{te:.4f}' if te is not None else 'never'):>17}"
         )
     return "\n".join(rows)
@@ -73,7 +74,9 @@ def _effects(comp: Comparison) -> list[str]:
     effects = comp.extra.get("effects")
     if effects:
         lines += ["", "effects, one at a time (open loop, mujoco's commands; max |diff|):"]
-        lines.append(f"{'effect':<13}" + "".join(f"{c:>11}" for c in DIVERGENCE_CHANNELS))
+        lines.append(
+            f"{'effect':<13}" + "".join(f"{f'{c} [{UNITS[c]}]':>11}" for c in DIVERGENCE_CHANNELS)
+        )
         for key, e in effects.items():
             lines.append(
                 f"{key:<13}"
@@ -83,8 +86,8 @@ def _effects(comp: Comparison) -> list[str]:
     if limits:
         lines += ["", "rotor limits (closed loop, rotors vs ideal actuation):"]
         for name, r in limits.items():
-            rr = ", ".join(f"{c} {r['rmse_rotors'][c]:.4g}" for c in CHANNELS)
-            ri = ", ".join(f"{c} {r['rmse_ideal'][c]:.4g}" for c in CHANNELS)
+            rr = ", ".join(f"{c} {r['rmse_rotors'][c]:.4g} {UNITS[c]}" for c in CHANNELS)
+            ri = ", ".join(f"{c} {r['rmse_ideal'][c]:.4g} {UNITS[c]}" for c in CHANNELS)
             lines.append(
                 f"  {name}: saturated {100 * r['saturation_share_rotors']:.1f} % of samples; "
                 f"RMSE rotors [{rr}] ideal [{ri}]"

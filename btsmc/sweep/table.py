@@ -16,6 +16,7 @@ from typing import Any
 from btsmc import CHANNELS
 from btsmc.filenames import safe_name
 from btsmc.sweep.cases import Sweep, show_value
+from btsmc.units import CHANNEL_UNITS
 from btsmc.vehicle import PROJECT_ROOT
 
 RESOLVED_COLUMNS = (
@@ -123,9 +124,6 @@ def read_table(path: Path) -> list[dict[str, str]]:
     """The CSV table back as rows of strings."""
     with path.open(encoding="utf-8", newline="") as f:
         return list(csv.DictReader(f))
-
-
-CHANNEL_UNITS = {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m"}
 
 
 def _pyplot() -> Any:

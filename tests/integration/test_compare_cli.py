@@ -69,6 +69,13 @@ def test_cli_readable_report_names_both_directions(tmp_path):
     assert "closed loop" in proc.stdout
     assert "mujoco's u1..u4 replayed on analytic" in proc.stdout
     assert "analytic's u1..u4 replayed on mujoco" in proc.stdout
+    lines = proc.stdout.splitlines()
+    heads = [i for i, line in enumerate(lines) if line.startswith("channel ")]
+    assert len(heads) == 3  # the closed-loop table and both open-loop ones, each with units
+    for i in heads:
+        assert lines[i].split()[1] == "unit"
+        units = {line.split()[0]: line.split()[1] for line in lines[i + 1 : i + 5]}
+        assert units == {"phi": "rad", "theta": "rad", "psi": "rad", "z": "m"}
 
 
 def test_cli_amplitude_sweep(tmp_path):
