@@ -24,6 +24,7 @@ from btsmc import CHANNELS
 from btsmc.data import data_root
 from btsmc.recorders.base import Recorder
 from btsmc.recorders.envelope import EnvelopeRecorder
+from btsmc.recorders.thinned import LoggedAs
 from btsmc.runner import run_scenario
 from btsmc.scenario import Scenario, load_scenario
 from btsmc.sim import RunResult
@@ -100,6 +101,28 @@ def shortened(scenario: Scenario, duration_s: float | None, timestep_s: float | 
     return scenario.derive(**changes) if changes else scenario
 
 
+def figure_run(
+    scenario: Scenario, log: bool, log_dir: Path | None
+) -> tuple[Scenario, list[Recorder], Any]:
+    """What a run with figures flies: the scenario recording every control step (log.rate at
+    the control rate), its recorders, the EnvelopeRecorder last, and, with `log`, its MCAP
+    recorder under `log_dir` (default the scenario's) at the file's own log rate (`LoggedAs`,
+    with the file's text), also returned (None without a log)."""
+    flown = scenario.derive(**{"log.rate": 1.0 / scenario.control_period_s})
+    recorders: list[Recorder] = []
+    mcap = None
+    if log:
+        from btsmc.recorders.mcap import McapRecorder, log_file_name
+
+        directory = log_dir if log_dir is not None else scenario.log_dir
+        mcap = McapRecorder(
+            directory / log_file_name(scenario), compression=scenario.log_compression
+        )
+        recorders.append(LoggedAs(mcap, scenario.log_substeps, scenario.text))
+    recorders.append(EnvelopeRecorder(zoom_s=ZOOM_S))
+    return flown, recorders, mcap
+
+
 def run_paper(
     plant: str | None = None,
     actuation: str | None = None,
@@ -132,21 +155,23 @@ def run_paper(
                 return runs
             scenario = scenarios[name].with_overrides(plant, actuation, controller)
             scenario = shortened(scenario, duration_s, timestep_s)
+            flown, mcap = scenario, None
             extra: list[Recorder] = []
-            if figures_dir is not None:
-                envelope = EnvelopeRecorder(zoom_s=ZOOM_S)
-                extra.append(envelope)
-                recordings[controller] = envelope
+            if figures_dir is not None:  # the figures get every control step, the log its rate
+                flown, extra, mcap = figure_run(scenario, log, log_dir)
+                recordings[controller] = extra[-1]  # type: ignore[assignment]
             ctx = progress(scenario) if progress is not None else None
             with ctx if ctx is not None else nullcontext() as bar:
                 result = run_scenario(
-                    scenario,
+                    flown,
                     log_dir,
-                    log=log,
+                    log=log and mcap is None,
                     extra_recorders=extra,
                     progress=bar,
                     should_stop=should_stop,
                 )
+            if mcap is not None and mcap.log.finished_path is not None:
+                result.log = str(mcap.log.finished_path)
             run = PaperRun(name, controller, scenario, result)
             runs.append(run)
             if on_run is not None:

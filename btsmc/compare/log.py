@@ -14,13 +14,12 @@ its `log.rate` kept.
 
 from __future__ import annotations
 
-import dataclasses
 from datetime import UTC, datetime
 from pathlib import Path
 
 from btsmc.filenames import safe_name
-from btsmc.recorders.base import Recorder, RunInfo
-from btsmc.recorders.decimated import DecimatedRecorder
+from btsmc.recorders.base import Recorder
+from btsmc.recorders.thinned import LoggedAs
 from btsmc.scenario import Scenario
 
 
@@ -48,22 +47,10 @@ class CompareLog:
 
     def recorders(self, plant: str) -> list[Recorder]:
         text = self.scenario.with_overrides(plant=plant).text
-        return [_LoggedRun(self.log.recorder(f"/{plant}"), self.every, text)]
+        return [LoggedAs(self.log.recorder(f"/{plant}"), self.every, text)]
 
     def close(self) -> None:
         self.log.close()
 
     def paths(self) -> list[str]:
         return [str(self.log.path)] if self.log.closed and self.log.path.exists() else []
-
-
-class _LoggedRun(DecimatedRecorder):
-    """Every k-th sample to the plant's MCAP recorder, told the scenario text of the run as
-    logged (the comparison's runs record every control step; the log keeps the file's rate)."""
-
-    def __init__(self, inner: Recorder, every: int, scenario_text: str) -> None:
-        super().__init__(inner, every)
-        self.scenario_text = scenario_text
-
-    def start(self, info: RunInfo) -> None:
-        super().start(dataclasses.replace(info, scenario_text=self.scenario_text))

@@ -154,7 +154,7 @@ def test_dask_workers_resolve_the_type_themselves(
         n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0"
     ) as cluster:
         done = run_cli(
-            "sweep", str(sweep), "--cluster", cluster.scheduler_address,
+            "sweep", str(sweep), "--engine", "dask", "--cluster", cluster.scheduler_address,
             "--out", str(tmp_path / "out"), timeout=600, pythonpath=[site, EXAMPLE],
         )  # fmt: skip
     assert done.returncode == 0, done.stderr

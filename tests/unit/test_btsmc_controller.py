@@ -43,6 +43,7 @@ def write(tmp: Path, params: str, refs: str | None = None, **kw: object) -> Path
         f"plant: {values['plant']}\nactuation: {values['actuation']}\n"
         f"controller:\n  type: btsmc\n  params:\n{body}\n"
         f"references:\n{refs}"
+        "log: {rate: null}\n"  # every control step to the recorders (the default keeps 1 kHz)
     )
     path = tmp / "btsmc_test.yaml"
     path.write_text(text)
