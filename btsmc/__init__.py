@@ -32,10 +32,12 @@ _PUBLIC = {
     "ModelCoefficients": "btsmc.dynamics",
     "State": "btsmc.state",
     "Reference": "btsmc.state",
+    "bundled": "btsmc.data",
 }
-"""the front door (`load_scenario`, `simulate`, `simulate_many` and their results) and the
-controller contract's names (docs/controllers.md), imported on first use: `from btsmc import
-simulate, Controller, ControllerParams, State, Reference`"""
+"""the front door (`load_scenario`, `simulate`, `simulate_many` and their results), the
+controller contract's names (docs/controllers.md) and `bundled(name)`, the path of a bundled
+scenario from any directory (btsmc/data.py), imported on first use: `from btsmc import simulate,
+bundled, Controller, ControllerParams, State, Reference`"""
 
 
 def __getattr__(name: str) -> object:
@@ -57,6 +59,7 @@ __all__ = [
     "Reference",
     "RunResult",
     "State",
+    "bundled",
     "load_scenario",
     "simulate",
     "simulate_many",

@@ -3,7 +3,8 @@
 One `McapLog` (btsmc.recorders.mcap) holds the MuJoCo run under `/mujoco/...` and the
 analytic run under `/analytic/...` (frames 'mujoco/base_link', 'analytic/base_link'), each with
 its own `btsmc.run` and `btsmc.summary` metadata. The file is named
-`<scenario>_<controller>_compare[_ideal]_<UTC yyyymmddThhmmss>.mcap`.
+`<scenario>_<controller>_compare[_ideal]_<UTC yyyymmddThhmmss>.mcap`, the controller's name
+written as `btsmc run` writes it (btsmc/filenames.py: no ':').
 
 The comparison records every control step (the open-loop replay needs each applied command);
 the log keeps the scenario's own `log.rate` by passing on every k-th sample only, and its
@@ -13,19 +14,20 @@ its `log.rate` kept.
 
 from __future__ import annotations
 
-import dataclasses
 from datetime import UTC, datetime
 from pathlib import Path
 
-from btsmc.recorders.base import Recorder, RunInfo
-from btsmc.recorders.decimated import DecimatedRecorder
+from btsmc.filenames import safe_name
+from btsmc.recorders.base import Recorder
+from btsmc.recorders.thinned import LoggedAs
 from btsmc.scenario import Scenario
 
 
 def compare_log_name(scenario: Scenario, when: datetime | None = None) -> str:
     stamp = (when or datetime.now(UTC)).strftime("%Y%m%dT%H%M%S")
     actuation = "_ideal" if scenario.actuation == "ideal" else ""
-    return f"{scenario.name}_{scenario.controller}_compare{actuation}_{stamp}.mcap"
+    controller = safe_name(scenario.controller)  # `pkg.mod:Class` as `pkg.mod-Class`
+    return f"{scenario.name}_{controller}_compare{actuation}_{stamp}.mcap"
 
 
 class CompareLog:
@@ -45,22 +47,10 @@ class CompareLog:
 
     def recorders(self, plant: str) -> list[Recorder]:
         text = self.scenario.with_overrides(plant=plant).text
-        return [_LoggedRun(self.log.recorder(f"/{plant}"), self.every, text)]
+        return [LoggedAs(self.log.recorder(f"/{plant}"), self.every, text)]
 
     def close(self) -> None:
         self.log.close()
 
     def paths(self) -> list[str]:
         return [str(self.log.path)] if self.log.closed and self.log.path.exists() else []
-
-
-class _LoggedRun(DecimatedRecorder):
-    """Every k-th sample to the plant's MCAP recorder, told the scenario text of the run as
-    logged (the comparison's runs record every control step; the log keeps the file's rate)."""
-
-    def __init__(self, inner: Recorder, every: int, scenario_text: str) -> None:
-        super().__init__(inner, every)
-        self.scenario_text = scenario_text
-
-    def start(self, info: RunInfo) -> None:
-        super().start(dataclasses.replace(info, scenario_text=self.scenario_text))
