@@ -42,8 +42,10 @@ def simulate_many(
             "Sweep files"): then every case of it in case order, `params[i]` holding case i's
             varied values, with its vehicle variant and controller vehicle as `btsmc sweep`
             flies it.
-        models, controller_vehicle: for scenarios only, as `btsmc.batch.run_batch` takes them
-            (one compiled MjModel / Vehicle for all, one per scenario, or None).
+        models: for scenarios only, as `btsmc.batch.run_batch` takes it: one compiled MjModel
+            for all, one per scenario, or None (each scenario's model file).
+        controller_vehicle: for scenarios only, as `btsmc.batch.run_batch` takes it: one Vehicle
+            for all, one per scenario, or None (each plant's own).
         threads: numba/MuJoCo threads (default: all cores).
         keep: the sampled fields to return (t, x, ref, u); default all for scenarios, none
             (metrics only) for a sweep file.

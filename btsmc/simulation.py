@@ -69,7 +69,8 @@ def simulate(
             variant, btsmc/variants.py).
         controller_vehicle: the vehicle the controller's nominal model is built from (default:
             the plant's own).
-        plant, controller: objects a caller built, flown instead of the scenario's.
+        plant: a plant object a caller built, flown instead of the scenario's.
+        controller: a controller object a caller built, flown instead of the scenario's.
     """
     every: list[Recorder] = list(recorders)
     mcap_log = None

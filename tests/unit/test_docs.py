@@ -269,9 +269,12 @@ def _undocumented(obj: object, name: str) -> list[str]:
 
 def test_the_reference_has_names() -> None:
     names = reference_names()
-    assert {"btsmc.load_scenario", "btsmc.simulate", "btsmc.simulate_many", "btsmc.batch.run_batch"} <= set(
-        names
-    )
+    assert {
+        "btsmc.simulation.load_scenario",
+        "btsmc.simulation.simulate",
+        "btsmc.many.simulate_many",
+        "btsmc.batch.run_batch",
+    } <= set(names)
     assert "btsmc.controllers.base.Controller" in names
     assert "btsmc.recorders.base.Recorder" in names
 
