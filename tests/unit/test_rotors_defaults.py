@@ -21,7 +21,7 @@ def test_defaults_fly_the_paper_experiments_on_rotors():
         assert m["max_abs_error"]["z"] < 0.5, (run.experiment, run.controller)
     text = report(runs)
     assert "tunings: PID rotors, SMC rotors, BTSMC rotors" in text
-    assert "sat. %" in text
+    assert "sat. [%]" in text
 
 
 @pytest.mark.parametrize("controller", ["pid", "smc", "btsmc"])
