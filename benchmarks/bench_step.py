@@ -11,11 +11,12 @@ cache of the BTSMC law, the first MCAP file):
 
   bare mj_step            mujoco.mj_step on the same model and time step, rotors at hover
   MuJoCo, no log          closed loop (reference, controller, mixer, plant, metrics), no recorder
-  MuJoCo, MCAP log        the same with full MCAP logging (every control step) to a temp dir
+  MuJoCo, MCAP log        the same with the scenario's MCAP log to a temp dir (its log block;
+                          by default 1 kHz in zstd chunks, docs/scenarios.md#log)
   analytic, no log        the closed loop on the analytic plant (Eq. 12, RK4)
 
 Targets: MuJoCo + MCAP >= 0.33 of bare; MCAP on / off >= 0.8. Peak memory: the peak
-resident set of a fresh process flying a 10 s and a 600 s MuJoCo run with full MCAP logging, at
+resident set of a fresh process flying a 10 s and a 600 s MuJoCo run with its MCAP log, at
 --memory-timestep (default 1e-3 s, so that the 600 s run is 600,000 steps); target: the 600 s
 run's peak <= 1.2 x the 10 s run's.
 
@@ -78,7 +79,7 @@ def closed_loop_steps_per_s(scenario, log_dir: Path | None) -> float:  # type: i
 
 
 def memory_child(args: argparse.Namespace) -> None:
-    """In a fresh process: one MuJoCo run with full MCAP logging; print peak RSS as JSON."""
+    """In a fresh process: one MuJoCo run with its MCAP log; print peak RSS as JSON."""
     changes = _changes(args, "mujoco", args.memory_child)
     changes.update(timestep=args.memory_timestep, control_period=args.memory_timestep)
     scenario = scenario_with(args.scenario, changes)
