@@ -25,6 +25,7 @@ control, long before the numeric runaway bounds of btsmc/health.py (docs/allocat
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Annotated
 
 from pydantic import BaseModel, Field
@@ -61,37 +62,55 @@ def _past(value: float, limit: float) -> str:
     return text
 
 
+EnvelopeConstants = tuple[float, float, float, float, float]
+"""the envelope's bounds as one row (`Envelope.constants()`): cos(tilt) (-inf: off), attitude
+error [rad], z error [m], vertical speed [m/s], body rate [rad/s] (inf: off)"""
+ENV_COLS = 5
+
+
+def inside(
+    k: EnvelopeConstants, s: Sequence[float], body_rates: Sequence[float], xd: Sequence[float]
+) -> bool:
+    """True when the state `s` (State's field order: t, phi, theta, psi, their rates, z,
+    z_rate), with its body rates (p, q, r) [rad/s], is inside the envelope `k` around the
+    references xd (phi, theta, psi [rad], z [m]). Cheap: two cosines and a few comparisons."""
+    cos_tilt, att, z_err, speed, rate = k
+    p, q, r = body_rates[0], body_rates[1], body_rates[2]
+    return (
+        math.cos(s[1]) * math.cos(s[2]) >= cos_tilt
+        and abs(s[1] - xd[0]) <= att
+        and abs(s[2] - xd[1]) <= att
+        and abs(s[3] - xd[2]) <= att
+        and abs(s[7] - xd[3]) <= z_err
+        and abs(s[8]) <= speed
+        and abs(p) <= rate
+        and abs(q) <= rate
+        and abs(r) <= rate
+    )
+
+
 class Envelope:
     """`check(t, state, ref)` is None inside the envelope, else the one line that says why."""
 
     def __init__(self, limits: LimitsSpec | None = None) -> None:
         self.limits = limits = limits if limits is not None else LimitsSpec()
         inf = math.inf
-        self._cos_tilt = math.cos(math.radians(limits.tilt_deg)) if limits.tilt_deg else -inf
-        self._attitude = limits.attitude_error if limits.attitude_error is not None else inf
-        self._z = limits.z_error if limits.z_error is not None else inf
-        self._speed = limits.speed if limits.speed is not None else inf
-        self._rate = limits.rate if limits.rate is not None else inf
+        self._k: EnvelopeConstants = (
+            math.cos(math.radians(limits.tilt_deg)) if limits.tilt_deg else -inf,
+            limits.attitude_error if limits.attitude_error is not None else inf,
+            limits.z_error if limits.z_error is not None else inf,
+            limits.speed if limits.speed is not None else inf,
+            limits.rate if limits.rate is not None else inf,
+        )
+
+    def constants(self) -> EnvelopeConstants:
+        """The bounds as one ENV_COLS row, the first argument of `inside` (what the batch
+        engine packs)."""
+        return self._k
 
     def check(self, t: float, state: State, ref: Reference) -> str | None:
-        """None when `state` is inside the envelope at time t [s], else the reason (one line).
-
-        Cheap: it runs every control step (two cosines and a few comparisons)."""
-        xd = ref.value
-        att = self._attitude
-        p, q, r = state.body_rates
-        rate = self._rate
-        if (
-            math.cos(state.phi) * math.cos(state.theta) >= self._cos_tilt
-            and abs(state.phi - xd[0]) <= att
-            and abs(state.theta - xd[1]) <= att
-            and abs(state.psi - xd[2]) <= att
-            and abs(state.z - xd[3]) <= self._z
-            and abs(state.z_rate) <= self._speed
-            and abs(p) <= rate
-            and abs(q) <= rate
-            and abs(r) <= rate
-        ):
+        """None when `state` is inside the envelope at time t [s], else the reason (one line)."""
+        if inside(self._k, state, state.body_rates, ref.value):
             return None
         return f"t={t:.3f} s: {self._why(state, ref)}"
 

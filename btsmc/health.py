@@ -58,20 +58,25 @@ class HealthError(RunError):
     """The run cannot go on: the message names the time and the channel."""
 
 
-def check_state(s: State) -> None:
-    """Raise HealthError if `s` is non-finite or past the runaway bounds."""
-    total = s.phi + s.theta + s.psi + s.phi_rate + s.theta_rate + s.psi_rate + s.z + s.z_rate
-    if (
+def healthy(s: Sequence[float]) -> bool:
+    """True when the state `s`, in State's field order (t, phi, theta, psi, their rates, z,
+    z_rate), is finite and within the runaway bounds above."""
+    total = s[1] + s[2] + s[3] + s[4] + s[5] + s[6] + s[7] + s[8]
+    return (
         math.isfinite(total)
-        and -MAX_RATE_RAD_S < s.phi_rate < MAX_RATE_RAD_S
-        and -MAX_RATE_RAD_S < s.theta_rate < MAX_RATE_RAD_S
-        and -MAX_RATE_RAD_S < s.psi_rate < MAX_RATE_RAD_S
-        and -MAX_POSITION_M < s.z < MAX_POSITION_M
-        and -MAX_SPEED_M_S < s.z_rate < MAX_SPEED_M_S
-        and -MAX_YAW_RAD < s.psi < MAX_YAW_RAD
-    ):
-        return
-    _explain(s)
+        and -MAX_RATE_RAD_S < s[4] < MAX_RATE_RAD_S
+        and -MAX_RATE_RAD_S < s[5] < MAX_RATE_RAD_S
+        and -MAX_RATE_RAD_S < s[6] < MAX_RATE_RAD_S
+        and -MAX_POSITION_M < s[7] < MAX_POSITION_M
+        and -MAX_SPEED_M_S < s[8] < MAX_SPEED_M_S
+        and -MAX_YAW_RAD < s[3] < MAX_YAW_RAD
+    )
+
+
+def check_state(s: State) -> None:
+    """Raise HealthError if `s` is non-finite or past the runaway bounds (`healthy`)."""
+    if not healthy(s):
+        _explain(s)
 
 
 def _explain(s: State) -> None:

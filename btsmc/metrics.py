@@ -25,6 +25,7 @@ for a run with no step).
 from __future__ import annotations
 
 import math
+from collections.abc import MutableSequence, Sequence
 from typing import Any
 
 from btsmc import CHANNELS
@@ -60,6 +61,102 @@ def step_references(scenario: Any) -> dict[int, tuple[float, float, float]]:
     return out
 
 
+# the accumulator as one flat row (`accumulate`): per channel the sum of e^2, max |e|, the last
+# |e|, the effort and the total variation of its input, then the previous (u1..u4), whether there
+# is one (1.0), the first and the previous sample's t [s], the saturated samples, the samples,
+# and per step channel the largest excess past the final value, the last t outside the band
+# (NaN: never) and whether the last sample was outside (1.0)
+M_SUM_SQ, M_MAX, M_LAST, M_EFFORT, M_VAR, M_U_PREV = 0, 4, 8, 12, 16, 20
+M_HAS_PREV, M_T_FIRST, M_T_PREV, M_SATURATED, M_COUNT = 24, 25, 26, 27, 28
+M_EXCESS, M_LAST_OUT, M_OUT_NOW = 29, 33, 37
+METRIC_COLS = 41
+
+# a step channel's row of the step plan (`step_plan`): channel index (-1: none), final value,
+# direction (+-1), settling band, start [s]
+STEP_COLS = 5
+
+
+def new_accumulator() -> list[float]:
+    """An empty accumulator row: zeros, the never-outside times NaN."""
+    acc = [0.0] * METRIC_COLS
+    acc[M_LAST_OUT : M_LAST_OUT + 4] = [math.nan] * 4
+    return acc
+
+
+def step_plan(scenario: Any) -> tuple[tuple[float, ...], ...]:
+    """One STEP_COLS row per step reference of `scenario`, in CHANNELS order."""
+    rows = []
+    for i, (initial, final, start) in sorted(step_references(scenario).items()):
+        size = abs(final - initial)
+        direction = 1.0 if final >= initial else -1.0
+        rows.append((float(i), final, direction, SETTLING_BAND * size, start))
+    return tuple(rows)
+
+
+def accumulate(
+    acc: MutableSequence[float],
+    plan: Sequence[Sequence[float]],
+    t: float,
+    x: Vec4,
+    r: Vec4,
+    u_cmd: Vec4,
+    saturated: bool,
+) -> None:
+    """Add one control sample to the accumulator row `acc` (METRIC_COLS floats, in place).
+
+    plan: the step plan (`step_plan`; a row with channel -1 is padding); t [s]; x = (phi, theta,
+    psi [rad], z [m]); r = the references, same order; u_cmd = the controller's (u1..u4);
+    saturated = whether any rotor saturated at this sample. Unrolled over the four channels
+    (it runs every control step); the offsets are the M_* layout's."""
+    e0, e1, e2, e3 = abs(x[0] - r[0]), abs(x[1] - r[1]), abs(x[2] - r[2]), abs(x[3] - r[3])
+    acc[0] += e0 * e0  # M_SUM_SQ
+    acc[1] += e1 * e1
+    acc[2] += e2 * e2
+    acc[3] += e3 * e3
+    if e0 > acc[4]:  # M_MAX
+        acc[4] = e0
+    if e1 > acc[5]:
+        acc[5] = e1
+    if e2 > acc[6]:
+        acc[6] = e2
+    if e3 > acc[7]:
+        acc[7] = e3
+    acc[8], acc[9], acc[10], acc[11] = e0, e1, e2, e3  # M_LAST
+    if acc[24] == 0.0:  # M_HAS_PREV
+        acc[25] = t  # M_T_FIRST
+    else:
+        h = t - acc[26]  # M_T_PREV
+        p1, p2, p3, p4 = acc[20], acc[21], acc[22], acc[23]  # M_U_PREV
+        c1, c2, c3, c4 = u_cmd
+        # INPUT_OF_CHANNEL: phi u2, theta u3, psi u4, z u1
+        acc[12] += p2 * p2 * h  # M_EFFORT
+        acc[13] += p3 * p3 * h
+        acc[14] += p4 * p4 * h
+        acc[15] += p1 * p1 * h
+        acc[16] += abs(c2 - p2)  # M_VAR
+        acc[17] += abs(c3 - p3)
+        acc[18] += abs(c4 - p4)
+        acc[19] += abs(c1 - p1)
+    for row in plan:
+        i = int(row[0])
+        if i < 0 or t < row[4]:
+            continue
+        xi = x[i]
+        excess = (xi - row[1]) * row[2]
+        if excess > acc[M_EXCESS + i]:
+            acc[M_EXCESS + i] = excess
+        outside = abs(xi - row[1]) > row[3]
+        if outside:
+            acc[M_LAST_OUT + i] = t
+        acc[M_OUT_NOW + i] = 1.0 if outside else 0.0
+    if saturated:
+        acc[27] += 1.0  # M_SATURATED
+    acc[20], acc[21], acc[22], acc[23] = u_cmd
+    acc[24] = 1.0
+    acc[26] = t
+    acc[28] += 1.0  # M_COUNT
+
+
 class RunMetrics:
     """Accumulates the run's metrics at each control sample, from values a log also holds.
 
@@ -72,140 +169,64 @@ class RunMetrics:
     """
 
     def __init__(self, scenario: object | None = None) -> None:
-        self.count = 0
-        self._sum_sq = [0.0, 0.0, 0.0, 0.0]
-        self._max = [0.0, 0.0, 0.0, 0.0]
-        self._last = [0.0, 0.0, 0.0, 0.0]
-        self._effort = [0.0, 0.0, 0.0, 0.0]
-        self._variation = [0.0, 0.0, 0.0, 0.0]
-        self._u_prev: Vec4 | None = None
-        self._t_first = 0.0
-        self._t_prev = 0.0
-        self._saturated = 0
-        steps = step_references(scenario)
-        self._steps = tuple(sorted(steps.items()))
-        # per step channel: direction of the step, its size, the band, the start
-        self._step_geometry = {
-            i: (
-                1.0 if final >= initial else -1.0,
-                abs(final - initial),
-                SETTLING_BAND * abs(final - initial),
-                start,
-            )
-            for i, (initial, final, start) in steps.items()
+        self._acc = new_accumulator()
+        self._plan = step_plan(scenario)
+        # per step channel: its size
+        self._sizes = {
+            i: abs(final - initial) for i, (initial, final, _) in step_references(scenario).items()
         }
-        self._excess = dict.fromkeys(steps, 0.0)
-        self._last_outside: dict[int, float | None] = dict.fromkeys(steps)
-        self._outside_now = dict.fromkeys(steps, False)
-        # (channel, final, direction, band, start) per step channel, for the per-sample loop
-        plan = []
-        for i, (_, final, _) in self._steps:
-            direction, _, band, start = self._step_geometry[i]
-            plan.append((i, final, direction, band, start))
-        self._step_plan = tuple(plan)
+        self._starts = {i: start for i, (_, _, start) in step_references(scenario).items()}
+
+    @classmethod
+    def from_accumulator(cls, scenario: object | None, acc: Sequence[float]) -> RunMetrics:
+        """The metrics of a run whose samples were accumulated elsewhere (the batch engine's
+        row of METRIC_COLS floats, by `accumulate` with this scenario's `step_plan`)."""
+        m = cls(scenario)
+        m._acc[:] = [float(v) for v in acc]
+        return m
+
+    @property
+    def count(self) -> int:
+        """the samples added so far"""
+        return int(self._acc[M_COUNT])
 
     def add(self, t: float, x: Vec4, r: Vec4, u_cmd: Vec4, saturated: bool) -> None:
-        # unrolled over the four channels: it runs every control step
-        e0, e1, e2, e3 = abs(x[0] - r[0]), abs(x[1] - r[1]), abs(x[2] - r[2]), abs(x[3] - r[3])
-        sum_sq, mx = self._sum_sq, self._max
-        sum_sq[0] += e0 * e0
-        sum_sq[1] += e1 * e1
-        sum_sq[2] += e2 * e2
-        sum_sq[3] += e3 * e3
-        if e0 > mx[0]:
-            mx[0] = e0
-        if e1 > mx[1]:
-            mx[1] = e1
-        if e2 > mx[2]:
-            mx[2] = e2
-        if e3 > mx[3]:
-            mx[3] = e3
-        self._last[:] = (e0, e1, e2, e3)
-        prev = self._u_prev
-        if prev is None:
-            self._t_first = t
-        else:
-            h = t - self._t_prev
-            effort, variation = self._effort, self._variation
-            p1, p2, p3, p4 = prev
-            c1, c2, c3, c4 = u_cmd
-            # INPUT_OF_CHANNEL: phi u2, theta u3, psi u4, z u1
-            effort[0] += p2 * p2 * h
-            effort[1] += p3 * p3 * h
-            effort[2] += p4 * p4 * h
-            effort[3] += p1 * p1 * h
-            variation[0] += abs(c2 - p2)
-            variation[1] += abs(c3 - p3)
-            variation[2] += abs(c4 - p4)
-            variation[3] += abs(c1 - p1)
-        if self._step_plan:
-            excess_of, last_outside, outside_now = (
-                self._excess,
-                self._last_outside,
-                self._outside_now,
-            )
-            for i, final, direction, band, start in self._step_plan:  # as _add_step
-                if t < start:
-                    continue
-                xi = x[i]
-                excess = (xi - final) * direction
-                if excess > excess_of[i]:
-                    excess_of[i] = excess
-                outside = abs(xi - final) > band
-                if outside:
-                    last_outside[i] = t
-                outside_now[i] = outside
-        if saturated:
-            self._saturated += 1
-        self._u_prev = u_cmd
-        self._t_prev = t
-        self.count += 1
-
-    def _add_step(self, t: float, x: Vec4, r: Vec4) -> None:
-        geometry = self._step_geometry
-        for i, (_, final, _) in self._steps:
-            direction, _, band, start = geometry[i]
-            if t < start:
-                continue
-            excess = (x[i] - final) * direction
-            if excess > self._excess[i]:
-                self._excess[i] = excess
-            outside = abs(x[i] - final) > band
-            if outside:
-                self._last_outside[i] = t
-            self._outside_now[i] = outside
+        accumulate(self._acc, self._plan, t, x, r, u_cmd, saturated)
 
     def result(self) -> dict[str, dict[str, Any]]:
         """Every metric of METRIC_NAMES, per channel (see the module docstring)."""
-        n = max(self.count, 1)
+        acc = self._acc
+        count = self.count
+        n = max(count, 1)
+        t_first, t_prev = acc[M_T_FIRST], acc[M_T_PREV]
         # the last sample's input is held for one more sample period, as the plant holds it
-        h_last = (self._t_prev - self._t_first) / (self.count - 1) if self.count > 1 else 0.0
-        effort = list(self._effort)
-        if self._u_prev is not None:
+        h_last = (t_prev - t_first) / (count - 1) if count > 1 else 0.0
+        effort = list(acc[M_EFFORT : M_EFFORT + 4])
+        if acc[M_HAS_PREV] != 0.0:
             for i in range(4):
-                u = self._u_prev[INPUT_OF_CHANNEL[i]]
+                u = acc[M_U_PREV + INPUT_OF_CHANNEL[i]]
                 effort[i] += u * u * h_last
-        duration = (self._t_prev - self._t_first) + h_last
+        duration = (t_prev - t_first) + h_last
         out: dict[str, dict[str, Any]] = {
-            "rmse": {c: math.sqrt(self._sum_sq[i] / n) for i, c in enumerate(CHANNELS)},
-            "max_abs_error": {c: self._max[i] for i, c in enumerate(CHANNELS)},
-            "final_abs_error": {c: self._last[i] for i, c in enumerate(CHANNELS)},
+            "rmse": {c: math.sqrt(acc[M_SUM_SQ + i] / n) for i, c in enumerate(CHANNELS)},
+            "max_abs_error": {c: acc[M_MAX + i] for i, c in enumerate(CHANNELS)},
+            "final_abs_error": {c: acc[M_LAST + i] for i, c in enumerate(CHANNELS)},
             "overshoot": {},
             "settling_time": {},
             "control_effort": {c: effort[i] for i, c in enumerate(CHANNELS)},
             "chattering": {
-                c: (self._variation[i] / duration if duration > 0.0 else 0.0)
+                c: (acc[M_VAR + i] / duration if duration > 0.0 else 0.0)
                 for i, c in enumerate(CHANNELS)
             },
-            "saturation_share": {"any_rotor": self._saturated / n},
+            "saturation_share": {"any_rotor": int(acc[M_SATURATED]) / n},
         }
-        for i, _ in self._steps:
+        for i in sorted(self._sizes):
             c = CHANNELS[i]
-            _, size, _, start = self._step_geometry[i]
-            out["overshoot"][c] = 100.0 * self._excess[i] / size if size > 0.0 else 0.0
-            if self._outside_now[i]:
+            size, start = self._sizes[i], self._starts[i]
+            out["overshoot"][c] = 100.0 * acc[M_EXCESS + i] / size if size > 0.0 else 0.0
+            if acc[M_OUT_NOW + i] != 0.0:
                 out["settling_time"][c] = None
             else:
-                last_out = self._last_outside[i]
-                out["settling_time"][c] = 0.0 if last_out is None else last_out + h_last - start
+                last_out = acc[M_LAST_OUT + i]
+                out["settling_time"][c] = 0.0 if math.isnan(last_out) else last_out + h_last - start
         return out

@@ -37,9 +37,123 @@ ALLOCATIONS: tuple[str, ...] = ("priority", "clip")
 """the allocation rules under rotor limits; the first is the default"""
 
 GIVEN_UP_TOLERANCE = 1e-9
-"""a given-up amount below this fraction of the axis's full range is rounding, reported as 0"""
+"""a difference between requested and realised u_i below this, relative to max(1, |u_i|), is
+the mixer's rounding: the axis got what it asked (`given_up`)"""
 
 _ZEROS = (0.0, 0.0, 0.0, 0.0)
+
+# The mixer's constants as one flat row (`Mixer.constants()`), the layout the laws below read:
+# 1/(4 K_P), 1/(2 K_P), 1/(4 C_d), the yaw signs s1..s4, w_max^2 [rad^2/s^2], limits (1.0 on),
+# K_P, C_d, priority (1.0: `priority`, 0.0: `clip`), sigma (the layout's yaw sign s1)
+MX_A, MX_B, MX_C, MX_S, MX_HI, MX_LIMITS, MX_KP, MX_CD, MX_PRIORITY, MX_SIGMA = (
+    0,
+    1,
+    2,
+    3,
+    7,
+    8,
+    9,
+    10,
+    11,
+    12,
+)
+MIX_COLS = 13
+
+MixerConstants = tuple[float, ...]
+"""a row in the MX_* layout (a float64 array of MIX_COLS in the batch engine)"""
+
+
+def given_up(requested: float, realised: float) -> float:
+    """requested - realised, or 0.0 when that is rounding (GIVEN_UP_TOLERANCE).
+
+    max(1.0, |requested|) is written as the comparison Python's max makes, so that the
+    compiled copy (docs/batch.md) gives the same result for NaN too."""
+    d = requested - realised
+    a = abs(requested)
+    scale = a if a > 1.0 else 1.0
+    return d if abs(d) > GIVEN_UP_TOLERANCE * scale else 0.0
+
+
+def channel_given_up(requested: Vec4, realised: Vec4) -> Vec4:
+    """`given_up` per channel in CHANNELS order (phi u2, theta u3, psi u4, z u1), from the
+    requested and the realised (u1..u4)."""
+    return (
+        given_up(requested[1], realised[1]),
+        given_up(requested[2], realised[2]),
+        given_up(requested[3], realised[3]),
+        given_up(requested[0], realised[0]),
+    )
+
+
+def prioritise(k: MixerConstants, t: float, r: float, p: float, y: float) -> Vec4:
+    """The priority rule on Eq. 11's parts [rad^2/s^2]: collective t = u1/(4 K_P), roll
+    r = u2/(2 K_P), pitch p = u3/(2 K_P), yaw y = u4/(4 C_d) (docs/allocation.md).
+
+    Rotors 1, 3 get t -+ r + sigma y, rotors 2, 4 get t -+ p - sigma y (sigma = +-1, the
+    layout's yaw sign). In order: (1) roll and pitch, each kept up to half the range (the
+    most one pair of rotors can make); (2) yaw, kept up to what the two pairs have left,
+    (H - |r| - |p|) / 2; (3) the collective, moved into the interval that keeps all four
+    rotors in [0, H]. A NaN part propagates to every rotor (the run's health check ends it).
+    max and min are written as the comparisons Python's make (signed zeros come out alike).
+    """
+    hi = k[MX_HI]
+    half = 0.5 * hi
+    r = half if r > half else (-half if r < -half else r)
+    p = half if p > half else (-half if p < -half else p)
+    ar, ap = abs(r), abs(p)
+    y_max = 0.5 * (hi - ar - ap)
+    y = y_max if y > y_max else (-y_max if y < -y_max else y)
+    sy = k[MX_SIGMA] * y
+    lo1, lo2 = ar - sy, ap + sy
+    lo = lo2 if lo2 > lo1 else lo1  # max(lo1, lo2)
+    top1, top2 = hi - ar - sy, hi - ap + sy
+    top = top2 if top2 < top1 else top1  # min(top1, top2)
+    if lo > top:  # an empty interval, only by rounding
+        lo = top = 0.5 * (lo + top)
+    t = top if t > top else (lo if t < lo else t)
+    return (t - r + sy, t - p - sy, t + r + sy, t + p - sy)
+
+
+def mix(k: MixerConstants, u: Vec4) -> tuple[Vec4, Vec4, bool]:
+    """Eq. 11 under the rotor limits: (the applied w_i^2, Eq. 11's unclamped w_i^2 [rad^2/s^2],
+    whether the limits acted). A command within the limits is passed on as it is (NaN too: it
+    fails no comparison); one past them goes to the allocation rule, then each w_i^2 is clamped
+    to [0, w_max^2]."""
+    a_w, b, c_w, s0, s1, s2, s3, hi, limits, _, _, priority, _ = k
+    u1, u2, u3, u4 = u
+    a, c = u1 * a_w, u4 * c_w
+    r1 = a - u2 * b + c * s0
+    r2 = a - u3 * b + c * s1
+    r3 = a + u2 * b + c * s2
+    r4 = a + u3 * b + c * s3
+    r = (r1, r2, r3, r4)
+    if limits == 0.0 or (
+        # within the limits (a NaN fails every comparison and passes here, as it used to)
+        not (r1 < 0.0 or r1 > hi or r2 < 0.0 or r2 > hi)
+        and not (r3 < 0.0 or r3 > hi or r4 < 0.0 or r4 > hi)
+    ):
+        return r, r, False
+    if priority != 0.0:
+        w1, w2, w3, w4 = prioritise(k, u1 * a_w, u2 * b, u3 * b, u4 * c_w)
+    else:
+        w1, w2, w3, w4 = r1, r2, r3, r4
+    w1 = hi if w1 > hi else (0.0 if w1 < 0.0 else w1)
+    w2 = hi if w2 > hi else (0.0 if w2 < 0.0 else w2)
+    w3 = hi if w3 > hi else (0.0 if w3 < 0.0 else w3)
+    w4 = hi if w4 > hi else (0.0 if w4 < 0.0 else w4)
+    return (w1, w2, w3, w4), r, True
+
+
+def realised_u(k: MixerConstants, w: Vec4) -> Vec4:
+    """Eq. 10: the (u1..u4) that the w_i^2 produce."""
+    w1, w2, w3, w4 = w
+    kp, cd = k[MX_KP], k[MX_CD]
+    return (
+        kp * (w1 + w2 + w3 + w4),
+        kp * (w3 - w1),
+        kp * (w4 - w2),
+        cd * (k[MX_S] * w1 + k[MX_S + 1] * w2 + k[MX_S + 2] * w3 + k[MX_S + 3] * w4),
+    )
 
 
 class MixerOutput(NamedTuple):
@@ -103,104 +217,57 @@ class Mixer:
             ]
         )
         self.inverse = np.linalg.inv(self.matrix)
-        self._a = 1.0 / (4.0 * kp)  # u1 weight, Eq. 11
-        self._b = 1.0 / (2.0 * kp)  # u2, u3 weight
-        self._c = 1.0 / (4.0 * cd)  # u4 weight
-        self._kp = kp
-        self._cd = cd
-        self._signs = s
         if allocation == "priority" and not (s[0] == s[2] == -s[1] == -s[3] and abs(s[0]) == 1):
             raise ValueError(f"priority allocation needs yaw signs (+-1, -+1, +-1, -+1), not {s}")
-        self._sigma = s[0]
-        hi = self.omega_sq_max
-        # the full range of each axis, for the rounding tolerance of `given_up`
-        self._tolerance = tuple(
-            GIVEN_UP_TOLERANCE * r
-            for r in (4.0 * kp * hi, 2.0 * kp * hi, 2.0 * kp * hi, 4.0 * cd * hi)
+        self._k: MixerConstants = (
+            1.0 / (4.0 * kp),  # u1 weight, Eq. 11
+            1.0 / (2.0 * kp),  # u2, u3 weight
+            1.0 / (4.0 * cd),  # u4 weight
+            *s,
+            self.omega_sq_max,
+            1.0 if limits else 0.0,
+            kp,
+            cd,
+            1.0 if allocation == "priority" else 0.0,
+            float(s[0]),
         )
         self._unsaturated = (False, False, False, False)
         self._nothing_lost = _ZEROS
 
+    def constants(self) -> MixerConstants:
+        """The mixer's constants as one row in the MX_* layout (MIX_COLS floats), the first
+        argument of `mix`, `prioritise` and `realised_u`: what the batch engine packs."""
+        return self._k
+
     def to_omega_sq(self, u: Vec4) -> Vec4:
         """Eq. 11 in closed form, unclamped: w_i^2 [rad^2/s^2] for (u1..u4)."""
-        u1, u2, u3, u4 = u
-        a, b, c = u1 * self._a, self._b, u4 * self._c
-        s = self._signs
-        return (
-            a - u2 * b + c * s[0],
-            a - u3 * b + c * s[1],
-            a + u2 * b + c * s[2],
-            a + u3 * b + c * s[3],
-        )
+        return mix(self._k, u)[1]
 
     def to_u(self, omega_sq: Vec4) -> Vec4:
         """Eq. 10: (u1..u4) produced by w_i^2."""
-        w1, w2, w3, w4 = omega_sq
-        kp, cd, s = self._kp, self._cd, self._signs
-        return (
-            kp * (w1 + w2 + w3 + w4),
-            kp * (w3 - w1),
-            kp * (w4 - w2),
-            cd * (s[0] * w1 + s[1] * w2 + s[2] * w3 + s[3] * w4),
-        )
+        return realised_u(self._k, omega_sq)
 
     def __call__(self, u: Vec4) -> MixerOutput:
-        """Map a command to rotor speeds, within the rotors' limits when they are on.
-
-        Scalar and unrolled (it runs every control step): Eq. 11 as `to_omega_sq`; a command
-        within the limits is passed on as it is (NaN too: it fails no comparison); one past them
-        goes to the allocation rule.
-        """
-        u1, u2, u3, u4 = u
-        a, b, c = u1 * self._a, self._b, u4 * self._c
-        s = self._signs
-        r1 = a - u2 * b + c * s[0]
-        r2 = a - u3 * b + c * s[1]
-        r3 = a + u2 * b + c * s[2]
-        r4 = a + u3 * b + c * s[3]
-        hi = self.omega_sq_max
-        if not self.limits or (
-            # within the limits (a NaN fails every comparison and passes here, as it used to)
-            not (r1 < 0.0 or r1 > hi or r2 < 0.0 or r2 > hi)
-            and not (r3 < 0.0 or r3 > hi or r4 < 0.0 or r4 > hi)
-        ):
-            w1, w2, w3, w4 = r1, r2, r3, r4
-            saturated = self._unsaturated
-            lost = self._nothing_lost
-            given_up = self._nothing_lost
-        else:
-            if self.allocation == "priority":
-                w1, w2, w3, w4 = self._prioritise(u1 * self._a, u2 * b, u3 * b, u4 * self._c)
-            else:
-                w1, w2, w3, w4 = r1, r2, r3, r4
-            w1 = hi if w1 > hi else (0.0 if w1 < 0.0 else w1)
-            w2 = hi if w2 > hi else (0.0 if w2 < 0.0 else w2)
-            w3 = hi if w3 > hi else (0.0 if w3 < 0.0 else w3)
-            w4 = hi if w4 > hi else (0.0 if w4 < 0.0 else w4)
-            l1, l2, l3, l4 = r1 - w1, r2 - w2, r3 - w3, r4 - w4
-            lost = (l1, l2, l3, l4)
-            saturated = (l1 != 0.0, l2 != 0.0, l3 != 0.0, l4 != 0.0)
-            given_up = None
-        sqrt = math.sqrt
-        kp, cd = self._kp, self._cd
-        realised = (
-            kp * (w1 + w2 + w3 + w4),
-            kp * (w3 - w1),
-            kp * (w4 - w2),
-            cd * (s[0] * w1 + s[1] * w2 + s[2] * w3 + s[3] * w4),
-        )
-        if given_up is None:
-            tol = self._tolerance
-            d1, d2 = u1 - realised[0], u2 - realised[1]
-            d3, d4 = u3 - realised[2], u4 - realised[3]
-            given_up = (
-                d1 if abs(d1) > tol[0] else 0.0,
-                d2 if abs(d2) > tol[1] else 0.0,
-                d3 if abs(d3) > tol[2] else 0.0,
-                d4 if abs(d4) > tol[3] else 0.0,
+        """Map a command to rotor speeds, within the rotors' limits when they are on (`mix`),
+        with what the rotors realise (Eq. 10) and what each axis gave up."""
+        w, r, limited = mix(self._k, u)
+        realised = realised_u(self._k, w)
+        w1, w2, w3, w4 = w
+        if limited:
+            lost = (r[0] - w1, r[1] - w2, r[2] - w3, r[3] - w4)
+            saturated = (lost[0] != 0.0, lost[1] != 0.0, lost[2] != 0.0, lost[3] != 0.0)
+            given = (
+                given_up(u[0], realised[0]),
+                given_up(u[1], realised[1]),
+                given_up(u[2], realised[2]),
+                given_up(u[3], realised[3]),
             )
+        else:
+            saturated = self._unsaturated
+            lost = given = self._nothing_lost
+        sqrt = math.sqrt
         return MixerOutput(
-            (w1, w2, w3, w4),
+            w,
             (
                 sqrt(w1) if w1 > 0.0 else 0.0,
                 sqrt(w2) if w2 > 0.0 else 0.0,
@@ -210,33 +277,8 @@ class Mixer:
             realised,
             saturated,
             lost,
-            given_up,
+            given,
         )
-
-    def _prioritise(self, t: float, r: float, p: float, y: float) -> Vec4:
-        """The priority rule on Eq. 11's parts [rad^2/s^2]: collective t = u1/(4 K_P), roll
-        r = u2/(2 K_P), pitch p = u3/(2 K_P), yaw y = u4/(4 C_d) (docs/allocation.md).
-
-        Rotors 1, 3 get t -+ r + sigma y, rotors 2, 4 get t -+ p - sigma y (sigma = +-1, the
-        layout's yaw sign). In order: (1) roll and pitch, each kept up to half the range (the
-        most one pair of rotors can make); (2) yaw, kept up to what the two pairs have left,
-        (H - |r| - |p|) / 2; (3) the collective, moved into the interval that keeps all four
-        rotors in [0, H]. A NaN part propagates to every rotor (the run's health check ends it).
-        """
-        hi = self.omega_sq_max
-        half = 0.5 * hi
-        r = half if r > half else (-half if r < -half else r)
-        p = half if p > half else (-half if p < -half else p)
-        ar, ap = abs(r), abs(p)
-        y_max = 0.5 * (hi - ar - ap)
-        y = y_max if y > y_max else (-y_max if y < -y_max else y)
-        sy = self._sigma * y
-        lo = max(ar - sy, ap + sy)
-        top = min(hi - ar - sy, hi - ap + sy)
-        if lo > top:  # an empty interval, only by rounding
-            lo = top = 0.5 * (lo + top)
-        t = top if t > top else (lo if t < lo else t)
-        return (t - r + sy, t - p - sy, t + r + sy, t + p - sy)
 
 
 class MixerSpec(BaseModel):

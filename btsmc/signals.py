@@ -10,13 +10,89 @@ global one.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from btsmc import CHANNELS
 from btsmc.state import Disturbance, Reference
+
+Triple = tuple[float, float, float]
+
+
+def constant_at(value: float, t: float) -> Triple:
+    """(value, rate, acceleration) of a constant reference at t [s]."""
+    return (value, 0.0, 0.0)
+
+
+def step_at(value: float, start: float, initial: float, t: float) -> Triple:
+    """A step: `initial` before `start` [s], `value` from then on (no impulse)."""
+    return (value if t >= start else initial, 0.0, 0.0)
+
+
+def sine_at(amplitude: float, omega: float, phase: float, offset: float, t: float) -> Triple:
+    """amplitude sin(omega t + phase) + offset with its two derivatives; omega [rad/s]."""
+    arg = omega * t + phase
+    s, c = math.sin(arg), math.cos(arg)
+    a, w = amplitude, omega
+    return (a * s + offset, a * w * c, -a * w * w * s)
+
+
+def ramp_at(slope: float, start: float, offset: float, t: float) -> Triple:
+    """offset before `start` [s], offset + slope (t - start) after."""
+    if t < start:
+        return (offset, 0.0, 0.0)
+    return (offset + slope * (t - start), slope, 0.0)
+
+
+# a reference as one row (`reference_row`): kind, then up to four parameters
+REF_CONSTANT, REF_STEP, REF_SINE, REF_RAMP = 0, 1, 2, 3
+REF_COLS = 5
+
+# a disturbance push as one row (`push_row`): channel index, kind, start, end [s], magnitude,
+# amplitude, omega, phase, std, the index of its noise draw (-1: none)
+P_CHANNEL, P_KIND, P_START, P_END, P_MAG, P_AMP, P_OMEGA, P_PHASE, P_STD, P_NOISE = range(10)
+PUSH_COLS = 10
+PUSH_NONE, PUSH_STEP, PUSH_PULSE, PUSH_SINE, PUSH_NOISE = -1, 0, 1, 2, 3
+PUSH_KINDS = {"step": PUSH_STEP, "pulse": PUSH_PULSE, "sine": PUSH_SINE, "noise": PUSH_NOISE}
+
+NO_PUSH = (0.0, 0.0, 0.0, 0.0)
+"""what `disturbance_sum` returns when no push acts"""
+
+
+def disturbance_sum(
+    pushes: Sequence[Sequence[float]], draws: Sequence[float], t: float
+) -> tuple[float, float, float, float]:
+    """(tau_x, tau_y, tau_z [N m], f_z [N]) at t [s], summed over the push rows in file order
+    (a row of kind PUSH_NONE is padding); `draws` is this step's standard normal draws, one per
+    noise push. NO_PUSH itself when none acts."""
+    t0 = t1 = t2 = t3 = 0.0
+    active = False
+    for p in pushes:
+        kind = p[P_KIND]
+        if kind == PUSH_NONE or not p[P_START] <= t < p[P_END]:
+            continue
+        if kind == PUSH_NOISE:
+            value = p[P_STD] * draws[int(p[P_NOISE])]
+        elif kind == PUSH_SINE:
+            value = p[P_AMP] * math.sin(p[P_OMEGA] * (t - p[P_START]) + p[P_PHASE])
+        else:
+            value = p[P_MAG]
+        ch = int(p[P_CHANNEL])
+        if ch == 0:
+            t0 += value
+        elif ch == 1:
+            t1 += value
+        elif ch == 2:
+            t2 += value
+        else:
+            t3 += value
+        active = True
+    if not active:
+        return NO_PUSH
+    return (t0, t1, t2, t3)
 
 
 class Signal:
@@ -25,13 +101,28 @@ class Signal:
     def at(self, t: float) -> tuple[float, float, float]:
         raise NotImplementedError
 
+    def law(self) -> Callable[[float], tuple[float, float, float]]:
+        """`at` as a function of t alone, the cheapest call for the per-step loop."""
+        return self.at
+
+    def row(self) -> list[float] | None:
+        """The reference as a REF_COLS row (the batch engine's layout), or None when it has
+        none (a signal of another kind)."""
+        return None
+
 
 @dataclass(frozen=True, slots=True)
 class Constant(Signal):
     value: float
 
     def at(self, t: float) -> tuple[float, float, float]:
-        return (self.value, 0.0, 0.0)
+        return constant_at(self.value, t)
+
+    def law(self) -> Callable[[float], tuple[float, float, float]]:
+        return partial(constant_at, self.value)
+
+    def row(self) -> list[float]:
+        return [REF_CONSTANT, self.value, 0.0, 0.0, 0.0]
 
 
 @dataclass(frozen=True, slots=True)
@@ -43,7 +134,13 @@ class Step(Signal):
     initial: float = 0.0
 
     def at(self, t: float) -> tuple[float, float, float]:
-        return (self.value if t >= self.start else self.initial, 0.0, 0.0)
+        return step_at(self.value, self.start, self.initial, t)
+
+    def law(self) -> Callable[[float], tuple[float, float, float]]:
+        return partial(step_at, self.value, self.start, self.initial)
+
+    def row(self) -> list[float]:
+        return [REF_STEP, self.value, self.start, self.initial, 0.0]
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,10 +153,13 @@ class Sine(Signal):
     offset: float = 0.0
 
     def at(self, t: float) -> tuple[float, float, float]:
-        arg = self.omega * t + self.phase
-        s, c = math.sin(arg), math.cos(arg)
-        a, w = self.amplitude, self.omega
-        return (a * s + self.offset, a * w * c, -a * w * w * s)
+        return sine_at(self.amplitude, self.omega, self.phase, self.offset, t)
+
+    def law(self) -> Callable[[float], tuple[float, float, float]]:
+        return partial(sine_at, self.amplitude, self.omega, self.phase, self.offset)
+
+    def row(self) -> list[float]:
+        return [REF_SINE, self.amplitude, self.omega, self.phase, self.offset]
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,9 +171,13 @@ class Ramp(Signal):
     offset: float = 0.0
 
     def at(self, t: float) -> tuple[float, float, float]:
-        if t < self.start:
-            return (self.offset, 0.0, 0.0)
-        return (self.offset + self.slope * (t - self.start), self.slope, 0.0)
+        return ramp_at(self.slope, self.start, self.offset, t)
+
+    def law(self) -> Callable[[float], tuple[float, float, float]]:
+        return partial(ramp_at, self.slope, self.start, self.offset)
+
+    def row(self) -> list[float]:
+        return [REF_RAMP, self.slope, self.start, self.offset, 0.0]
 
 
 class ReferenceSet:
@@ -81,7 +185,7 @@ class ReferenceSet:
 
     def __init__(self, signals: dict[str, Signal]) -> None:
         self.signals = tuple(signals[c] for c in CHANNELS)
-        self._at = tuple(s.at for s in self.signals)
+        self._at = tuple(s.law() for s in self.signals)
 
     def __call__(self, t: float) -> Reference:
         at_phi, at_theta, at_psi, at_z = self._at
@@ -121,10 +225,12 @@ class DisturbanceSet:
     def __init__(self, pushes: Sequence[Push], seed: int) -> None:
         self.pushes = tuple(pushes)
         self.seed = seed
-        self._index = {c: i for i, c in enumerate(CHANNELS)}
         self._noisy = tuple(p for p in self.pushes if p.kind == "noise")
-        # per push, once: (channel index, kind, start, end, the push)
-        self._plan = tuple((self._index[p.channel], p.kind, p.start, p.end, p) for p in self.pushes)
+        noise = iter(range(len(self._noisy)))
+        self.rows = tuple(
+            tuple(push_row(p, next(noise) if p.kind == "noise" else -1)) for p in self.pushes
+        )
+        """the pushes as PUSH_COLS rows, in file order (`disturbance_sum`)"""
         self.reset()
 
     def reset(self) -> None:
@@ -147,27 +253,27 @@ class DisturbanceSet:
     def __call__(self, t: float) -> Disturbance:
         if not self.pushes:
             return _ZERO
-        total = [0.0, 0.0, 0.0, 0.0]
-        draws = self._draw().tolist() if self._noisy else None
-        k = 0
-        active = False
-        for index, kind, start, end, p in self._plan:
-            if kind == "noise":
-                value = p.std * draws[k] if draws is not None else 0.0
-                k += 1
-                if not start <= t < end:
-                    continue
-            elif not start <= t < end:
-                continue
-            elif kind == "sine":
-                value = p.amplitude * math.sin(p.omega * (t - start) + p.phase)
-            else:
-                value = p.magnitude
-            total[index] += value
-            active = True
-        if not active:  # nothing acts yet: the same zeros, without a new value
+        draws = self._draw().tolist() if self._noisy else ()
+        total = disturbance_sum(self.rows, draws, t)
+        if total is NO_PUSH:  # nothing acts yet: the same zeros, without a new value
             return _ZERO
         return Disturbance((total[0], total[1], total[2]), total[3])
+
+
+def push_row(p: Push, noise_index: int) -> list[float]:
+    """`p` as a PUSH_COLS row; `noise_index`: its column in a step's draws (-1: not noise)."""
+    return [
+        float(CHANNELS.index(p.channel)),
+        float(PUSH_KINDS[p.kind]),
+        p.start,
+        p.end,
+        p.magnitude,
+        p.amplitude,
+        p.omega,
+        p.phase,
+        p.std,
+        float(noise_index),
+    ]
 
 
 _ZERO = Disturbance((0.0, 0.0, 0.0), 0.0)

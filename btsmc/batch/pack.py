@@ -1,5 +1,5 @@
-"""A block of cases packed into the float64 arrays the compiled loop reads (btsmc/batch/laws.py
-names the columns), and the metrics read back from them.
+"""A block of cases packed into the float64 arrays the compiled loop reads (the domain modules
+name the columns: btsmc/batch/laws.py lists them), and the metrics read back from them.
 
 Every constant is taken from the same objects the per-case loop builds (the scenario's
 references and disturbances, the controllers' parameter classes, btsmc/dynamics.py's
@@ -8,35 +8,28 @@ coefficients, the vehicle), with the same expressions, so that the numbers match
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from btsmc import CHANNELS
 from btsmc.batch import control, laws
 from btsmc.controllers import make_controller
-from btsmc.controllers.btsmc_law import SWITCHING_FUNCTIONS
+from btsmc.controllers.base import model_row
 from btsmc.controllers.params import ControllerParams
+from btsmc.controllers.pid import pid_gains
+from btsmc.controllers.smc import smc_gains
 from btsmc.dynamics import ModelCoefficients
 from btsmc.envelope import Envelope
-from btsmc.metrics import SETTLING_BAND, RunMetrics, step_references
+from btsmc.metrics import RunMetrics, new_accumulator, step_plan
 from btsmc.mixer import Mixer
 from btsmc.scenario import Scenario
-from btsmc.signals import Constant, Ramp, Sine, Step
+from btsmc.signals import P_KIND, PUSH_NOISE, PUSH_NONE
 from btsmc.vehicle import Vehicle, motor_lag_factor
 
 CONTROLLER_CODES = {"pid": 0, "smc": 1, "btsmc": 2}
 """the controllers the batch has compiled laws for (btsmc/batch/analytic.py CTRL_*)"""
-
-_PUSH_KINDS = {
-    "step": laws.PUSH_STEP,
-    "pulse": laws.PUSH_PULSE,
-    "sine": laws.PUSH_SINE,
-    "noise": laws.PUSH_NOISE,
-}
 
 
 @dataclass(frozen=True)
@@ -113,37 +106,10 @@ class Packed:
 
 
 def _reference_row(signal: Any) -> list[float]:
-    if isinstance(signal, Step):
-        return [laws.REF_STEP, signal.value, signal.start, signal.initial, 0.0]
-    if isinstance(signal, Sine):
-        return [laws.REF_SINE, signal.amplitude, signal.omega, signal.phase, signal.offset]
-    if isinstance(signal, Ramp):
-        return [laws.REF_RAMP, signal.slope, signal.start, signal.offset, 0.0]
-    if isinstance(signal, Constant):
-        return [laws.REF_CONSTANT, signal.value, 0.0, 0.0, 0.0]
-    raise TypeError(f"the batch has no compiled reference for {type(signal).__name__}")
-
-
-def _mixer_row(mixer: Mixer) -> list[float]:
-    """btsmc/mixer.py Mixer's constants, read from the loop's own mixer (control.py MX_*)."""
-    return [
-        mixer._a,
-        mixer._b,
-        mixer._c,
-        *mixer._signs,
-        mixer.omega_sq_max,
-        1.0 if mixer.limits else 0.0,
-        mixer._kp,
-        mixer._cd,
-        1.0 if mixer.allocation == "priority" else 0.0,
-        float(mixer._sigma),
-    ]
-
-
-def _envelope_row(envelope: Envelope) -> list[float]:
-    """btsmc/envelope.py Envelope's bounds (inf, or -inf for the tilt, where switched off)."""
-    e = envelope
-    return [e._cos_tilt, e._attitude, e._z, e._speed, e._rate]
+    row = signal.row()
+    if row is None:
+        raise TypeError(f"the batch has no compiled reference for {type(signal).__name__}")
+    return row
 
 
 def _plant_row(v: Vehicle) -> list[float]:
@@ -162,21 +128,12 @@ def _plant_row(v: Vehicle) -> list[float]:
     ]
 
 
-def _model_row(m: ModelCoefficients) -> list[float]:
-    f = [m.f1, m.f2, m.f3, m.f4, m.f5, m.f6, m.f7, m.f8, m.f9]
-    return [*f, m.b1, m.b2, m.b3, m.gravity, m.mass]
-
-
 def _gains_row(name: str, params: Any) -> list[float]:
     row = [0.0] * laws.GAIN_COLS
     if name == "pid":
-        row[0:12] = [*params.kp.as_tuple(), *params.ki.as_tuple(), *params.kd.as_tuple()]
+        row[0:12] = pid_gains(params)
     elif name == "smc":
-        row[0:4] = params.c.as_tuple()
-        row[4:8] = params.k.as_tuple()
-        row[8:12] = [1.0 / x for x in params.boundary_layer.as_tuple()]
-        row[12] = float(SWITCHING_FUNCTIONS.index(params.switching))
-        row[13] = 1.0 if params.nominal_model else 0.0
+        row[:] = smc_gains(params)
     return row
 
 
@@ -190,54 +147,40 @@ def pack(cases: Sequence[Case]) -> Packed:
     if name not in CONTROLLER_CODES:
         raise ValueError(f"the batch has no compiled law for controller {name!r}")
     n = len(cases)
-    pushes_of = [c.scenario.disturbances().pushes for c in cases]
-    npush = max((len(p) for p in pushes_of), default=0)
+    rows_of = [c.scenario.disturbances().rows for c in cases]
+    npush = max((len(r) for r in rows_of), default=0)
     pushes = np.zeros((n, npush, laws.PUSH_COLS))
-    pushes[:, :, laws.P_KIND] = laws.PUSH_NONE
+    pushes[:, :, P_KIND] = PUSH_NONE
     noise_counts = np.zeros(n, dtype=np.int64)
     refs = np.zeros((n, 4, laws.REF_COLS))
     plan = np.zeros((n, 4, laws.STEP_COLS))
+    plan[:, :, 0] = -1.0  # no step channel
     acc = np.zeros((n, laws.METRIC_COLS))
-    acc[:, laws.M_LAST_OUT : laws.M_LAST_OUT + 4] = math.nan  # None: never outside yet
     plant, mix, model, gains, bt_p, bt_m, env = [], [], [], [], [], [], []
     lag = np.ones(n)
     initial = np.zeros((n, 8))
     hover = np.zeros(n)
     for ci, case in enumerate(cases):
         sc = case.scenario
-        for j, p in enumerate(pushes_of[ci]):
-            k = -1.0
-            if p.kind == "noise":
-                k = float(noise_counts[ci])
-                noise_counts[ci] += 1
-            pushes[ci, j] = [
-                CHANNELS.index(p.channel),
-                _PUSH_KINDS[p.kind],
-                p.start,
-                p.end,
-                p.magnitude,
-                p.amplitude,
-                p.omega,
-                p.phase,
-                p.std,
-                k,
-            ]
+        rows = rows_of[ci]
+        if rows:
+            pushes[ci, : len(rows)] = rows
+        noise_counts[ci] = sum(1 for row in rows if row[P_KIND] == PUSH_NOISE)
         for i, sig in enumerate(sc.references().signals):
             refs[ci, i] = _reference_row(sig)
-        for i, (initial_v, final, start) in step_references(sc).items():
-            size = abs(final - initial_v)
-            direction = 1.0 if final >= initial_v else -1.0
-            plan[ci, i] = [1.0, final, direction, SETTLING_BAND * size, start]
+        for j, row in enumerate(step_plan(sc)):
+            plan[ci, j] = row
+        acc[ci] = new_accumulator()
         params = flown_params(sc)
         coeffs = ModelCoefficients.from_vehicle(case.controller_vehicle, params.yaw_convention)
         plant.append(_plant_row(case.vehicle))
         rotors = sc.actuation == "rotors"
         mixer = Mixer(case.vehicle, params.yaw_convention, limits=rotors, allocation=sc.allocation)  # type: ignore[arg-type]
-        mix.append(_mixer_row(mixer))
-        env.append(_envelope_row(Envelope(sc.limits)))
+        mix.append(mixer.constants())
+        env.append(Envelope(sc.limits).constants())
         if rotors:  # both plants: the lag under `rotors` only (AnalyticPlant, MujocoPlant)
             lag[ci] = motor_lag_factor(case.vehicle.motor_time_constant_s, sc.timestep_s)
-        model.append(_model_row(coeffs))
+        model.append(model_row(coeffs))
         gains.append(_gains_row(name, params))
         if name == "btsmc":
             ctl = make_controller(name, params, case.controller_vehicle, sc.control_period_s)
@@ -275,24 +218,6 @@ def pack(cases: Sequence[Case]) -> Packed:
 
 
 def metrics_of(scenario: Scenario, acc: np.ndarray) -> dict[str, dict[str, Any]]:
-    """RunMetrics.result() of a case from its accumulator row: a RunMetrics given the row's
-    sums, so that the final arithmetic (rmse, the held last input, settling) is the one code."""
-    m = RunMetrics(scenario)
-    count = int(acc[laws.M_COUNT])
-    m.count = count
-    m._sum_sq = [float(v) for v in acc[laws.M_SUM_SQ : laws.M_SUM_SQ + 4]]
-    m._max = [float(v) for v in acc[laws.M_MAX : laws.M_MAX + 4]]
-    m._last = [float(v) for v in acc[laws.M_LAST : laws.M_LAST + 4]]
-    m._effort = [float(v) for v in acc[laws.M_EFFORT : laws.M_EFFORT + 4]]
-    m._variation = [float(v) for v in acc[laws.M_VAR : laws.M_VAR + 4]]
-    if count:
-        m._u_prev = tuple(float(v) for v in acc[laws.M_U_PREV : laws.M_U_PREV + 4])  # type: ignore[assignment]
-    m._t_first = float(acc[laws.M_T_FIRST])
-    m._t_prev = float(acc[laws.M_T_PREV])
-    m._saturated = int(acc[laws.M_SATURATED])
-    for i in m._excess:
-        m._excess[i] = float(acc[laws.M_EXCESS + i])
-        last = float(acc[laws.M_LAST_OUT + i])
-        m._last_outside[i] = None if math.isnan(last) else last
-        m._outside_now[i] = bool(acc[laws.M_OUT_NOW + i] != 0.0)
-    return m.result()
+    """RunMetrics.result() of a case from its accumulator row (RunMetrics.from_accumulator), so
+    that the final arithmetic (rmse, the held last input, settling) is the one code."""
+    return RunMetrics.from_accumulator(scenario, acc).result()

@@ -12,21 +12,48 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import ClassVar
 
 from btsmc.controllers.params import ControllerParams
 from btsmc.dynamics import ModelCoefficients
+from btsmc.mixer import GIVEN_UP_TOLERANCE, given_up
 from btsmc.state import Reference, State, Vec4
 
-GIVEN_UP_TOLERANCE = 1e-9
-"""a difference between requested and realised u_i below this, relative to max(1, |u_i|), is
-the mixer's rounding: the channel got what it asked"""
+# the controllers' nominal model as one flat row (`model_row`), the layout the laws read:
+# f1..f9 and b1, b2, b3 of Eq. 13-14, gravity [m/s^2], mass [kg] (btsmc/dynamics.py)
+F1, F2, F3, F4, F5, F6, F7, F8, F9, B1, B2, B3, GRAVITY, MASS = range(14)
+MODEL_COLS = 14
+
+__all__ = ["GIVEN_UP_TOLERANCE", "Controller", "given_up", "input_gains", "model_row"]
 
 
-def given_up(requested: float, realised: float) -> float:
-    """requested - realised, or 0.0 when that is rounding (GIVEN_UP_TOLERANCE)."""
-    d = requested - realised
-    return d if abs(d) > GIVEN_UP_TOLERANCE * max(1.0, abs(requested)) else 0.0
+def model_row(m: ModelCoefficients) -> tuple[float, ...]:
+    """The nominal model `m` as a row in the F1 .. MASS layout (MODEL_COLS floats)."""
+    return (
+        m.f1,
+        m.f2,
+        m.f3,
+        m.f4,
+        m.f5,
+        m.f6,
+        m.f7,
+        m.f8,
+        m.f9,
+        m.b1,
+        m.b2,
+        m.b3,
+        m.gravity,
+        m.mass,
+    )
+
+
+def input_gains(model: Sequence[float], phi: float, theta: float) -> Vec4:
+    """g_i of Eq. 14 for the model row `model` at roll phi, pitch theta [rad], in CHANNELS
+    order: b1, b2, b3 and cos(phi)cos(theta)/m, the last clamped to >= 0.1/m (the g_z
+    singularity, docs/btsmc.md#input-gains)."""
+    cz = math.cos(phi) * math.cos(theta)
+    return (model[B1], model[B2], model[B3], max(cz, 0.1) / model[MASS])
 
 
 class Controller(ABC):
@@ -47,6 +74,8 @@ class Controller(ABC):
         self.params = params
         self.model = model
         self.dt = control_period_s
+        self.model_row = model_row(model)
+        """the nominal model as a row in the F1 .. MASS layout (the laws' argument)"""
         self.diagnostic_names: tuple[str, ...] = self._diagnostic_names()
         self.diagnostics: list[float] = [0.0] * len(self.diagnostic_names)
 
@@ -73,6 +102,4 @@ class Controller(ABC):
         """g_i of Eq. 14 at this state, in CHANNELS order: b1, b2, b3 and cos(phi)cos(theta)/m,
         the last clamped to >= 0.1/m (the g_z singularity, docs/btsmc.md#input-gains)."""
 
-        m = self.model
-        cz = math.cos(state.phi) * math.cos(state.theta)
-        return (m.b1, m.b2, m.b3, max(cz, 0.1) / m.mass)
+        return input_gains(self.model_row, state.phi, state.theta)

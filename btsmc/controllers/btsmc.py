@@ -26,7 +26,7 @@ from pydantic import Field, model_validator
 
 from btsmc import CHANNELS
 from btsmc.controllers import btsmc_law as law
-from btsmc.controllers.base import Controller, given_up
+from btsmc.controllers.base import Controller
 from btsmc.controllers.btsmc_law import (
     DIAGNOSTICS_PER_CHANNEL,
     N_DIAGNOSTICS,
@@ -40,6 +40,7 @@ from btsmc.controllers.btsmc_law import (
 )
 from btsmc.controllers.params import Channels, ControllerParams
 from btsmc.dynamics import ModelCoefficients
+from btsmc.mixer import channel_given_up
 from btsmc.state import Reference, State, Vec4
 
 Positive = Annotated[float, Field(gt=0.0)]
@@ -250,12 +251,7 @@ class BTSMCController(Controller):
         req = self._last_u
         self._unwind(
             self._last_t,
-            (  # channels (phi, theta, psi, z) are (u2, u3, u4, u1)
-                given_up(req[1], u[1]),
-                given_up(req[2], u[2]),
-                given_up(req[3], u[3]),
-                given_up(req[0], u[0]),
-            ),
+            channel_given_up(req, u),  # channels (phi, theta, psi, z) are (u2, u3, u4, u1)
             self._last_gains,
             self._params_view,
             self.memory,

@@ -18,15 +18,72 @@ Tuned once on paper-step and held fixed for every scenario (docs/btsmc.md#baseli
 
 from __future__ import annotations
 
+from collections.abc import MutableSequence, Sequence
 from typing import Annotated
 
 from pydantic import Field
 
-from btsmc.controllers.base import Controller, given_up
+from btsmc.controllers.base import GRAVITY, Controller, given_up, input_gains
 from btsmc.controllers.params import Channels, ControllerParams
 from btsmc.state import Reference, State, Vec4
 
 NonNegative = Annotated[float, Field(ge=0.0)]
+
+MEMORY_COLS = 8
+"""PID's memory: the four integrals [units of e times s], then e dt of the last step per
+channel (what the anti-windup may take back)"""
+
+
+def pid_law(
+    gains: Sequence[float],
+    model: Sequence[float],
+    memory: MutableSequence[float],
+    dt: float,
+    s: Sequence[float],
+    xd: Vec4,
+    dxd: Vec4,
+    ddxd: Vec4,
+) -> Vec4:
+    """The PID law (Eq. 17 errors, docs/btsmc.md#pid): (u1, u2, u3, u4).
+
+    gains: K_p (4) [1/s^2], K_i (4) [1/s^3], K_d (4) [1/s] in CHANNELS order; model: the
+    nominal model row (controllers/base.py `model_row`); memory: MEMORY_COLS floats, updated
+    in place; dt: the control period [s]; s: the state in State's field order (t, phi, theta,
+    psi, their rates, z, z_rate); xd, dxd, ddxd: the references and their derivatives.
+    Unrolled over the channels (it runs every control step); per channel i:
+    integral += e dt; u_i = (x_d'' - K_p e - K_i integral - K_d e') / g_i.
+    """
+    g0, g1, g2, g3 = input_gains(model, s[1], s[2])
+    e0, e1 = s[1] - xd[0], s[2] - xd[1]
+    e2, e3 = s[3] - xd[2], s[7] - xd[3]
+    de0, de1 = s[4] - dxd[0], s[5] - dxd[1]
+    de2, de3 = s[6] - dxd[2], s[8] - dxd[3]
+    i0 = memory[0] + e0 * dt
+    i1 = memory[1] + e1 * dt
+    i2 = memory[2] + e2 * dt
+    i3 = memory[3] + e3 * dt
+    memory[0], memory[1], memory[2], memory[3] = i0, i1, i2, i3
+    memory[4], memory[5], memory[6], memory[7] = e0 * dt, e1 * dt, e2 * dt, e3 * dt
+    u_phi = (ddxd[0] - gains[0] * e0 - gains[4] * i0 - gains[8] * de0) / g0
+    u_theta = (ddxd[1] - gains[1] * e1 - gains[5] * i1 - gains[9] * de1) / g1
+    u_psi = (ddxd[2] - gains[2] * e2 - gains[6] * i2 - gains[10] * de2) / g2
+    # z: the known gravity as feed-forward
+    u_z = (ddxd[3] - gains[3] * e3 - gains[7] * i3 - gains[11] * de3 + model[GRAVITY]) / g3
+    return (u_z, u_phi, u_theta, u_psi)
+
+
+def pid_unwind(
+    gains: Sequence[float], memory: MutableSequence[float], requested: Vec4, got: Vec4
+) -> None:
+    """Anti-windup by conditional integration (docs/allocation.md): channel i (input u_(j+1))
+    takes back its last integral step when that step pushed u_i further past what the rotors
+    gave (`got`, the realised u1..u4; the integral acts as -K_i / g_i, g_i > 0)."""
+    for i in range(4):
+        j = (i + 1) % 4
+        d = given_up(requested[j], got[j])
+        step = memory[4 + i]
+        if d != 0.0 and -gains[4 + i] * step * d > 0.0:
+            memory[i] -= step
 
 
 class PIDParams(ControllerParams):
@@ -38,59 +95,36 @@ class PIDParams(ControllerParams):
     """derivative gain K_d [1/s]"""
 
 
+def pid_gains(params: PIDParams) -> tuple[float, ...]:
+    """`params` as the row `pid_law` reads: K_p (4), K_i (4), K_d (4)."""
+    return (*params.kp.as_tuple(), *params.ki.as_tuple(), *params.kd.as_tuple())
+
+
 class PIDController(Controller):
     name = "pid"
     Params = PIDParams
 
     def __init__(self, params: PIDParams, model, control_period_s: float) -> None:  # type: ignore[no-untyped-def]
         super().__init__(params, model, control_period_s)
-        self._kp = params.kp.as_tuple()
-        self._ki = params.ki.as_tuple()
-        self._kd = params.kd.as_tuple()
+        self._gains = pid_gains(params)
         self.reset()
 
     def _diagnostic_names(self) -> tuple[str, ...]:
         return ("phi.integral", "theta.integral", "psi.integral", "z.integral")
 
     def reset(self) -> None:
-        self._integral = [0.0, 0.0, 0.0, 0.0]
-        self._last_step: Vec4 = (0.0, 0.0, 0.0, 0.0)  # e dt of the last call, per channel
+        self._memory = [0.0] * MEMORY_COLS
         self._last_u: Vec4 = (0.0, 0.0, 0.0, 0.0)
 
     def realised(self, u: Vec4) -> None:
-        """Anti-windup by conditional integration: a channel whose command the rotors could not
-        realise takes back the last step of its integral when that step pushed u_i further
-        past what the rotors gave (the integral acts as -K_i / g_i, g_i > 0)."""
-        req, step, integral = self._last_u, self._last_step, self._integral
-        for i, j in ((0, 1), (1, 2), (2, 3), (3, 0)):  # channel i's input is u_(j+1)
-            d = given_up(req[j], u[j])
-            if d != 0.0 and -self._ki[i] * step[i] * d > 0.0:
-                integral[i] -= step[i]
-        self.diagnostics[:] = integral
+        """Anti-windup by conditional integration (`pid_unwind`)."""
+        memory = self._memory
+        pid_unwind(self._gains, memory, self._last_u, u)
+        self.diagnostics[:] = memory[:4]
 
     def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
-        # unrolled over the channels (it runs every control step); per channel i:
-        # e, e' (Eq. 17); integral += e dt; u_i = (x_d'' - K_p e - K_i integral - K_d e') / g_i
-        g0, g1, g2, g3 = self.input_gains(state)
-        xd, dxd, ddxd = ref
-        kp, ki, kd = self._kp, self._ki, self._kd
-        dt = self.dt
-        integral = self._integral
-        e0, e1 = state.phi - xd[0], state.theta - xd[1]
-        e2, e3 = state.psi - xd[2], state.z - xd[3]
-        de0, de1 = state.phi_rate - dxd[0], state.theta_rate - dxd[1]
-        de2, de3 = state.psi_rate - dxd[2], state.z_rate - dxd[3]
-        i0 = integral[0] + e0 * dt
-        i1 = integral[1] + e1 * dt
-        i2 = integral[2] + e2 * dt
-        i3 = integral[3] + e3 * dt
-        integral[:] = (i0, i1, i2, i3)
-        self._last_step = (e0 * dt, e1 * dt, e2 * dt, e3 * dt)
-        u_phi = (ddxd[0] - kp[0] * e0 - ki[0] * i0 - kd[0] * de0) / g0
-        u_theta = (ddxd[1] - kp[1] * e1 - ki[1] * i1 - kd[1] * de1) / g1
-        u_psi = (ddxd[2] - kp[2] * e2 - ki[2] * i2 - kd[2] * de2) / g2
-        # z: the known gravity as feed-forward
-        u_z = (ddxd[3] - kp[3] * e3 - ki[3] * i3 - kd[3] * de3 + self.model.gravity) / g3
-        self.diagnostics[:] = integral
-        self._last_u = (u_z, u_phi, u_theta, u_psi)
-        return self._last_u
+        memory = self._memory
+        u = pid_law(self._gains, self.model_row, memory, self.dt, state, *ref)
+        self.diagnostics[:] = memory[:4]
+        self._last_u = u
+        return u

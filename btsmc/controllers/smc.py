@@ -18,12 +18,13 @@ rate reaching phase, is faster than the paper's unidentified one. Held fixed for
 
 from __future__ import annotations
 
+from collections.abc import MutableSequence, Sequence
 from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field
 
 from btsmc import CHANNELS
-from btsmc.controllers.base import Controller
+from btsmc.controllers.base import GRAVITY, Controller, input_gains
 from btsmc.controllers.btsmc_law import SWITCHING_FUNCTIONS, switching
 from btsmc.controllers.params import Channels, ControllerParams
 from btsmc.dynamics import ModelCoefficients
@@ -32,9 +33,69 @@ from btsmc.state import Reference, State, Vec4
 Positive = Annotated[float, Field(gt=0.0)]
 NonNegative = Annotated[float, Field(ge=0.0)]
 
-_switching = getattr(switching, "py_func", switching)
-"""BTSMC's switching function, the interpreted original: SMC's loop is Python, and a call into
-the compiled one from Python costs more than the function (btsmc_law.py)"""
+switching_function = getattr(switching, "py_func", switching)
+"""BTSMC's switching function, the interpreted original: SMC's law runs as Python in the
+per-case loop, and a call into the compiled one from Python costs more than the function
+(btsmc_law.py); the batch engine compiles this same function into its kernels"""
+
+GAIN_COLS = 14
+"""SMC's constants as one row (`smc_law`): c (4), k (4), 1 / boundary layer (4), the switching
+function's index in SWITCHING_FUNCTIONS, nominal model (1.0 on)"""
+
+
+def nominal_drift(model: Sequence[float], s: Sequence[float], speeds: Sequence[float]) -> Vec4:
+    """f_phi, f_theta, f_psi, f_z of Eq. 14 (docs/model.md#control-affine-form-eq-13-14) for the
+    model row `model` (controllers/base.py `model_row`), the state `s` in State's field order
+    and the rotor speeds w_i [rad/s]."""
+    x2, x4, x6, x8 = s[4], s[5], s[6], s[8]
+    xi = speeds[0] - speeds[1] + speeds[2] - speeds[3]  # Xi-bar, Eq. 9
+    return (
+        model[0] * x4 * x6 + model[1] * x2 * x2 + model[2] * xi * x4,  # f1, f2, f3
+        model[3] * x2 * x6 + model[4] * x4 * x4 + model[5] * xi * x2,  # f4, f5, f6
+        model[6] * x2 * x4 + model[7] * x6 * x6,  # f7, f8
+        model[8] * x8 - model[GRAVITY],  # f9
+    )
+
+
+def smc_law(
+    gains: Sequence[float],
+    model: Sequence[float],
+    s: Sequence[float],
+    speeds: Sequence[float],
+    xd: Vec4,
+    dxd: Vec4,
+    ddxd: Vec4,
+    diagnostics: MutableSequence[float],
+) -> Vec4:
+    """The SMC law (Eq. 22 with f_hat := f_nominal, docs/btsmc.md#smc): (u1, u2, u3, u4).
+
+    gains: a GAIN_COLS row; model: the nominal model row; s: the state in State's field order;
+    speeds: the rotor speeds w_i [rad/s]; xd, dxd, ddxd: the references and their derivatives;
+    diagnostics: 8 floats written in place, (surface s, f_nominal) per channel."""
+    g = input_gains(model, s[1], s[2])
+    f = nominal_drift(model, s, speeds) if gains[13] != 0.0 else (0.0, 0.0, 0.0, 0.0)
+    x = (s[1], s[2], s[3], s[7])
+    dx = (s[4], s[5], s[6], s[8])
+    kind = int(gains[12])
+    u0 = u1 = u2 = u3 = 0.0
+    for i in range(4):
+        e = x[i] - xd[i]
+        de = dx[i] - dxd[i]
+        c = gains[i]
+        surface = c * e + de
+        sw = switching_function(kind, surface, gains[8 + i])
+        u = (-c * de - f[i] + ddxd[i] - gains[4 + i] * sw) / g[i]
+        diagnostics[2 * i] = surface
+        diagnostics[2 * i + 1] = f[i]
+        if i == 0:
+            u0 = u
+        elif i == 1:
+            u1 = u
+        elif i == 2:
+            u2 = u
+        else:
+            u3 = u
+    return (u3, u0, u1, u2)
 
 
 class SMCParams(ControllerParams):
@@ -55,6 +116,17 @@ class SMCParams(ControllerParams):
     """cancel the nominal drift f_i (Eq. 14); false: f_nominal = 0"""
 
 
+def smc_gains(params: SMCParams) -> tuple[float, ...]:
+    """`params` as the GAIN_COLS row `smc_law` reads."""
+    return (
+        *params.c.as_tuple(),
+        *params.k.as_tuple(),
+        *(1.0 / x for x in params.boundary_layer.as_tuple()),
+        float(SWITCHING_FUNCTIONS.index(params.switching)),
+        1.0 if params.nominal_model else 0.0,
+    )
+
+
 class SMCController(Controller):
     name = "smc"
     Params = SMCParams
@@ -63,11 +135,7 @@ class SMCController(Controller):
         self, params: SMCParams, model: ModelCoefficients, control_period_s: float
     ) -> None:
         super().__init__(params, model, control_period_s)
-        self._c = params.c.as_tuple()
-        self._k = params.k.as_tuple()
-        self._kind = SWITCHING_FUNCTIONS.index(params.switching)
-        self._inv_layer = tuple(1.0 / x for x in params.boundary_layer.as_tuple())
-        self._nominal = params.nominal_model
+        self._gains = smc_gains(params)
 
     def _diagnostic_names(self) -> tuple[str, ...]:
         return tuple(f"{c}.{d}" for c in CHANNELS for d in ("surface", "f_nominal"))
@@ -77,35 +145,10 @@ class SMCController(Controller):
             self.diagnostics[j] = 0.0
 
     def nominal_drift(self, state: State) -> Vec4:
-        """f_phi, f_theta, f_psi, f_z of Eq. 14 at `state`
-        (docs/model.md#control-affine-form-eq-13-14)."""
-        m = self.model
-        x2, x4, x6, x8 = state.phi_rate, state.theta_rate, state.psi_rate, state.z_rate
-        w = state.rotor_speeds
-        xi = w[0] - w[1] + w[2] - w[3]  # Xi-bar, Eq. 9
-        return (
-            m.f1 * x4 * x6 + m.f2 * x2 * x2 + m.f3 * xi * x4,
-            m.f4 * x2 * x6 + m.f5 * x4 * x4 + m.f6 * xi * x2,
-            m.f7 * x2 * x4 + m.f8 * x6 * x6,
-            m.f9 * x8 - m.gravity,
-        )
+        """f_phi, f_theta, f_psi, f_z of Eq. 14 at `state` (`nominal_drift`)."""
+        return nominal_drift(self.model_row, state, state.rotor_speeds)
 
     def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
-        gains = self.input_gains(state)
-        f = self.nominal_drift(state) if self._nominal else (0.0, 0.0, 0.0, 0.0)
-        x = (state.phi, state.theta, state.psi, state.z)
-        dx = (state.phi_rate, state.theta_rate, state.psi_rate, state.z_rate)
-        xd, dxd, ddxd = ref.value, ref.rate, ref.accel
-        diag = self.diagnostics
-        kind = self._kind
-        u = [0.0, 0.0, 0.0, 0.0]
-        for i in range(4):
-            e = x[i] - xd[i]
-            de = dx[i] - dxd[i]
-            c = self._c[i]
-            s = c * e + de
-            sw = _switching(kind, s, self._inv_layer[i])
-            u[i] = (-c * de - f[i] + ddxd[i] - self._k[i] * sw) / gains[i]
-            diag[2 * i] = s
-            diag[2 * i + 1] = f[i]
-        return (u[3], u[0], u[1], u[2])
+        return smc_law(
+            self._gains, self.model_row, state, state.rotor_speeds, *ref, self.diagnostics
+        )
