@@ -23,6 +23,8 @@ from btsmc.batch.control import (
     CTRL_BTSMC,
     CTRL_PID,
     CTRL_SMC,
+    ControlLaw,
+    ControlRecord,
     control_step,
     euler_body_rates,
     lag,
@@ -171,6 +173,10 @@ def advance(
     draws: (cases, n1 - n0, noise pushes) this stretch's standard normal draws, row n - n0 for
     step n. kept_*: (cases, samples, ...) written at every log_sub-th control sample when keep.
     """
+    law = ControlLaw(
+        ctype, control_dt, refs, mix, env, model, gains, bt_params, bt_memory, integral, plan
+    )
+    record = ControlRecord(keep, log_sub, acc, kept_t, kept_x, kept_ref, kept_u)
     for c in prange(state.shape[0]):
         if status[c] != STATUS_RUNNING:
             continue
@@ -189,11 +195,7 @@ def advance(
                 dxs = (x[9], x[10], x[11], x[5])
                 sp = (spd[0], spd[1], spd[2], spd[3])
                 pqr = euler_body_rates(x[6], x[7], x[9], x[10], x[11])
-                if not control_step(
-                    c, t, xs, dxs, sp, x[5], pqr, ctype, control_dt, refs, mix, model, gains,
-                    bt_params, bt_memory, integral, wsq, acc, plan, env, keep, log_sub,
-                    kept_t, kept_x, kept_ref, kept_u,
-                ):  # fmt: skip
+                if not control_step(c, t, xs, dxs, sp, pqr, wsq, law, record):
                     status[c] = STATUS_LOST
                     break
             w1, w2, w3, w4 = lag(lag_k[c], acting[c], wsq)

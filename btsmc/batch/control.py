@@ -9,6 +9,8 @@ them): `command` and `control_step` only route a case's array rows to them.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
 
@@ -26,37 +28,89 @@ CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
 PID_COLS = MEMORY_COLS
 """a controller's memory row: PID's integrals and last steps, or SMC's diagnostics (8 each)"""
 
-__all__ = ["ENV_COLS", "MIX_COLS", "PID_COLS", "command", "control_step", "euler_body_rates", "lag"]
+__all__ = [
+    "ENV_COLS",
+    "MIX_COLS",
+    "PID_COLS",
+    "ControlLaw",
+    "ControlRecord",
+    "command",
+    "control_step",
+    "euler_body_rates",
+    "lag",
+]
+
+
+class ControlLaw(NamedTuple):
+    """What a block's control step computes with: the controller, its constants and its state,
+    one row per case (btsmc/batch/pack.py fills the rows from the per-case loop's own objects).
+    """
+
+    ctype: int
+    """the controller: CTRL_PID, CTRL_SMC or CTRL_BTSMC"""
+    control_dt: float
+    """the control period [s]"""
+    refs: np.ndarray
+    """(cases, 4, REF_COLS) each channel's reference row (btsmc/signals.py `Signal.row`)"""
+    mix: np.ndarray
+    """(cases, MIX_COLS) the mixer's constants (btsmc/mixer.py `Mixer.constants`)"""
+    env: np.ndarray
+    """(cases, ENV_COLS) the flight envelope's bounds (btsmc/envelope.py `Envelope.constants`)"""
+    model: np.ndarray
+    """(cases, MODEL_COLS) the controller's nominal model (btsmc/controllers/base.py `model_row`)"""
+    gains: np.ndarray
+    """(cases, GAIN_COLS) PID's (`pid_gains`) or SMC's (`smc_gains`) constants"""
+    bt_params: np.ndarray
+    """(cases, 4, n) BTSMC's constants per channel (btsmc/controllers/btsmc_law.py)"""
+    bt_memory: np.ndarray
+    """(cases, m) BTSMC's state, updated in place (btsmc_law.py `memory_size`)"""
+    memory: np.ndarray
+    """(cases, PID_COLS) PID's integrals and last steps, or SMC's diagnostics, in place"""
+    plan: np.ndarray
+    """(cases, 4, STEP_COLS) the metrics' step plan (btsmc/metrics.py `step_plan`, padded)"""
+
+
+class ControlRecord(NamedTuple):
+    """What a block's control step writes down: the metrics and the kept samples."""
+
+    keep: bool
+    """whether to keep samples"""
+    log_sub: int
+    """keep every log_sub-th control sample"""
+    acc: np.ndarray
+    """(cases, METRIC_COLS) the metrics' accumulators (btsmc/metrics.py `accumulate`), in place"""
+    kept_t: np.ndarray
+    """(cases, samples) the kept samples' t [s]"""
+    kept_x: np.ndarray
+    """(cases, samples, 4) phi, theta, psi [rad], z [m]"""
+    kept_ref: np.ndarray
+    """(cases, samples, 4) the references, same order and units"""
+    kept_u: np.ndarray
+    """(cases, samples, 4) the commanded u1..u4 [N, N, N, N m or rad^2/s^2]"""
 
 
 @njit(cache=True)
 def command(
-    ctype: int,
+    law: ControlLaw,
+    c: int,
     t: float,
-    control_dt: float,
     s: tuple[float, float, float, float, float, float, float, float, float],
     speeds: tuple[float, float, float, float],
     xd: tuple[float, float, float, float],
     dxd: tuple[float, float, float, float],
     ddxd: tuple[float, float, float, float],
-    mx: np.ndarray,
-    model: np.ndarray,
-    gains: np.ndarray,
-    bt_params: np.ndarray,
-    bt_memory: np.ndarray,
-    memory: np.ndarray,
     wsq: np.ndarray,
 ) -> tuple[tuple[float, float, float, float], bool]:
-    """One control step of one case: the controller's u, the mixer's w_i^2 into `wsq`, and the
+    """One control step of case `c`: the controller's u, the mixer's w_i^2 into `wsq`, and the
     anti-windup when the mixer gave something up; returns (u, any rotor saturated).
 
-    ctype: CTRL_*; t [s]; control_dt: the control period [s]; s: the state in State's field
-    order (t, phi, theta, psi [rad], their rates [rad/s], z [m], z' [m/s]); speeds: the rotor
-    speeds [rad/s]; xd, dxd, ddxd: the references and their two derivatives; mx: (MIX_COLS,)
-    btsmc/mixer.py's constants; model: (MODEL_COLS,) the nominal model row; gains:
-    (GAIN_COLS,) PID's or SMC's constants; bt_params (4, n), bt_memory (m,): BTSMC's arrays
-    (btsmc_law.py); memory: (PID_COLS,) PID's or SMC's memory, in place; wsq: (4,) out, the
-    commanded w_i^2 [rad^2/s^2]."""
+    law: the block's ControlLaw (case c's rows); t [s]; s: the state in State's field order
+    (t, phi, theta, psi [rad], their rates [rad/s], z [m], z' [m/s]); speeds: (4,) the rotor
+    speeds [rad/s]; xd, dxd, ddxd: (4,) the references and their two time derivatives; wsq:
+    (4,) out, the commanded w_i^2 [rad^2/s^2]."""
+    ctype = law.ctype
+    mx, model, gains = law.mix[c], law.model[c], law.gains[c]
+    bt_params, bt_memory, memory = law.bt_params[c], law.bt_memory[c], law.memory[c]
     if ctype == CTRL_BTSMC:
         g = input_gains(model, s[1], s[2])
         xs = (s[1], s[2], s[3], s[7])
@@ -65,7 +119,7 @@ def command(
     elif ctype == CTRL_SMC:
         u = smc_law(gains, model, s, speeds, xd, dxd, ddxd, memory)
     else:
-        u = pid_law(gains, model, memory, control_dt, s, xd, dxd, ddxd)
+        u = pid_law(gains, model, memory, law.control_dt, s, xd, dxd, ddxd)
     w, r, limited = mix(mx, u)
     wsq[0], wsq[1], wsq[2], wsq[3] = w
     sat = limited and (
@@ -106,31 +160,19 @@ def control_step(
     xs: tuple[float, float, float, float],
     dxs: tuple[float, float, float, float],
     sp: tuple[float, float, float, float],
-    z_rate: float,
     pqr: tuple[float, float, float],
-    ctype: int,
-    control_dt: float,
-    refs: np.ndarray,
-    mix: np.ndarray,
-    model: np.ndarray,
-    gains: np.ndarray,
-    bt_params: np.ndarray,
-    bt_memory: np.ndarray,
-    integral: np.ndarray,
     wsq: np.ndarray,
-    acc: np.ndarray,
-    plan: np.ndarray,
-    env: np.ndarray,
-    keep: bool,
-    log_sub: int,
-    kept_t: np.ndarray,
-    kept_x: np.ndarray,
-    kept_ref: np.ndarray,
-    kept_u: np.ndarray,
+    law: ControlLaw,
+    record: ControlRecord,
 ) -> bool:
     """One control step of case `c` at time t [s], for both plants' kernels, in the loop's order
     (btsmc/loop.py): the references, the command (controller, mixer into `wsq`, anti-windup),
-    the metrics, the kept sample, then the flight envelope. False: the vehicle is lost."""
+    the metrics, the kept sample, then the flight envelope. False: the vehicle is lost.
+
+    xs: (phi, theta, psi [rad], z [m]); dxs: their rates [rad/s, m/s]; sp: the rotor speeds
+    w_i [rad/s]; pqr: the body rates [rad/s]; wsq: (4,) out, the commanded w_i^2
+    [rad^2/s^2]; law: the block's ControlLaw; record: the block's ControlRecord (written)."""
+    refs = law.refs
     r0 = reference(refs[c, 0], t)
     r1 = reference(refs[c, 1], t)
     r2 = reference(refs[c, 2], t)
@@ -139,30 +181,15 @@ def control_step(
     dxd = (r0[1], r1[1], r2[1], r3[1])
     ddxd = (r0[2], r1[2], r2[2], r3[2])
     s = (t, xs[0], xs[1], xs[2], dxs[0], dxs[1], dxs[2], xs[3], dxs[3])
-    u, sat = command(
-        ctype,
-        t,
-        control_dt,
-        s,
-        sp,
-        xd,
-        dxd,
-        ddxd,
-        mix[c],
-        model[c],
-        gains[c],
-        bt_params[c],
-        bt_memory[c],
-        integral[c],
-        wsq,
-    )
-    k = int(acc[c, M_COUNT])
-    metrics_add(acc[c], plan[c], t, xs, xd, u, sat)
-    if keep and k % log_sub == 0:
-        j = k // log_sub
-        kept_t[c, j] = t
+    u, sat = command(law, c, t, s, sp, xd, dxd, ddxd, wsq)
+    acc = record.acc[c]
+    k = int(acc[M_COUNT])
+    metrics_add(acc, law.plan[c], t, xs, xd, u, sat)
+    if record.keep and k % record.log_sub == 0:
+        j = k // record.log_sub
+        record.kept_t[c, j] = t
         for i in range(4):
-            kept_x[c, j, i] = xs[i]
-            kept_ref[c, j, i] = xd[i]
-            kept_u[c, j, i] = u[i]
-    return inside(env[c], s, pqr, xd)
+            record.kept_x[c, j, i] = xs[i]
+            record.kept_ref[c, j, i] = xd[i]
+            record.kept_u[c, j, i] = u[i]
+    return inside(law.env[c], s, pqr, xd)

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from btsmc.batch.analytic import STATUS_FAILED, STATUS_LOST, STATUS_RUNNING
-from btsmc.batch.control import control_step, lag
+from btsmc.batch.control import ControlLaw, ControlRecord, control_step, lag
 from btsmc.batch.laws import disturbance, healthy
 
 _TWO_PI = 2.0 * math.pi
@@ -111,6 +111,10 @@ def between(
     drag: (cases, 6) K_fd then K_fa; draws[:, draw_row]: (cases, noise pushes) this step's
     normal draws. Returns how many cases are still running.
     """
+    law = ControlLaw(
+        ctype, control_dt, refs, mix, env, model, gains, bt_params, bt_memory, integral, plan
+    )
+    record = ControlRecord(keep, log_sub, acc, kept_t, kept_x, kept_ref, kept_u)
     running = 0
     for c in range(qpos.shape[0]):
         if status[c] != STATUS_RUNNING:
@@ -139,11 +143,7 @@ def between(
             dxs = (r[R_DPHI], r[R_DTHETA], r[R_DPSI], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
             pqr = (r[R_P], r[R_Q], r[R_R])
-            if not control_step(
-                c, t, xs, dxs, sp, r[R_DZ], pqr, ctype, control_dt, refs, mix, model, gains,
-                bt_params, bt_memory, integral, wsq, acc, plan, env, keep, log_sub,
-                kept_t, kept_x, kept_ref, kept_u,
-            ):  # fmt: skip
+            if not control_step(c, t, xs, dxs, sp, pqr, wsq, law, record):
                 status[c] = STATUS_LOST
                 running -= 1
                 continue

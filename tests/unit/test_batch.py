@@ -264,28 +264,6 @@ def test_engine_names_what_it_leaves_to_the_pool(tmp_path: Path) -> None:
     assert rows[0]["status"] == "ok" and Path(rows[0]["_json"]["log"]).is_file()
 
 
-def test_compiled_code_is_dropped_when_a_law_changes(tmp_path: Path, monkeypatch) -> None:
-    import btsmc.batch as batch
-
-    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
-    where = batch._cache_dirs()[-1]
-    where.mkdir(parents=True)
-    stale = [where / "analytic.advance-131.py311.nbi", where / "laws.pid_law-9.py311.1.nbc"]
-    other = where / "elsewhere.f-1.py311.nbi"
-    for f in [*stale, other]:
-        f.write_bytes(b"old machine code")
-    (where / "batch_sources.sha256").write_text("the digest of older sources")
-    batch._fresh_cache()
-    assert not any(f.exists() for f in stale)
-    assert other.exists()  # not this package's
-    stamp = (where / "batch_sources.sha256").read_text()
-    for f in stale:
-        f.write_bytes(b"current machine code")
-    batch._fresh_cache()  # the same sources: kept
-    assert all(f.exists() for f in stale)
-    assert (where / "batch_sources.sha256").read_text() == stamp
-
-
 def test_the_batch_implements_every_feature_of_the_loop() -> None:
     from btsmc.batch.features import unknown_features
 

@@ -10,7 +10,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-from btsmc.batch.cache import PACKAGE_ROOT, cache_key, kernel_sources
+import pytest
+
+from btsmc.batch import cache
+from btsmc.batch.cache import MARK, PACKAGE_ROOT, cache_key, fresh_cache, kernel_sources
 
 DOMAIN_MODULES = (
     "signals.py",
@@ -56,3 +59,30 @@ def test_editing_a_copied_constant_changes_the_key(tmp_path: Path) -> None:
     after = _key_of_tree(tree)
     assert before != after
     assert after == _key_of_tree(tree)  # and it is stable
+
+
+def test_compiled_code_is_dropped_when_a_law_changes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    kernels = cache._cache_dirs(PACKAGE_ROOT / "batch")[-1]
+    laws = cache._cache_dirs(PACKAGE_ROOT)[-1]  # btsmc/metrics.py's, btsmc/mixer.py's
+    stale = [
+        kernels / "analytic.advance-131.py311.nbi",
+        kernels / "control.command-9.py311.1.nbc",
+        laws / "metrics.accumulate-90.py311.nbi",
+    ]
+    other = [kernels / "elsewhere.f-1.py311.nbi", laws / "figures.g-3.py311.nbi"]
+    for d in (kernels, laws):
+        d.mkdir(parents=True, exist_ok=True)
+        (d / MARK).write_text("the digest of older sources")
+    for f in [*stale, *other]:
+        f.write_bytes(b"old machine code")
+    stamp = fresh_cache()
+    assert not any(f.exists() for f in stale)
+    assert all(f.exists() for f in other)  # not compiled into the kernels
+    assert (kernels / MARK).read_text() == stamp == (laws / MARK).read_text()
+    for f in stale:
+        f.write_bytes(b"current machine code")
+    assert fresh_cache() == stamp  # the same sources: kept
+    assert all(f.exists() for f in stale)
