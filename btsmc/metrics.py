@@ -71,9 +71,11 @@ M_HAS_PREV, M_T_FIRST, M_T_PREV, M_SATURATED, M_COUNT = 24, 25, 26, 27, 28
 M_EXCESS, M_LAST_OUT, M_OUT_NOW = 29, 33, 37
 METRIC_COLS = 41
 
-# a step channel's row of the step plan (`step_plan`): channel index (-1: none), final value,
-# direction (+-1), settling band, start [s]
+# a step channel's row of the step plan (`step_plan`): channel index (an int; -1: none), final
+# value, direction (+-1), settling band, start [s]
 STEP_COLS = 5
+
+StepRow = tuple[int, float, float, float, float]
 
 
 def new_accumulator() -> list[float]:
@@ -83,19 +85,19 @@ def new_accumulator() -> list[float]:
     return acc
 
 
-def step_plan(scenario: Any) -> tuple[tuple[float, ...], ...]:
+def step_plan(scenario: Any) -> tuple[StepRow, ...]:
     """One STEP_COLS row per step reference of `scenario`, in CHANNELS order."""
     rows = []
     for i, (initial, final, start) in sorted(step_references(scenario).items()):
         size = abs(final - initial)
         direction = 1.0 if final >= initial else -1.0
-        rows.append((float(i), final, direction, SETTLING_BAND * size, start))
+        rows.append((i, final, direction, SETTLING_BAND * size, start))
     return tuple(rows)
 
 
 def accumulate(
     acc: MutableSequence[float],
-    plan: Sequence[Sequence[float]],
+    plan: Sequence[StepRow],
     t: float,
     x: Vec4,
     r: Vec4,
@@ -138,17 +140,17 @@ def accumulate(
         acc[18] += abs(c4 - p4)
         acc[19] += abs(c1 - p1)
     for row in plan:
-        i = int(row[0])
-        if i < 0 or t < row[4]:
+        i, final, direction, band, start = row  # `step_plan`
+        if i < 0 or t < start:
             continue
         xi = x[i]
-        excess = (xi - row[1]) * row[2]
-        if excess > acc[M_EXCESS + i]:
-            acc[M_EXCESS + i] = excess
-        outside = abs(xi - row[1]) > row[3]
+        excess = (xi - final) * direction
+        if excess > acc[29 + i]:  # M_EXCESS
+            acc[29 + i] = excess
+        outside = abs(xi - final) > band
         if outside:
-            acc[M_LAST_OUT + i] = t
-        acc[M_OUT_NOW + i] = 1.0 if outside else 0.0
+            acc[33 + i] = t  # M_LAST_OUT
+        acc[37 + i] = 1.0 if outside else 0.0  # M_OUT_NOW
     if saturated:
         acc[27] += 1.0  # M_SATURATED
     acc[20], acc[21], acc[22], acc[23] = u_cmd
@@ -191,6 +193,7 @@ class RunMetrics:
         return int(self._acc[M_COUNT])
 
     def add(self, t: float, x: Vec4, r: Vec4, u_cmd: Vec4, saturated: bool) -> None:
+        """Add one control sample (`accumulate`)."""
         accumulate(self._acc, self._plan, t, x, r, u_cmd, saturated)
 
     def result(self) -> dict[str, dict[str, Any]]:

@@ -117,8 +117,27 @@ disturbance = njit(cache=True)(disturbance_sum)
 """btsmc/signals.py's disturbance_sum compiled: (tau_x, tau_y, tau_z [N m], f_z [N]) at t [s]
 from the (pushes, PUSH_COLS) rows and this step's (noise pushes,) standard normal draws"""
 
-metrics_add = njit(cache=True)(accumulate)
-"""btsmc/metrics.py's accumulate compiled: one control sample into a METRIC_COLS row"""
+
+@njit(cache=True)
+def _step_row(p: np.ndarray) -> tuple[int, float, float, float, float]:
+    return (int(p[0]), p[1], p[2], p[3], p[4])
+
+
+@njit(cache=True)
+def metrics_add(
+    acc: np.ndarray,
+    plan: np.ndarray,
+    t: float,
+    x: tuple[float, float, float, float],
+    r: tuple[float, float, float, float],
+    u: tuple[float, float, float, float],
+    saturated: bool,
+) -> None:
+    """btsmc/metrics.py's `accumulate`: one control sample into the (METRIC_COLS,) row `acc`,
+    with the (4, STEP_COLS) step plan `plan` (rows of channel -1 are padding); t [s]; x and
+    r: phi, theta, psi [rad], z [m] and their references; u: the commanded u1..u4."""
+    rows = (_step_row(plan[0]), _step_row(plan[1]), _step_row(plan[2]), _step_row(plan[3]))
+    accumulate(acc, rows, t, x, r, u, saturated)
 
 
 @njit(cache=True)
