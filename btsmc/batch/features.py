@@ -1,6 +1,6 @@
 """What the batch implements of the per-case loop, and a check that the loop has nothing more.
 
-The batch re-implements the loop's parts in compiled form (btsmc/batch/laws.py). A part of the
+The batch compiles the loop's parts into its kernels (btsmc/batch/laws.py). A part of the
 loop added later (a scenario field, a vehicle parameter, a controller parameter, a mixer or
 plant option, a controller hook the loop calls) would be missing from the batch and its numbers
 would silently differ. So the batch names here every feature it implements; `unknown_features()`
