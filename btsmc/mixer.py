@@ -250,8 +250,9 @@ class Mixer:
     def __call__(self, u: Vec4) -> MixerOutput:
         """Map a command to rotor speeds, within the rotors' limits when they are on (`mix`),
         with what the rotors realise (Eq. 10) and what each axis gave up."""
-        w, r, limited = mix(self._k, u)
-        realised = realised_u(self._k, w)
+        k = self._k
+        w, r, limited = mix(k, u)
+        realised = realised_u(k, w)
         w1, w2, w3, w4 = w
         if limited:
             lost = (r[0] - w1, r[1] - w2, r[2] - w3, r[3] - w4)

@@ -26,7 +26,7 @@ from pydantic import Field, model_validator
 
 from btsmc import CHANNELS
 from btsmc.controllers import btsmc_law as law
-from btsmc.controllers.base import Controller
+from btsmc.controllers.base import Controller, input_gains
 from btsmc.controllers.btsmc_law import (
     DIAGNOSTICS_PER_CHANNEL,
     N_DIAGNOSTICS,
@@ -231,7 +231,7 @@ class BTSMCController(Controller):
         return self.memory[WEIGHTS : WEIGHTS + 4 * self._nodes].reshape(4, self._nodes)
 
     def __call__(self, t: float, state: State, ref: Reference) -> Vec4:
-        gains = self.input_gains(state)
+        gains = input_gains(self.model_row, state.phi, state.theta)
         u = self._law(
             t,
             (state.phi, state.theta, state.psi, state.z),
