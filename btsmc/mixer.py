@@ -41,6 +41,7 @@ GIVEN_UP_TOLERANCE = 1e-9
 the mixer's rounding: the axis got what it asked (`given_up`)"""
 
 _ZEROS = (0.0, 0.0, 0.0, 0.0)
+_new = tuple.__new__
 
 # The mixer's constants as one flat row (`Mixer.constants()`), the layout the laws below read:
 # 1/(4 K_P), 1/(2 K_P), 1/(4 C_d), the yaw signs s1..s4, w_max^2 [rad^2/s^2], limits (1.0 on),
@@ -267,18 +268,22 @@ class Mixer:
             saturated = self._unsaturated
             lost = given = self._nothing_lost
         sqrt = math.sqrt
-        return MixerOutput(
-            w,
+        # tuple.__new__ builds the NamedTuple without its Python-level __new__ (every step)
+        return _new(
+            MixerOutput,
             (
-                sqrt(w1) if w1 > 0.0 else 0.0,
-                sqrt(w2) if w2 > 0.0 else 0.0,
-                sqrt(w3) if w3 > 0.0 else 0.0,
-                sqrt(w4) if w4 > 0.0 else 0.0,
+                w,
+                (
+                    sqrt(w1) if w1 > 0.0 else 0.0,
+                    sqrt(w2) if w2 > 0.0 else 0.0,
+                    sqrt(w3) if w3 > 0.0 else 0.0,
+                    sqrt(w4) if w4 > 0.0 else 0.0,
+                ),
+                realised,
+                saturated,
+                lost,
+                given,
             ),
-            realised,
-            saturated,
-            lost,
-            given,
         )
 
 

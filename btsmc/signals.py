@@ -19,6 +19,8 @@ import numpy as np
 from btsmc import CHANNELS
 from btsmc.state import Disturbance, Reference
 
+_new = tuple.__new__
+
 Triple = tuple[float, float, float]
 
 
@@ -190,8 +192,10 @@ class ReferenceSet:
     def __call__(self, t: float) -> Reference:
         at_phi, at_theta, at_psi, at_z = self._at
         a, b, c, d = at_phi(t), at_theta(t), at_psi(t), at_z(t)
-        return Reference(
-            (a[0], b[0], c[0], d[0]), (a[1], b[1], c[1], d[1]), (a[2], b[2], c[2], d[2])
+        # tuple.__new__ builds the NamedTuple without its Python-level __new__ (every step)
+        return _new(
+            Reference,
+            ((a[0], b[0], c[0], d[0]), (a[1], b[1], c[1], d[1]), (a[2], b[2], c[2], d[2])),
         )
 
 
