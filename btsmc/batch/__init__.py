@@ -24,11 +24,15 @@ _SOURCES = (
     _HERE / "control.py",
     _HERE / "analytic.py",
     _HERE / "mujoco_laws.py",
+    _HERE / "step.py",
+    _HERE.parent / "plants" / "eq12.py",
+    _HERE.parent / "plants" / "rotors.py",
+    _HERE.parent / "plants" / "mujoco_io.py",
     _HERE.parent / "controllers" / "btsmc_law.py",
     _HERE.parent / "controllers" / "base.py",
     _HERE.parent / "rotations.py",
 )
-_COMPILED = ("laws", "control", "analytic", "mujoco_laws")
+_COMPILED = ("laws", "control", "analytic", "mujoco_laws", "step")
 
 
 def _cache_dirs() -> list[Path]:

@@ -16,7 +16,18 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from btsmc.batch.analytic import STATUS_RUNNING, advance
+from btsmc.batch.analytic import advance
+from btsmc.batch.inputs import (
+    STATUS_FAILED,
+    STATUS_RUNNING,
+    AnalyticCases,
+    Controls,
+    Kept,
+    MujocoCases,
+    Outcome,
+    Rotors,
+    Timing,
+)
 from btsmc.batch.pack import Packed
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
 from btsmc.signals import DisturbanceSet
@@ -30,7 +41,7 @@ KEEP_FIELDS = ("t", "x", "ref", "u")
 @dataclass
 class BlockRun:
     """What a block's run leaves: per case status (0 ran to the end, 1 failed, 2 left the flight
-    envelope: analytic.STATUS_*), steps done, the
+    envelope: inputs.STATUS_*), steps done, the
     metrics' accumulator rows and the kept samples (empty unless asked for)."""
 
     status: np.ndarray
@@ -61,23 +72,42 @@ class _Noise:
         return self.block
 
 
-def _acting(packed: Packed) -> np.ndarray:
-    """The rotors' acting w_i^2 at the start: the hover speed squared (the plants' reset)."""
+def _timing(packed: Packed, keep: bool) -> Timing:
+    return Timing(
+        packed.dt, packed.control_dt, packed.sub, packed.log_sub, packed.ctype, bool(keep)
+    )
+
+
+def _controls(packed: Packed) -> Controls:
+    p = packed
+    return Controls(
+        p.mix, p.env, p.model, p.gains, p.bt_params, p.bt_memory, p.integral, p.refs, p.pushes,
+        p.plan, p.acc,
+    )  # fmt: skip
+
+
+def _rotors(packed: Packed) -> Rotors:
+    """The rotors at the start: acting at the hover speed squared (the plants' reset)."""
     h = packed.hover
-    return np.repeat((h * h)[:, None], 4, axis=1)
+    acting = np.repeat((h * h)[:, None], 4, axis=1)
+    return Rotors(packed.lag, acting, np.zeros((packed.size, 4)))
 
 
-def _kept(packed: Packed, keep: bool) -> dict[str, np.ndarray]:
+def _outcome(packed: Packed) -> Outcome:
+    return Outcome(np.zeros(packed.size, dtype=np.int64), np.zeros(packed.size, dtype=np.int64))
+
+
+def _kept(packed: Packed, keep: bool) -> Kept:
     n = packed.size
     samples = 0
     if keep:
         samples = math.ceil(math.ceil(packed.n_steps / packed.sub) / packed.log_sub)
-    return {
-        "t": np.zeros((n, samples)),
-        "x": np.zeros((n, samples, 4)),
-        "ref": np.zeros((n, samples, 4)),
-        "u": np.zeros((n, samples, 4)),
-    }
+    return Kept(
+        np.zeros((n, samples)),
+        np.zeros((n, samples, 4)),
+        np.zeros((n, samples, 4)),
+        np.zeros((n, samples, 4)),
+    )
 
 
 def run_analytic(
@@ -93,12 +123,9 @@ def run_analytic(
     state[:, 2], state[:, 5] = ini[:, 6], ini[:, 7]
     state[:, 6:12] = ini[:, 0:6]
     speeds = np.repeat(packed.hover[:, None], 4, axis=1)
-    omega_sq = np.zeros((n, 4))
-    acting = _acting(packed)
-    work = np.zeros((n, 5, 12))
-    status = np.zeros(n, dtype=np.int64)
-    steps = np.zeros(n, dtype=np.int64)
-    kept = _kept(packed, keep)
+    plant = AnalyticCases(packed.body, packed.rotor, state, speeds)
+    timing, controls, rotors = _timing(packed, keep), _controls(packed), _rotors(packed)
+    outcome, kept = _outcome(packed), _kept(packed, keep)
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
     stopped = False
@@ -109,46 +136,12 @@ def run_analytic(
         n1 = min(n0 + BLOCK_STEPS, packed.n_steps)
         draws = noise.next_block() if noisy else noise.block
         with numba.parallel_chunksize(1):  # cases handed out one by one: no thread waits
-            advance(
-                n0,
-                n1,
-                packed.dt,
-                packed.control_dt,
-                packed.sub,
-                packed.log_sub,
-                packed.ctype,
-                keep,
-                packed.plant,
-                packed.mix,
-                packed.lag,
-                acting,
-                packed.env,
-                packed.model,
-                packed.gains,
-                packed.bt_params,
-                packed.bt_memory,
-                packed.integral,
-                packed.refs,
-                packed.pushes,
-                draws,
-                packed.plan,
-                state,
-                speeds,
-                omega_sq,
-                work,
-                packed.acc,
-                status,
-                steps,
-                kept["t"],
-                kept["x"],
-                kept["ref"],
-                kept["u"],
-            )
+            advance(n0, n1, timing, plant, rotors, controls, draws, kept, outcome)
         if progress is not None:
             progress(n1)
-        if not (status == STATUS_RUNNING).any():
+        if not (outcome.status == STATUS_RUNNING).any():
             break
-    return BlockRun(status, steps, packed.acc, kept, stopped)
+    return BlockRun(outcome.status, outcome.steps, packed.acc, kept._asdict(), stopped)
 
 
 def run_mujoco(
@@ -162,7 +155,7 @@ def run_mujoco(
     import mujoco
     from mujoco.batch import Batch, SimulationError
 
-    from btsmc.batch.mujoco_laws import LAYOUT_COLS, READ_COLS, between
+    from btsmc.batch.mujoco_laws import LAYOUT_COLS, R_PSI, READ_COLS, between
     from btsmc.vehicle import BASE_BODY, ROTOR_ACTUATORS, SPIN_ACTUATORS
 
     n = packed.size
@@ -207,63 +200,22 @@ def run_mujoco(
         for k in range(4):
             qvel[i, spin_dofs[k]] = spin_dir[k] * hover
             ctrl[i, spin_ids[k]] = spin_dir[k] * hover
-        rd[i, 2] = ini.psi  # the unwrap's previous psi
+        rd[i, R_PSI] = ini.psi  # the unwrap's previous psi
     batch.forward()
-    omega_sq = np.zeros((n, 4))
-    acting = _acting(packed)
-    status = np.zeros(n, dtype=np.int64)
-    steps = np.zeros(n, dtype=np.int64)
-    kept = _kept(packed, keep)
+    plant = MujocoCases(lay, drag, qpos, qvel, ctrl, qfrc, batch.warning, rd)
+    timing, controls, rotors = _timing(packed, keep), _controls(packed), _rotors(packed)
+    outcome, kept = _outcome(packed), _kept(packed, keep)
+    status = outcome.status
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
     draws = noise.block
-    warning = batch.warning
     stopped = False
     ids = None
     alive = n
 
     def call(k: int, check: bool, setup: bool) -> int:
-        return between(
-            k,
-            check,
-            setup,
-            packed.dt,
-            packed.control_dt,
-            packed.sub,
-            packed.log_sub,
-            packed.ctype,
-            keep,
-            lay,
-            drag,
-            packed.mix,
-            packed.lag,
-            acting,
-            packed.env,
-            packed.model,
-            packed.gains,
-            packed.bt_params,
-            packed.bt_memory,
-            packed.integral,
-            packed.refs,
-            packed.pushes,
-            draws,
-            k % BLOCK_STEPS if noisy else 0,
-            packed.plan,
-            qpos,
-            qvel,
-            ctrl,
-            qfrc,
-            warning,
-            rd,
-            omega_sq,
-            packed.acc,
-            status,
-            steps,
-            kept["t"],
-            kept["x"],
-            kept["ref"],
-            kept["u"],
-        )
+        row = k % BLOCK_STEPS if noisy else 0
+        return between(k, check, setup, timing, plant, rotors, controls, draws, row, kept, outcome)
 
     for k in range(packed.n_steps):
         if k % BLOCK_STEPS == 0:
@@ -283,9 +235,9 @@ def run_mujoco(
         try:
             batch.step(ids)
         except SimulationError as exc:
-            status[exc.ids] = 1
+            status[exc.ids] = STATUS_FAILED
     else:
         call(packed.n_steps, True, False)
         if progress is not None:
             progress(packed.n_steps)
-    return BlockRun(status, steps, packed.acc, kept, stopped)
+    return BlockRun(status, outcome.steps, packed.acc, kept._asdict(), stopped)

@@ -1,6 +1,6 @@
 """One case's control step, compiled with numba: the controller, the mixer under the rotor
-limits (both allocation rules), the anti-windup that follows a saturated step, the rotors' lag
-and the flight envelope.
+limits (both allocation rules), the anti-windup that follows a saturated step and the flight
+envelope (the rotors' lag is btsmc/plants/rotors.py's, called by btsmc/batch/step.py).
 
 Each function is the scalar arithmetic of its interpreted original, written in the same order
 (so that the batch's numbers equal the per-case loop's bit for bit):
@@ -12,7 +12,6 @@ Each function is the scalar arithmetic of its interpreted original, written in t
   pid_unwind   btsmc/controllers/pid.py PIDController.realised (conditional integration)
   command      btsmc/loop.py's control step: controller -> mixer -> the realised u back to the
                controller when the mixer gave something up (BTSMC: btsmc_law.btsmc_unwind)
-  lag          the plants' first-order lag of w_i^2 (AnalyticPlant.step, MujocoPlant.step)
   inside       btsmc/envelope.py Envelope.check's test (a case outside is re-run per case,
                which gives the exact `lost` message)
 
@@ -30,7 +29,6 @@ from numba import njit
 from btsmc.batch.laws import M_COUNT, input_gains, metrics_add, pid_law, reference, smc_law
 from btsmc.controllers.base import GIVEN_UP_TOLERANCE
 from btsmc.controllers.btsmc_law import btsmc_law, btsmc_unwind
-from btsmc.rotations import body_from_euler_rates
 
 CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
 
@@ -195,24 +193,6 @@ def command(
         else:
             pid_unwind(gains, integral, u, got)
     return u, sat
-
-
-@njit(cache=True)
-def lag(k: float, acting: np.ndarray, wsq: np.ndarray) -> tuple[float, float, float, float]:
-    """The w_i^2 acting this physics step: with a lag factor k < 1 each closes a share k of its
-    gap to the command (`acting` updated in place), else the command itself."""
-    if k < 1.0:
-        a = acting
-        a[0] = a[0] + k * (wsq[0] - a[0])
-        a[1] = a[1] + k * (wsq[1] - a[1])
-        a[2] = a[2] + k * (wsq[2] - a[2])
-        a[3] = a[3] + k * (wsq[3] - a[3])
-        return (a[0], a[1], a[2], a[3])
-    return (wsq[0], wsq[1], wsq[2], wsq[3])
-
-
-euler_body_rates = njit(cache=True)(body_from_euler_rates)
-"""Eq. 3, btsmc/rotations.py's own function compiled for the kernels: (p, q, r) [rad/s]."""
 
 
 @njit(cache=True)

@@ -1,11 +1,11 @@
 """The closed loop around `mujoco.batch.Batch`, compiled: what runs between two batch steps.
 
 `between` reads each running case's state from the batch's live qpos/qvel rows as
-btsmc/plants/mujoco_plant.py `_read` does (Euler angles from the quaternion, psi unwrapped,
-Euler rates from the body rates), checks its health, and, for the next physics step n, computes
-the disturbance, at a control step the reference, the controller, the mixer, the anti-windup,
-the metrics and the flight envelope, and writes the rotor controls (after the rotors' lag), the
-spin-servo controls and the drag and disturbance forces (MujocoPlant.step).
+btsmc/plants/mujoco_plant.py `_read` does (btsmc/rotations.py `euler_state`: Euler angles from
+the quaternion, psi unwrapped, Euler rates from the body rates), checks its health, and, for the
+next physics step n, runs btsmc/batch/step.py's disturbance, control step and rotor lag, then
+writes the rotor and spin-servo controls and the drag and disturbance forces with
+btsmc/plants/mujoco_io.py `write_inputs`, the very source MujocoPlant.step runs.
 
 It runs on the calling thread, once per physics step: a few microseconds per hundred cases,
 against the batch's own threads stepping the physics. A parallel loop here would hand work to
@@ -14,50 +14,47 @@ numba's threads twice per step, and on a busy machine each hand-off can wait a s
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
-from btsmc.batch.analytic import STATUS_FAILED, STATUS_LOST, STATUS_RUNNING
-from btsmc.batch.control import control_step, lag
-from btsmc.batch.laws import disturbance, healthy
+from btsmc.batch.inputs import (
+    STATUS_FAILED,
+    STATUS_LOST,
+    STATUS_RUNNING,
+    Controls,
+    Kept,
+    MujocoCases,
+    Outcome,
+    Rotors,
+    Timing,
+)
+from btsmc.batch.laws import healthy
+from btsmc.batch.step import acting, control, pushed
+from btsmc.plants.mujoco_io import write_inputs
+from btsmc.rotations import euler_state
 
-_TWO_PI = 2.0 * math.pi
-
-# the read state per case: rd[:]
+# the read state per case: read[:]
 R_PHI, R_THETA, R_PSI, R_DPHI, R_DTHETA, R_DPSI, R_Z, R_DZ = range(8)
 R_VX, R_VY, R_VZ, R_P, R_Q, R_R = range(8, 14)
 R_SPEED = 14  # 4 rotor speeds [rad/s]
 READ_COLS = 18
 
-# the model's layout: lay[:] = qpos0, dof0, spin dofs (4), spin directions (4)
+# the model's layout: layout[:] = qpos0, dof0, spin dofs (4), spin directions (4)
 LAYOUT_COLS = 10
 
 
 @njit(cache=True)
 def read_state(qpos: np.ndarray, qvel: np.ndarray, lay: np.ndarray, rd: np.ndarray) -> None:
-    """MujocoPlant._read into `rd`; rd[R_PSI] holds the previous psi for the unwrap."""
+    """MujocoPlant._read of one case into `rd` (R_*); rd[R_PSI] holds the previous psi for the
+    unwrap. qpos, qvel: the case's rows; lay: MujocoCases.layout."""
     q0, v0 = int(lay[0]), int(lay[1])
-    pz = qpos[q0 + 2]
-    qw, qx, qy, qz = qpos[q0 + 3], qpos[q0 + 4], qpos[q0 + 5], qpos[q0 + 6]
-    vx, vy, vz = qvel[v0], qvel[v0 + 1], qvel[v0 + 2]
     p, q, r = qvel[v0 + 3], qvel[v0 + 4], qvel[v0 + 5]
-    phi = math.atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
-    sin_theta = 2.0 * (qw * qy - qz * qx)
-    theta = math.asin(1.0 if sin_theta > 1.0 else -1.0 if sin_theta < -1.0 else sin_theta)
-    psi = math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
-    psi = psi + _TWO_PI * round((rd[R_PSI] - psi) / _TWO_PI)
-    sphi, cphi = math.sin(phi), math.cos(phi)
-    ctheta = math.cos(theta)
-    ctheta = ctheta if abs(ctheta) > 1e-9 else math.copysign(1e-9, ctheta)
-    a = q * sphi + r * cphi
-    rd[R_PHI], rd[R_THETA], rd[R_PSI] = phi, theta, psi
-    rd[R_DPHI] = p + a * math.sin(theta) / ctheta
-    rd[R_DTHETA] = q * cphi - r * sphi
-    rd[R_DPSI] = a / ctheta
-    rd[R_Z], rd[R_DZ] = pz, vz
-    rd[R_VX], rd[R_VY], rd[R_VZ] = vx, vy, vz
+    qw, qx, qy, qz = qpos[q0 + 3], qpos[q0 + 4], qpos[q0 + 5], qpos[q0 + 6]
+    att = euler_state(qx, qy, qz, qw, p, q, r, rd[R_PSI])
+    for i in range(6):
+        rd[R_PHI + i] = att[i]
+    rd[R_Z], rd[R_DZ] = qpos[q0 + 2], qvel[v0 + 2]
+    rd[R_VX], rd[R_VY], rd[R_VZ] = qvel[v0], qvel[v0 + 1], qvel[v0 + 2]
     rd[R_P], rd[R_Q], rd[R_R] = p, q, r
     for i in range(4):
         rd[R_SPEED + i] = abs(qvel[int(lay[2 + i])])
@@ -68,55 +65,43 @@ def between(
     n: int,
     check: bool,
     setup: bool,
-    dt: float,
-    control_dt: float,
-    sub: int,
-    log_sub: int,
-    ctype: int,
-    keep: bool,
-    lay: np.ndarray,
-    drag: np.ndarray,
-    mix: np.ndarray,
-    lag_k: np.ndarray,
-    acting: np.ndarray,
-    env: np.ndarray,
-    model: np.ndarray,
-    gains: np.ndarray,
-    bt_params: np.ndarray,
-    bt_memory: np.ndarray,
-    integral: np.ndarray,
-    refs: np.ndarray,
-    pushes: np.ndarray,
+    timing: Timing,
+    plant: MujocoCases,
+    rotors: Rotors,
+    controls: Controls,
     draws: np.ndarray,
     draw_row: int,
-    plan: np.ndarray,
-    qpos: np.ndarray,
-    qvel: np.ndarray,
-    ctrl: np.ndarray,
-    qfrc: np.ndarray,
-    warning: np.ndarray,
-    rd: np.ndarray,
-    omega_sq: np.ndarray,
-    acc: np.ndarray,
-    status: np.ndarray,
-    steps: np.ndarray,
-    kept_t: np.ndarray,
-    kept_x: np.ndarray,
-    kept_ref: np.ndarray,
-    kept_u: np.ndarray,
+    kept: Kept,
+    outcome: Outcome,
 ) -> int:
     """Read the state (after step n - 1 when `check`: a MuJoCo warning or a failed health
     check stops the case), then (when `setup`) set up step n of every running case.
 
-    drag: (cases, 6) K_fd then K_fa; draws[:, draw_row]: (cases, noise pushes) this step's
-    normal draws. Returns how many cases are still running.
+    n: the physics step to set up (t = n timing.dt).
+    check: whether step n - 1 was taken (its warnings and health are checked).
+    setup: whether to set up step n (False after the last step).
+    timing: the block's clock (inputs.Timing).
+    plant: the batch's rows and the model's layout (inputs.MujocoCases), ctrl, qfrc and the
+        read state in place.
+    rotors: the lag, acting and commanded w_i^2 (inputs.Rotors), in place.
+    controls: the control side's arrays (inputs.Controls), memory in place.
+    draws: (cases, rows, noise pushes) float64 standard normal draws; draws[:, draw_row] are
+        step n's.
+    kept: (inputs.Kept) written at every log_sub-th control sample when timing.keep.
+    outcome: status and steps done per case (inputs.Outcome), in place.
+    Returns how many cases are still running.
     """
+    status, steps = outcome.status, outcome.steps
+    lay = plant.layout
+    dof0 = int(lay[1])
+    spin = (lay[6], lay[7], lay[8], lay[9])
+    warning = plant.warning
     running = 0
-    for c in range(qpos.shape[0]):
+    for c in range(plant.qpos.shape[0]):
         if status[c] != STATUS_RUNNING:
             continue
-        r = rd[c]
-        read_state(qpos[c], qvel[c], lay, r)
+        r = plant.read[c]
+        read_state(plant.qpos[c], plant.qvel[c], lay, r)
         if check:
             steps[c] = n
             warned = False
@@ -129,39 +114,21 @@ def between(
         running += 1
         if not setup:
             continue
-        t = n * dt
-        dist = (0.0, 0.0, 0.0, 0.0)
-        if pushes.shape[1] > 0 and pushes[c, 0, 1] >= 0.0:
-            dist = disturbance(pushes[c], draws[c, draw_row], t)
-        wsq = omega_sq[c]
-        if n % sub == 0:
+        t = n * timing.dt
+        dist = pushed(c, t, controls, draws[c, draw_row])
+        pqr = (r[R_P], r[R_Q], r[R_R])
+        if n % timing.sub == 0:
             xs = (r[R_PHI], r[R_THETA], r[R_PSI], r[R_Z])
             dxs = (r[R_DPHI], r[R_DTHETA], r[R_DPSI], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
-            pqr = (r[R_P], r[R_Q], r[R_R])
-            if not control_step(
-                c, t, xs, dxs, sp, r[R_DZ], pqr, ctype, control_dt, refs, mix, model, gains,
-                bt_params, bt_memory, integral, wsq, acc, plan, env, keep, log_sub,
-                kept_t, kept_x, kept_ref, kept_u,
-            ):  # fmt: skip
+            if not control(c, t, xs, dxs, sp, r[R_DZ], pqr, timing, controls, rotors, kept):
                 status[c] = STATUS_LOST
                 running -= 1
                 continue
-        w1, w2, w3, w4 = lag(lag_k[c], acting[c], wsq)
-        cc = ctrl[c]
-        cc[0], cc[1], cc[2], cc[3] = w1, w2, w3, w4
-        cc[4] = lay[6] * math.sqrt(w1) if w1 > 0.0 else 0.0
-        cc[5] = lay[7] * math.sqrt(w2) if w2 > 0.0 else 0.0
-        cc[6] = lay[8] * math.sqrt(w3) if w3 > 0.0 else 0.0
-        cc[7] = lay[9] * math.sqrt(w4) if w4 > 0.0 else 0.0
-        f = qfrc[c]
-        v0 = int(lay[1])
-        kd = drag[c]
-        p, q, rr = r[R_P], r[R_Q], r[R_R]
-        f[v0] = -kd[0] * r[R_VX]
-        f[v0 + 1] = -kd[1] * r[R_VY]
-        f[v0 + 2] = -kd[2] * r[R_VZ] + dist[3]
-        f[v0 + 3] = -kd[3] * p * abs(p) + dist[0]
-        f[v0 + 4] = -kd[4] * q * abs(q) + dist[1]
-        f[v0 + 5] = -kd[5] * rr * abs(rr) + dist[2]
+        kd = plant.drag[c]
+        write_inputs(
+            plant.ctrl[c], plant.qfrc[c], dof0, spin, acting(c, rotors), (kd[0], kd[1], kd[2]),
+            (kd[3], kd[4], kd[5]), (r[R_VX], r[R_VY], r[R_VZ]), pqr, (dist[0], dist[1], dist[2]),
+            dist[3],
+        )  # fmt: skip
     return running

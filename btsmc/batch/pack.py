@@ -24,6 +24,7 @@ from btsmc.dynamics import ModelCoefficients
 from btsmc.envelope import Envelope
 from btsmc.metrics import SETTLING_BAND, RunMetrics, step_references
 from btsmc.mixer import Mixer
+from btsmc.plants.eq12 import body_constants, rotor_constants
 from btsmc.scenario import Scenario
 from btsmc.signals import Constant, Ramp, Sine, Step
 from btsmc.vehicle import Vehicle, motor_lag_factor
@@ -84,8 +85,10 @@ class Packed:
     sub: int
     log_sub: int
     n_steps: int
-    plant: np.ndarray
-    """(cases, PLANT_COLS) the analytic plant's constants (btsmc/batch/analytic.py PC_*)"""
+    body: np.ndarray
+    """(cases, BODY_CONSTANTS) the analytic plant's body constants (btsmc/plants/eq12.py)"""
+    rotor: np.ndarray
+    """(cases, ROTOR_CONSTANTS) the analytic plant's rotor constants (btsmc/plants/eq12.py)"""
     mix: np.ndarray
     """(cases, control.MIX_COLS) the mixer's constants (btsmc/batch/control.py MX_*)"""
     lag: np.ndarray
@@ -146,22 +149,6 @@ def _envelope_row(envelope: Envelope) -> list[float]:
     return [e._cos_tilt, e._attitude, e._z, e._speed, e._rate]
 
 
-def _plant_row(v: Vehicle) -> list[float]:
-    """AnalyticPlant's constants, in btsmc/batch/analytic.py's PC_* order."""
-    return [
-        v.mass_kg,
-        *v.inertia_kgm2,
-        v.rotor_inertia_kgm2,
-        v.arm_length_m,
-        v.thrust_coeff,
-        v.yaw_drag_coeff,
-        *v.yaw_signs,
-        *v.translational_drag,
-        *v.rotational_drag,
-        v.gravity_m_s2,
-    ]
-
-
 def _model_row(m: ModelCoefficients) -> list[float]:
     f = [m.f1, m.f2, m.f3, m.f4, m.f5, m.f6, m.f7, m.f8, m.f9]
     return [*f, m.b1, m.b2, m.b3, m.gravity, m.mass]
@@ -199,7 +186,7 @@ def pack(cases: Sequence[Case]) -> Packed:
     plan = np.zeros((n, 4, laws.STEP_COLS))
     acc = np.zeros((n, laws.METRIC_COLS))
     acc[:, laws.M_LAST_OUT : laws.M_LAST_OUT + 4] = math.nan  # None: never outside yet
-    plant, mix, model, gains, bt_p, bt_m, env = [], [], [], [], [], [], []
+    body, rotor, mix, model, gains, bt_p, bt_m, env = [], [], [], [], [], [], [], []
     lag = np.ones(n)
     initial = np.zeros((n, 8))
     hover = np.zeros(n)
@@ -230,7 +217,8 @@ def pack(cases: Sequence[Case]) -> Packed:
             plan[ci, i] = [1.0, final, direction, SETTLING_BAND * size, start]
         params = flown_params(sc)
         coeffs = ModelCoefficients.from_vehicle(case.controller_vehicle, params.yaw_convention)
-        plant.append(_plant_row(case.vehicle))
+        body.append(body_constants(case.vehicle))
+        rotor.append(rotor_constants(case.vehicle))
         rotors = sc.actuation == "rotors"
         mixer = Mixer(case.vehicle, params.yaw_convention, limits=rotors, allocation=sc.allocation)  # type: ignore[arg-type]
         mix.append(_mixer_row(mixer))
@@ -255,7 +243,8 @@ def pack(cases: Sequence[Case]) -> Packed:
         sub=first.control_substeps,
         log_sub=first.log_substeps,
         n_steps=first.n_steps,
-        plant=np.array(plant),
+        body=np.array(body),
+        rotor=np.array(rotor),
         mix=np.array(mix),
         lag=lag,
         env=np.array(env),

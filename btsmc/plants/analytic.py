@@ -10,6 +10,8 @@ discrete lag as the MuJoCo plant's. A disturbance in physical units (docs/scenar
 becomes the paper's d(t) by dividing the body torque by J and the z force by m.
 
 The torque acting is physical whatever the controller's yaw convention: tau_z = C_d sum(+-w^2).
+Eq. 12, its RK4 step and the rotors' lag are btsmc/plants/eq12.py's and rotors.py's plain
+functions, the same source the batch's kernel compiles.
 """
 
 from __future__ import annotations
@@ -18,11 +20,21 @@ import math
 
 from btsmc.health import overflow_fault
 from btsmc.plants.base import InitialState
+from btsmc.plants.eq12 import (
+    State12,
+    Vec3,
+    body_constants,
+    eq12_rates,
+    eq12_step,
+    rotor_constants,
+    rotor_drive,
+)
+from btsmc.plants.rotors import lagged
 from btsmc.rotations import body_from_euler_rates, euler_rates_from_body, quat_from_euler
 from btsmc.state import Disturbance, State, Vec4
 from btsmc.vehicle import Vehicle, motor_lag_factor
 
-_State12 = tuple[float, float, float, float, float, float, float, float, float, float, float, float]
+_State12 = State12
 _GYRO_SIGNS = {"paper": 1.0, "physical": -1.0, "none": 0.0}
 
 
@@ -62,26 +74,18 @@ class AnalyticPlant:
         self._gyro_sign = _GYRO_SIGNS[gyro_sign]
         self._signed_friction = friction == "signed"
         self.euler_as_body_rates = euler_as_body_rates
+        self._rates = eq12_rates  # Eq. 12 (btsmc/plants/eq12.py), or the options' variant
         if self._signed_friction or not euler_as_body_rates:
-            self.derivative = self._derivative_variant  # type: ignore[method-assign]
+            self._rates = self._variant_rates  # type: ignore[assignment]
         self.vehicle = vehicle
         self.timestep_s = timestep_s
         self._lag = (
             motor_lag_factor(vehicle.motor_time_constant_s, timestep_s) if motor_lag else 1.0
         )
         self._lagged = self._lag < 1.0
-        self._acting = [0.0, 0.0, 0.0, 0.0]  # w_i^2 acting [rad^2/s^2], behind the command
-        v = vehicle
-        self._m = v.mass_kg
-        self._jx, self._jy, self._jz = v.inertia_kgm2
-        self._jr = v.rotor_inertia_kgm2
-        self._d = v.arm_length_m
-        self._kp = v.thrust_coeff
-        self._cd = v.yaw_drag_coeff
-        self._sg = v.yaw_signs
-        self._kfd = v.translational_drag
-        self._kfa = v.rotational_drag
-        self._g = v.gravity_m_s2
+        self._acting: Vec4 = (0.0, 0.0, 0.0, 0.0)  # w_i^2 acting [rad^2/s^2], behind the command
+        self._body = body_constants(vehicle)
+        self._rotor = rotor_constants(vehicle)
         self._x: _State12 = (0.0,) * 12  # type: ignore[assignment]
         self._t = 0.0
         self._speeds: Vec4 = (0.0, 0.0, 0.0, 0.0)
@@ -96,177 +100,77 @@ class AnalyticPlant:
             self._x = (*self._x[:9], *pqr)  # type: ignore[assignment]
         self._t = 0.0
         self._speeds = rotor_speeds
-        self._acting[:] = [w * w for w in rotor_speeds]
+        w1, w2, w3, w4 = rotor_speeds
+        self._acting = (w1 * w1, w2 * w2, w3 * w3, w4 * w4)
         self._state = self._read()
         return self._state
 
     def derivative(
-        self, x: _State12, u1: float, tau: tuple[float, float, float], xi: float, dist: Disturbance
+        self, x: _State12, u1: float, tau: Vec3, xi: float, dist: Disturbance
     ) -> _State12:
-        """Eq. 12: the time derivative of the 12-state at thrust u1 [N], rotor torques tau [N m]
-        (d u2, d u3, yaw), residual Xi-bar [rad/s] and a physical disturbance."""
-        _, _, _, dx, dy, dz, phi, theta, psi, dphi, dtheta, dpsi = x
-        m, jx, jy, jz, jr = self._m, self._jx, self._jy, self._jz, self._jr
-        kfd, kfa = self._kfd, self._kfa
-        cphi, sphi = math.cos(phi), math.sin(phi)
-        cth, sth = math.cos(theta), math.sin(theta)
-        cpsi, spsi = math.cos(psi), math.sin(psi)
-        tdx, tdy, tdz = dist.torque_body
-        ddx = (-kfd[0] * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
-        ddy = (-kfd[1] * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
-        ddz = (-kfd[2] * dz + cphi * cth * u1 + dist.force_z) / m - self._g
-        ddphi = (
-            (jy - jz) * dpsi * dtheta - kfa[0] * dphi * dphi - jr * xi * dtheta + tau[0] + tdx
-        ) / jx
-        ddtheta = (
-            (jz - jx) * dpsi * dphi - kfa[1] * dtheta * dtheta + jr * xi * dphi + tau[1] + tdy
-        ) / jy
-        ddpsi = ((jx - jy) * dphi * dtheta - kfa[2] * dpsi * dpsi + tau[2] + tdz) / jz
-        return (dx, dy, dz, ddx, ddy, ddz, dphi, dtheta, dpsi, ddphi, ddtheta, ddpsi)
+        """The time derivative of the 12-state at thrust u1 [N], rotor torques tau [N m]
+        (d u2, d u3, yaw), residual Xi-bar [rad/s] and a physical disturbance: Eq. 12
+        (btsmc/plants/eq12.py eq12_rates), or its variant under the keyword options."""
+        return self._rates(x, u1, tau, xi, dist.torque_body, dist.force_z, self._body)
 
-    def _derivative_variant(
-        self, x: _State12, u1: float, tau: tuple[float, float, float], xi: float, dist: Disturbance
+    def _variant_rates(
+        self,
+        x: _State12,
+        u1: float,
+        tau: Vec3,
+        xi: float,
+        torque: Vec3,
+        force_z: float,
+        body: tuple[float, ...],
     ) -> _State12:
-        """`derivative` under the keyword options: signed friction, and/or slots 9-11 holding the
+        """eq12_rates under the keyword options: signed friction, and/or slots 9-11 holding the
         body rates (p, q, r) of Euler's equations J W' = -W x J W + torques
         (docs/model.md#newton-euler-equations-eq-1-9), the angles moving by the inverse of Eq. 3."""
         _, _, _, dx, dy, dz, phi, theta, psi, w1, w2, w3 = x
-        m, jx, jy, jz, jr = self._m, self._jx, self._jy, self._jz, self._jr
-        kfd, kfa = self._kfd, self._kfa
+        m, jx, jy, jz, jr, kfd0, kfd1, kfd2, kfa0, kfa1, kfa2, g = body
         if self.euler_as_body_rates:
             dphi, dtheta, dpsi = w1, w2, w3
         else:
             dphi, dtheta, dpsi = euler_rates_from_body(phi, theta, w1, w2, w3)
         if self._signed_friction:
-            fr = (kfa[0] * w1 * abs(w1), kfa[1] * w2 * abs(w2), kfa[2] * w3 * abs(w3))
+            fr = (kfa0 * w1 * abs(w1), kfa1 * w2 * abs(w2), kfa2 * w3 * abs(w3))
         else:
-            fr = (kfa[0] * w1 * w1, kfa[1] * w2 * w2, kfa[2] * w3 * w3)
+            fr = (kfa0 * w1 * w1, kfa1 * w2 * w2, kfa2 * w3 * w3)
         cphi, sphi = math.cos(phi), math.sin(phi)
         cth, sth = math.cos(theta), math.sin(theta)
         cpsi, spsi = math.cos(psi), math.sin(psi)
-        tdx, tdy, tdz = dist.torque_body
-        ddx = (-kfd[0] * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
-        ddy = (-kfd[1] * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
-        ddz = (-kfd[2] * dz + cphi * cth * u1 + dist.force_z) / m - self._g
+        tdx, tdy, tdz = torque
+        ddx = (-kfd0 * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
+        ddy = (-kfd1 * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+        ddz = (-kfd2 * dz + cphi * cth * u1 + force_z) / m - g
         dw1 = ((jy - jz) * w3 * w2 - fr[0] - jr * xi * w2 + tau[0] + tdx) / jx
         dw2 = ((jz - jx) * w3 * w1 - fr[1] + jr * xi * w1 + tau[1] + tdy) / jy
         dw3 = ((jx - jy) * w1 * w2 - fr[2] + tau[2] + tdz) / jz
         return (dx, dy, dz, ddx, ddy, ddz, dphi, dtheta, dpsi, dw1, dw2, dw3)
 
     def step(self, omega_sq: Vec4, disturbance: Disturbance) -> State:
-        w1, w2, w3, w4 = omega_sq
+        acting = omega_sq
         if self._lagged:  # the rotors' speed lag, as in the MuJoCo plant
-            k, a = self._lag, self._acting
-            w1 = a[0] = a[0] + k * (w1 - a[0])
-            w2 = a[1] = a[1] + k * (w2 - a[1])
-            w3 = a[2] = a[2] + k * (w3 - a[2])
-            w4 = a[3] = a[3] + k * (w4 - a[3])
-        kp, cd, d, sg = self._kp, self._cd, self._d, self._sg
-        u1 = kp * (w1 + w2 + w3 + w4)  # Eq. 10 row 1
-        tau = (
-            d * kp * (w3 - w1),
-            d * kp * (w4 - w2),
-            cd * (sg[0] * w1 + sg[1] * w2 + sg[2] * w3 + sg[3] * w4),
-        )
-        sqrt = math.sqrt
-        speeds = (
-            sqrt(w1) if w1 > 0.0 else 0.0,
-            sqrt(w2) if w2 > 0.0 else 0.0,
-            sqrt(w3) if w3 > 0.0 else 0.0,
-            sqrt(w4) if w4 > 0.0 else 0.0,
-        )
-        xi = self._gyro_sign * (speeds[0] - speeds[1] + speeds[2] - speeds[3])  # Xi-bar, Eq. 9
+            acting = self._acting = lagged(self._lag, self._acting, omega_sq)
         h = self.timestep_s
-        hh = 0.5 * h
-        x = self._x
-        f = self.derivative
-        # classic RK4, unrolled over the 12 states (the same arithmetic as a + 0.5 h k, and
-        # x + h/6 (k1 + 2 k2 + 2 k3 + k4), term by term): no per-stage generators
-        x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
+        torque, force_z = disturbance.torque_body, disturbance.force_z
         try:  # a stage that overflows (cos(inf) raises) ends the run: btsmc/health.py
-            a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = f(x, u1, tau, xi, disturbance)
-            b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = f(
-                (
-                    x0 + hh * a0,
-                    x1 + hh * a1,
-                    x2 + hh * a2,
-                    x3 + hh * a3,
-                    x4 + hh * a4,
-                    x5 + hh * a5,
-                    x6 + hh * a6,
-                    x7 + hh * a7,
-                    x8 + hh * a8,
-                    x9 + hh * a9,
-                    x10 + hh * a10,
-                    x11 + hh * a11,
-                ),
-                u1,
-                tau,
-                xi,
-                disturbance,
-            )
-            c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = f(
-                (
-                    x0 + hh * b0,
-                    x1 + hh * b1,
-                    x2 + hh * b2,
-                    x3 + hh * b3,
-                    x4 + hh * b4,
-                    x5 + hh * b5,
-                    x6 + hh * b6,
-                    x7 + hh * b7,
-                    x8 + hh * b8,
-                    x9 + hh * b9,
-                    x10 + hh * b10,
-                    x11 + hh * b11,
-                ),
-                u1,
-                tau,
-                xi,
-                disturbance,
-            )
-            d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = f(
-                (
-                    x0 + h * c0,
-                    x1 + h * c1,
-                    x2 + h * c2,
-                    x3 + h * c3,
-                    x4 + h * c4,
-                    x5 + h * c5,
-                    x6 + h * c6,
-                    x7 + h * c7,
-                    x8 + h * c8,
-                    x9 + h * c9,
-                    x10 + h * c10,
-                    x11 + h * c11,
-                ),
-                u1,
-                tau,
-                xi,
-                disturbance,
-            )
+            self._x, self._speeds = eq12_step(
+                self._rates, self._x, h, acting, torque, force_z, self._body, self._rotor,
+                self._gyro_sign,
+            )  # fmt: skip
         except (ValueError, OverflowError) as exc:
-            rate = lambda y: f(y, u1, tau, xi, disturbance)  # noqa: E731
-            raise overflow_fault(self._t + h, x, rate, exc) from None
-        h6 = h / 6.0
-        self._x = (
-            x0 + h6 * (a0 + 2.0 * b0 + 2.0 * c0 + d0),
-            x1 + h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1),
-            x2 + h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2),
-            x3 + h6 * (a3 + 2.0 * b3 + 2.0 * c3 + d3),
-            x4 + h6 * (a4 + 2.0 * b4 + 2.0 * c4 + d4),
-            x5 + h6 * (a5 + 2.0 * b5 + 2.0 * c5 + d5),
-            x6 + h6 * (a6 + 2.0 * b6 + 2.0 * c6 + d6),
-            x7 + h6 * (a7 + 2.0 * b7 + 2.0 * c7 + d7),
-            x8 + h6 * (a8 + 2.0 * b8 + 2.0 * c8 + d8),
-            x9 + h6 * (a9 + 2.0 * b9 + 2.0 * c9 + d9),
-            x10 + h6 * (a10 + 2.0 * b10 + 2.0 * c10 + d10),
-            x11 + h6 * (a11 + 2.0 * b11 + 2.0 * c11 + d11),
-        )
+            raise self._overflow(acting, disturbance, exc) from None
         self._t += h
-        self._speeds = speeds  # type: ignore[assignment]
         self._state = self._read()
         return self._state
+
+    def _overflow(self, acting: Vec4, disturbance: Disturbance, exc: Exception) -> Exception:
+        """The HealthError of a step from self._x that overflowed (btsmc/health.py)."""
+        w1, w2, w3, w4 = acting
+        u1, tau, xi, _ = rotor_drive(w1, w2, w3, w4, self._rotor, self._gyro_sign)
+        rate = lambda y: self.derivative(y, u1, tau, xi, disturbance)  # noqa: E731
+        return overflow_fault(self._t + self.timestep_s, self._x, rate, exc)
 
     @property
     def state(self) -> State:

@@ -4,28 +4,24 @@ docs/model.md#the-mjcf-vehicle).
 Thrust and yaw reaction torque come from the rotor actuators (control w_i^2, gear
 (0, 0, K_P, 0, 0, +-C_d)); the spinning rotor bodies give the gyroscopic and spin-up torques.
 A rotor's w_i^2 follows its command with the first-order lag of the vehicle's
-motor_time_constant_s (exact for a command held over the step; the updated value acts over the
-step); `ideal` actuation and a time constant of 0 apply the command at once.
-Drag is applied each step as generalised forces on the free joint, whose translational DOFs take
-world-frame forces and whose rotational DOFs take body-frame torques:
-
-  translational drag, Eq. 5: F = -diag(K_fd) p'                         (world frame)
-  rotational friction, Eq. 8: tau = -diag(K_fa) Omega o |Omega|        (body rates)
-
-The rotational friction uses the signed quadratic form on body rates; the analytic plant keeps
+motor_time_constant_s (btsmc/plants/rotors.py; the updated value acts over the step); `ideal`
+actuation and a time constant of 0 apply the command at once. Drag is applied each step as
+generalised forces on the free joint (Eq. 5 and Eq. 8: btsmc/plants/mujoco_io.py, the same
+source the batch compiles). The rotational friction uses the signed quadratic form on body rates; the analytic plant keeps
 the paper's -K_fa x'^2 on Euler rates (docs/analytic-vs-mujoco.md lists the differences).
 """
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import mujoco
 
 from btsmc.health import WarningWatch
 from btsmc.plants.base import InitialState
-from btsmc.rotations import body_from_euler_rates, quat_from_euler
+from btsmc.plants.mujoco_io import write_inputs
+from btsmc.plants.rotors import lagged
+from btsmc.rotations import body_from_euler_rates, euler_state, quat_from_euler
 from btsmc.state import Disturbance, State, Vec4
 from btsmc.vehicle import (
     BASE_BODY,
@@ -35,8 +31,6 @@ from btsmc.vehicle import (
     motor_lag_factor,
     vehicle_from_model,
 )
-
-_TWO_PI = 2.0 * math.pi
 
 
 class MujocoPlant:
@@ -72,7 +66,7 @@ class MujocoPlant:
             1.0 if ideal else motor_lag_factor(self.vehicle.motor_time_constant_s, timestep_s)
         )
         self._lagged = self._lag < 1.0
-        self._acting = [0.0, 0.0, 0.0, 0.0]  # w_i^2 acting [rad^2/s^2], behind the command
+        self._acting: Vec4 = (0.0, 0.0, 0.0, 0.0)  # w_i^2 acting [rad^2/s^2], behind the command
         self._rotor_ids = [model.actuator(n).id for n in ROTOR_ACTUATORS]
         self._spin_ids = [model.actuator(n).id for n in SPIN_ACTUATORS]
         if self._rotor_ids != [0, 1, 2, 3] or self._spin_ids != [4, 5, 6, 7]:
@@ -124,7 +118,8 @@ class MujocoPlant:
         for i, (dof, sgn) in enumerate(zip(self._spin_dofs, self._spin_dir, strict=True)):
             d.qvel[dof] = sgn * rotor_speeds[i] if self.spin_rotors else 0.0
             d.ctrl[self._spin_ids[i]] = sgn * rotor_speeds[i]
-        self._acting[:] = [w * w for w in rotor_speeds]
+        w1, w2, w3, w4 = rotor_speeds
+        self._acting = (w1 * w1, w2 * w2, w3 * w3, w4 * w4)
         mujoco.mj_forward(m, d)
         self._warnings.reset()  # mj_resetData cleared the counters
         self._psi = initial.psi
@@ -133,38 +128,15 @@ class MujocoPlant:
 
     def step(self, omega_sq: Vec4, disturbance: Disturbance) -> State:
         d = self.data
-        w1, w2, w3, w4 = omega_sq
+        acting = omega_sq
         if self._lagged:  # the rotors' speed lag: each w_i^2 closes a share k of its gap
-            k, a = self._lag, self._acting
-            w1 = a[0] = a[0] + k * (w1 - a[0])
-            w2 = a[1] = a[1] + k * (w2 - a[1])
-            w3 = a[2] = a[2] + k * (w3 - a[2])
-            w4 = a[3] = a[3] + k * (w4 - a[3])
-        s = self._spin_dir
-        sqrt = math.sqrt
-        # rotor thrust commands w_i^2, then the spin servos' signed rate targets
-        ctrl = self._ctrl
-        ctrl[0] = w1
-        ctrl[1] = w2
-        ctrl[2] = w3
-        ctrl[3] = w4
-        ctrl[4] = s[0] * sqrt(w1) if w1 > 0.0 else 0.0
-        ctrl[5] = s[1] * sqrt(w2) if w2 > 0.0 else 0.0
-        ctrl[6] = s[2] * sqrt(w3) if w3 > 0.0 else 0.0
-        ctrl[7] = s[3] * sqrt(w4) if w4 > 0.0 else 0.0
+            acting = self._acting = lagged(self._lag, self._acting, omega_sq)
         st = self._state
         assert st is not None
-        vx, vy, vz = st.velocity
-        p, q, r = st.body_rates
-        kfd, kfa = self._kfd, self._kfa
-        tx, ty, tz = disturbance.torque_body
-        frc, v0 = self._qfrc, self._dof0
-        frc[v0] = -kfd[0] * vx
-        frc[v0 + 1] = -kfd[1] * vy
-        frc[v0 + 2] = -kfd[2] * vz + disturbance.force_z
-        frc[v0 + 3] = -kfa[0] * p * abs(p) + tx
-        frc[v0 + 4] = -kfa[1] * q * abs(q) + ty
-        frc[v0 + 5] = -kfa[2] * r * abs(r) + tz
+        write_inputs(
+            self._ctrl, self._qfrc, self._dof0, self._spin_dir, acting, self._kfd, self._kfa,
+            st.velocity, st.body_rates, disturbance.torque_body, disturbance.force_z,
+        )  # fmt: skip
         mujoco.mj_step(self.model, d)
         if self._warnings.pending():  # MuJoCo warned somewhere: btsmc/health.py
             self._warnings.check(st.t + self.timestep_s)
@@ -181,20 +153,8 @@ class MujocoPlant:
         qv = self._qvel.tolist()
         v0 = self._dof0
         vx, vy, vz, p, q, r = qv[v0 : v0 + 6]
-        # euler_from_quat, unwrap and euler_rates_from_body (btsmc/rotations.py) inlined, with
-        # the same arithmetic: this runs every physics step
-        atan2, sin, cos = math.atan2, math.sin, math.cos
-        phi = atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy))
-        sin_theta = 2.0 * (qw * qy - qz * qx)
-        theta = math.asin(1.0 if sin_theta > 1.0 else -1.0 if sin_theta < -1.0 else sin_theta)
-        psi = atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
-        psi = psi + _TWO_PI * round((self._psi - psi) / _TWO_PI)  # unwrap: within pi of the last
+        phi, theta, psi, dphi, dtheta, dpsi = euler_state(qx, qy, qz, qw, p, q, r, self._psi)
         self._psi = psi
-        sphi, cphi = sin(phi), cos(phi)
-        ctheta = cos(theta)
-        ctheta = ctheta if abs(ctheta) > 1e-9 else math.copysign(1e-9, ctheta)
-        a = q * sphi + r * cphi
-        dphi, dtheta, dpsi = p + a * sin(theta) / ctheta, q * cphi - r * sphi, a / ctheta
         sd = self._spin_dofs
         # positional, in State's field order (t, phi, theta, psi, their rates, z, z_rate,
         # position, velocity, quat_xyzw, body_rates, rotor_speeds): faster than keywords

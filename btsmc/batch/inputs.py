@@ -1,0 +1,129 @@
+"""The named inputs of the batch's compiled kernels (btsmc/batch/analytic.py `advance`,
+btsmc/batch/mujoco_laws.py `between`): NamedTuples of arrays and numbers, which numba takes as
+they are. Arrays are float64 unless said otherwise, one row per case ("cases" below); the kernels
+write the ones marked "in place".
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+STATUS_RUNNING, STATUS_FAILED, STATUS_LOST = 0, 1, 2
+"""a case's status: running (or ran to the end), failed the health check, left the envelope"""
+
+
+class Timing(NamedTuple):
+    """The block's clock and what its cases share.
+
+    dt: the physics step [s]; control_dt: the control period [s]; sub: physics steps per
+    control step; log_sub: control steps per kept sample; ctype: the controller
+    (btsmc/batch/control.py CTRL_*); keep: whether the kept samples are written.
+    """
+
+    dt: float
+    control_dt: float
+    sub: int
+    log_sub: int
+    ctype: int
+    keep: bool
+
+
+class Controls(NamedTuple):
+    """The control side's per-case arrays, handed to btsmc/batch/control.py `control_step` as
+    they are (btsmc/batch/pack.py builds them; btsmc/batch/laws.py and control.py name the
+    columns).
+
+    mix: (cases, MIX_COLS) the mixer's constants; env: (cases, ENV_COLS) the flight envelope's
+    bounds; model: (cases, MODEL_COLS) Eq. 13's coefficients; gains: (cases, GAIN_COLS) PID's or
+    SMC's gains; bt_params: (cases, 4, P) BTSMC's constants; bt_memory: (cases, M) BTSMC's
+    state, in place; integral: (cases, PID_COLS) PID's integrals, in place; refs: (cases, 4,
+    REF_COLS) the references; pushes: (cases, pushes, PUSH_COLS) the disturbances; plan:
+    (cases, 4, STEP_COLS) the step responses' metric plan; acc: (cases, METRIC_COLS) the metrics'
+    accumulators, in place.
+    """
+
+    mix: np.ndarray
+    env: np.ndarray
+    model: np.ndarray
+    gains: np.ndarray
+    bt_params: np.ndarray
+    bt_memory: np.ndarray
+    integral: np.ndarray
+    refs: np.ndarray
+    pushes: np.ndarray
+    plan: np.ndarray
+    acc: np.ndarray
+
+
+class Rotors(NamedTuple):
+    """The rotors of every case (btsmc/plants/rotors.py).
+
+    lag: (cases,) the lag factor k per physics step [1] (1.0: none); acting: (cases, 4) the
+    w_i^2 acting [rad^2/s^2], in place; command: (cases, 4) the mixer's last w_i^2
+    [rad^2/s^2], in place.
+    """
+
+    lag: np.ndarray
+    acting: np.ndarray
+    command: np.ndarray
+
+
+class Kept(NamedTuple):
+    """The kept samples, every log_sub-th control step, written when Timing.keep.
+
+    t: (cases, samples) [s]; x, ref: (cases, samples, 4) the state and the reference of (phi,
+    theta, psi [rad], z [m]); u: (cases, samples, 4) the controller's (u1..u4).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    ref: np.ndarray
+    u: np.ndarray
+
+
+class Outcome(NamedTuple):
+    """How far each case got, in place.
+
+    status: (cases,) int64 STATUS_*; steps: (cases,) int64 physics steps done.
+    """
+
+    status: np.ndarray
+    steps: np.ndarray
+
+
+class AnalyticCases(NamedTuple):
+    """The analytic plant of every case (btsmc/plants/eq12.py).
+
+    body: (cases, BODY_CONSTANTS) eq12.body_constants; rotor: (cases, ROTOR_CONSTANTS)
+    eq12.rotor_constants; state: (cases, 12) the 12-state (x, y and their rates stay 0: nothing
+    the batch reports reads them), in place; speeds: (cases, 4) the rotor speeds [rad/s], in
+    place.
+    """
+
+    body: np.ndarray
+    rotor: np.ndarray
+    state: np.ndarray
+    speeds: np.ndarray
+
+
+class MujocoCases(NamedTuple):
+    """The cases' rows of `mujoco.batch.Batch` and what the loop around it reads.
+
+    layout: (LAYOUT_COLS,) the model's qpos0, dof0 (the free joint's first qpos and DOF), the
+    spin DOFs (4) and spin directions (4, +-1); drag: (cases, 6) K_fd [N s/m] then K_fa
+    [N m/(rad/s)^2]; qpos, qvel, ctrl, qfrc: the batch's qpos, qvel, ctrl and qfrc_applied
+    rows (ctrl and qfrc in place); warning: (cases, mjNWARNING, 2) int32 the batch's warning
+    counters; read: (cases, READ_COLS) the state read after each step (mujoco_laws.R_*), in
+    place.
+    """
+
+    layout: np.ndarray
+    drag: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+    ctrl: np.ndarray
+    qfrc: np.ndarray
+    warning: np.ndarray
+    read: np.ndarray
