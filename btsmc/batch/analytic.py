@@ -1,20 +1,21 @@
-"""The analytic plant over a batch: Eq. 12 with RK4, the whole closed loop of a block of cases
-compiled into one function (`advance`), no Python per step.
+"""The analytic plant over a batch: Eq. 12 with RK4, the whole closed loop of a case compiled
+into one function (`advance`), no Python per step.
 
-`advance` runs physics steps [n0, n1) of every case, in parallel over the cases (numba
-`prange`), each case through the order of btsmc/loop.py `run`: per step n at t = n dt,
+`advance` runs physics steps [n0, n1) of one case, without the GIL (btsmc/batch/blocks.py runs
+the cases on a thread pool), through the order of btsmc/loop.py `run`: per step n at t = n dt,
 btsmc/batch/step.py's disturbance, control step (every control period) and rotor lag; then one
 RK4 step with the command held, and the health check. A case that fails the check or leaves
 the envelope stops there with its status set (the caller re-runs it per case for the exact
 message). The RK4 step is btsmc/plants/eq12.py's `eq12_step` of `eq12_rates`, the very source
 AnalyticPlant runs, with its default options (the paper's gyroscopic sign and friction, Euler
-rates as body rates).
+rates as body rates), without the x and y rows: they feed no other row, and nothing the batch
+reports reads them, so x, y and their rates stay 0 (eq12_rates' `horizontal`).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from btsmc.batch.control import CTRL_BTSMC, CTRL_PID, CTRL_SMC
@@ -30,7 +31,7 @@ from btsmc.batch.inputs import (
     Timing,
 )
 from btsmc.batch.laws import healthy
-from btsmc.batch.step import acting, control, pushed
+from btsmc.batch.step import acting, control, disturbed, pushed
 from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
 from btsmc.rotations import body_from_euler_rates
 
@@ -48,8 +49,9 @@ __all__ = [
 ]
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True)
 def advance(
+    c: int,
     n0: int,
     n1: int,
     timing: Timing,
@@ -60,8 +62,9 @@ def advance(
     kept: Kept,
     outcome: Outcome,
 ) -> None:
-    """Physics steps [n0, n1) of every case still running (see the module docstring).
+    """Physics steps [n0, n1) of case c, if it is still running (see the module docstring).
 
+    c: the case (its row in every array below).
     n0, n1: the first and the end step of this stretch.
     timing: the block's clock (inputs.Timing).
     plant: the cases' constants and 12-states (inputs.AnalyticCases), states in place.
@@ -73,33 +76,36 @@ def advance(
     outcome: status and steps done per case (inputs.Outcome), in place.
     """
     status, steps = outcome.status, outcome.steps
+    if status[c] != STATUS_RUNNING:
+        return
     dt = timing.dt
     noisy = draws.shape[1] > 1
-    for c in prange(plant.state.shape[0]):
-        if status[c] != STATUS_RUNNING:
-            continue
-        state, spd = plant.state[c], plant.speeds[c]
-        body = to_fixed_tuple(plant.body[c], BODY_CONSTANTS)
-        rotor = to_fixed_tuple(plant.rotor[c], ROTOR_CONSTANTS)
-        x = to_fixed_tuple(state, 12)
-        sp = (spd[0], spd[1], spd[2], spd[3])
-        for n in range(n0, n1):
-            t = n * dt
-            dist = pushed(c, t, controls, draws[c, n - n0 if noisy else 0])
-            if n % timing.sub == 0:
-                xs = (x[6], x[7], x[8], x[2])
-                dxs = (x[9], x[10], x[11], x[5])
-                pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
-                if not control(c, t, xs, dxs, sp, x[5], pqr, timing, controls, rotors, kept):
-                    status[c] = STATUS_LOST
-                    break
-            w = acting(c, rotors)
-            torque = (dist[0], dist[1], dist[2])
-            x, sp = eq12_step(eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER)
-            steps[c] = n + 1
-            if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
-                status[c] = STATUS_FAILED
+    state, spd = plant.state[c], plant.speeds[c]
+    body = to_fixed_tuple(plant.body[c], BODY_CONSTANTS)
+    rotor = to_fixed_tuple(plant.rotor[c], ROTOR_CONSTANTS)
+    x = to_fixed_tuple(state, 12)
+    sp = (spd[0], spd[1], spd[2], spd[3])
+    on, push = disturbed(c, controls), controls.pushes[c]
+    k, act, cmd = rotors.lag[c], rotors.acting[c], rotors.command[c]
+    for n in range(n0, n1):
+        t = n * dt
+        dist = (0.0, 0.0, 0.0, 0.0)
+        if on:
+            dist = pushed(on, push, draws[c, n - n0 if noisy else 0], t)
+        if n % timing.sub == 0:
+            xs = (x[6], x[7], x[8], x[2])
+            dxs = (x[9], x[10], x[11], x[5])
+            pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
+            if not control(c, t, xs, dxs, sp, x[5], pqr, timing, controls, rotors, kept):
+                status[c] = STATUS_LOST
                 break
-        for j in range(12):
-            state[j] = x[j]
-        spd[0], spd[1], spd[2], spd[3] = sp
+        w = acting(k, act, cmd)
+        torque = (dist[0], dist[1], dist[2])
+        x, sp = eq12_step(eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER, False)
+        steps[c] = n + 1
+        if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
+            status[c] = STATUS_FAILED
+            break
+    for j in range(12):
+        state[j] = x[j]
+    spd[0], spd[1], spd[2], spd[3] = sp

@@ -11,6 +11,7 @@ from __future__ import annotations
 import copy
 import math
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numba
@@ -129,18 +130,25 @@ def run_analytic(
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
     stopped = False
-    for n0 in range(0, packed.n_steps, BLOCK_STEPS):
-        if should_stop is not None and should_stop():
-            stopped = True
-            break
-        n1 = min(n0 + BLOCK_STEPS, packed.n_steps)
-        draws = noise.next_block() if noisy else noise.block
-        with numba.parallel_chunksize(1):  # cases handed out one by one: no thread waits
-            advance(n0, n1, timing, plant, rotors, controls, draws, kept, outcome)
-        if progress is not None:
-            progress(n1)
-        if not (outcome.status == STATUS_RUNNING).any():
-            break
+    # each case's compiled stretch runs without the GIL; the cases are handed out one by one,
+    # so that no thread waits for another's
+    with ThreadPoolExecutor(max_workers=max(1, min(numba.get_num_threads(), n))) as pool:
+        for n0 in range(0, packed.n_steps, BLOCK_STEPS):
+            if should_stop is not None and should_stop():
+                stopped = True
+                break
+            n1 = min(n0 + BLOCK_STEPS, packed.n_steps)
+            draws = noise.next_block() if noisy else noise.block
+
+            def stretch(c: int, n0: int = n0, n1: int = n1, draws: np.ndarray = draws) -> None:
+                advance(c, n0, n1, timing, plant, rotors, controls, draws, kept, outcome)
+
+            running = np.flatnonzero(outcome.status == STATUS_RUNNING).tolist()
+            list(pool.map(stretch, running))
+            if progress is not None:
+                progress(n1)
+            if not (outcome.status == STATUS_RUNNING).any():
+                break
     return BlockRun(outcome.status, outcome.steps, packed.acc, kept._asdict(), stopped)
 
 

@@ -29,7 +29,7 @@ from btsmc.batch.inputs import (
     Timing,
 )
 from btsmc.batch.laws import healthy
-from btsmc.batch.step import acting, control, pushed
+from btsmc.batch.step import acting, control, disturbed, pushed
 from btsmc.plants.mujoco_io import write_inputs
 from btsmc.rotations import euler_state
 
@@ -115,7 +115,7 @@ def between(
         if not setup:
             continue
         t = n * timing.dt
-        dist = pushed(c, t, controls, draws[c, draw_row])
+        dist = pushed(disturbed(c, controls), controls.pushes[c], draws[c, draw_row], t)
         pqr = (r[R_P], r[R_Q], r[R_R])
         if n % timing.sub == 0:
             xs = (r[R_PHI], r[R_THETA], r[R_PSI], r[R_Z])
@@ -127,7 +127,7 @@ def between(
                 continue
         kd = plant.drag[c]
         write_inputs(
-            plant.ctrl[c], plant.qfrc[c], dof0, spin, acting(c, rotors), (kd[0], kd[1], kd[2]),
+            plant.ctrl[c], plant.qfrc[c], dof0, spin, acting(rotors.lag[c], rotors.acting[c], rotors.command[c]), (kd[0], kd[1], kd[2]),
             (kd[3], kd[4], kd[5]), (r[R_VX], r[R_VY], r[R_VZ]), pqr, (dist[0], dist[1], dist[2]),
             dist[3],
         )  # fmt: skip

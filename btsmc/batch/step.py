@@ -4,13 +4,15 @@
 sample, flight envelope), then the rotors' lag (btsmc/plants/rotors.py). The kernels
 (btsmc/batch/analytic.py, mujoco_laws.py) then step their plant and check its health.
 
-The inputs are btsmc/batch/inputs.py's named structures.
+The inputs are btsmc/batch/inputs.py's named structures. The functions are registered with numba
+(`register_jitable`) rather than compiled on their own: each kernel compiles them into itself,
+which spares numba a compilation (and a cache entry) per function on a cold start.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba.extending import register_jitable
 
 from btsmc.batch.control import control_step
 from btsmc.batch.inputs import Controls, Kept, Rotors, Timing
@@ -21,17 +23,24 @@ Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 
 
-@njit(cache=True)
-def pushed(c: int, t: float, controls: Controls, draws: np.ndarray) -> Vec4:
-    """Case c's disturbance at t [s]: (body torque x, y, z [N m], z force [N]); `draws`:
-    (noise pushes,) this step's standard normal draws of the case."""
+@register_jitable
+def disturbed(c: int, controls: Controls) -> bool:
+    """Whether case c has any disturbance (else `pushed` is all zeros)."""
     pushes = controls.pushes
-    if pushes.shape[1] > 0 and pushes[c, 0, 1] >= 0.0:
-        return disturbance(pushes[c], draws, t)
+    return pushes.shape[1] > 0 and pushes[c, 0, 1] >= 0.0
+
+
+@register_jitable
+def pushed(on: bool, pushes: np.ndarray, draws: np.ndarray, t: float) -> Vec4:
+    """A case's disturbance at t [s]: (body torque x, y, z [N m], z force [N]). on: `disturbed`;
+    pushes: (pushes, PUSH_COLS) its Controls.pushes row; draws: (noise pushes,) this step's
+    standard normal draws of the case."""
+    if on:
+        return disturbance(pushes, draws, t)
     return (0.0, 0.0, 0.0, 0.0)
 
 
-@njit(cache=True)
+@register_jitable
 def control(
     c: int,
     t: float,
@@ -56,16 +65,14 @@ def control(
     )  # fmt: skip
 
 
-@njit(cache=True)
-def acting(c: int, rotors: Rotors) -> Vec4:
-    """The w_i^2 [rad^2/s^2] acting on case c over this physics step: the command, or behind it
-    by the rotors' lag (rotors.acting[c] updated in place)."""
-    w = rotors.command[c]
-    command = (w[0], w[1], w[2], w[3])
-    k = rotors.lag[c]
+@register_jitable
+def acting(k: float, acting: np.ndarray, command: np.ndarray) -> Vec4:
+    """The w_i^2 [rad^2/s^2] acting on a case over this physics step: its `command` (Rotors.command
+    row), or behind it by the rotors' lag k (Rotors.lag; its Rotors.acting row `acting` updated
+    in place)."""
+    w = (command[0], command[1], command[2], command[3])
     if k < 1.0:
-        a = rotors.acting[c]
-        now = lagged(k, (a[0], a[1], a[2], a[3]), command)
-        a[0], a[1], a[2], a[3] = now
+        now = lagged(k, (acting[0], acting[1], acting[2], acting[3]), w)
+        acting[0], acting[1], acting[2], acting[3] = now
         return now
-    return command
+    return w

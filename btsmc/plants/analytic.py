@@ -111,7 +111,7 @@ class AnalyticPlant:
         """The time derivative of the 12-state at thrust u1 [N], rotor torques tau [N m]
         (d u2, d u3, yaw), residual Xi-bar [rad/s] and a physical disturbance: Eq. 12
         (btsmc/plants/eq12.py eq12_rates), or its variant under the keyword options."""
-        return self._rates(x, u1, tau, xi, dist.torque_body, dist.force_z, self._body)
+        return self._rates(x, u1, tau, xi, dist.torque_body, dist.force_z, self._body, True)
 
     def _variant_rates(
         self,
@@ -122,6 +122,7 @@ class AnalyticPlant:
         torque: Vec3,
         force_z: float,
         body: tuple[float, ...],
+        horizontal: bool,
     ) -> _State12:
         """eq12_rates under the keyword options: signed friction, and/or slots 9-11 holding the
         body rates (p, q, r) of Euler's equations J W' = -W x J W + torques
@@ -157,7 +158,7 @@ class AnalyticPlant:
         try:  # a stage that overflows (cos(inf) raises) ends the run: btsmc/health.py
             self._x, self._speeds = eq12_step(
                 self._rates, self._x, h, acting, torque, force_z, self._body, self._rotor,
-                self._gyro_sign,
+                self._gyro_sign, True,
             )  # fmt: skip
         except (ValueError, OverflowError) as exc:
             raise self._overflow(acting, disturbance, exc) from None

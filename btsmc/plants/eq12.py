@@ -28,7 +28,7 @@ from btsmc.vehicle import Vehicle
 State12 = tuple[float, float, float, float, float, float, float, float, float, float, float, float]
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
-Rates = Callable[[State12, float, Vec3, float, Vec3, float, tuple[float, ...]], State12]
+Rates = Callable[[State12, float, Vec3, float, Vec3, float, tuple[float, ...], bool], State12]
 
 BODY_CONSTANTS = 12
 """the length of `body_constants`' tuple"""
@@ -62,20 +62,26 @@ def eq12_rates(
     torque: Vec3,
     force_z: float,
     body: tuple[float, ...],
+    horizontal: bool,
 ) -> State12:
     """Eq. 12: the time derivative of the 12-state x at thrust u1 [N], rotor torques tau
     (d u2, d u3, yaw) [N m], Xi-bar xi [rad/s] (Eq. 9) and a physical disturbance (body torque
     [N m], z force [N]). Rotational friction is the paper's -K_fa x'^2 (Eq. 8, element-wise
     square, no sign); the disturbance enters as d(t) = torque / J and force_z / m
-    (docs/scenarios.md#disturbances)."""
+    (docs/scenarios.md#disturbances). horizontal False: x'' = y'' = 0, so that x, y and their
+    rates stay as they are (they feed no other row; the batch, which reports none of them,
+    spares their arithmetic)."""
     _, _, _, dx, dy, dz, phi, theta, psi, dphi, dtheta, dpsi = x
     m, jx, jy, jz, jr, kfd0, kfd1, kfd2, kfa0, kfa1, kfa2, g = body
-    cphi, sphi = math.cos(phi), math.sin(phi)
-    cth, sth = math.cos(theta), math.sin(theta)
-    cpsi, spsi = math.cos(psi), math.sin(psi)
+    cphi = math.cos(phi)
+    cth = math.cos(theta)
+    ddx = ddy = 0.0
+    if horizontal:
+        sphi, sth = math.sin(phi), math.sin(theta)
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        ddx = (-kfd0 * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
+        ddy = (-kfd1 * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
     tdx, tdy, tdz = torque
-    ddx = (-kfd0 * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
-    ddy = (-kfd1 * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
     ddz = (-kfd2 * dz + cphi * cth * u1 + force_z) / m - g
     ddphi = ((jy - jz) * dpsi * dtheta - kfa0 * dphi * dphi - jr * xi * dtheta + tau[0] + tdx) / jx
     ddtheta = (
@@ -112,13 +118,16 @@ def rk4(
     torque: Vec3,
     force_z: float,
     body: tuple[float, ...],
+    horizontal: bool,
 ) -> State12:
     """One classic RK4 step of h [s] of `rates` (eq12_rates, or the plant's variants) from x,
     the inputs held over the step (ZOH, docs/model.md#time-stepping). Unrolled over the 12 states:
     the arithmetic of x + 0.5 h k per stage and x + h/6 (k1 + 2 k2 + 2 k3 + k4), term by term."""
     hh = 0.5 * h
     x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
-    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = rates(x, u1, tau, xi, torque, force_z, body)
+    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = rates(
+        x, u1, tau, xi, torque, force_z, body, horizontal
+    )
     b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = rates(
         (
             x0 + hh * a0,
@@ -140,6 +149,7 @@ def rk4(
         torque,
         force_z,
         body,
+        horizontal,
     )
     c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = rates(
         (
@@ -162,6 +172,7 @@ def rk4(
         torque,
         force_z,
         body,
+        horizontal,
     )
     d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = rates(
         (
@@ -184,6 +195,7 @@ def rk4(
         torque,
         force_z,
         body,
+        horizontal,
     )
     h6 = h / 6.0
     return (
@@ -213,8 +225,9 @@ def eq12_step(
     body: tuple[float, ...],
     rotor: tuple[float, ...],
     gyro: float,
+    horizontal: bool,
 ) -> tuple[State12, Vec4]:
     """One physics step of h [s] of the analytic plant: the acting w_i^2 [rad^2/s^2] through
-    `rotor_drive`, then `rk4` of `rates`. Returns (the new 12-state, the rotor speeds [rad/s])."""
+    `rotor_drive`, then `rk4` of `rates` (horizontal: see eq12_rates). Returns (the new 12-state, the rotor speeds [rad/s])."""
     u1, tau, xi, speeds = rotor_drive(acting[0], acting[1], acting[2], acting[3], rotor, gyro)
-    return rk4(rates, x, h, u1, tau, xi, torque, force_z, body), speeds
+    return rk4(rates, x, h, u1, tau, xi, torque, force_z, body, horizontal), speeds
