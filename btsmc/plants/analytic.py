@@ -34,7 +34,6 @@ from btsmc.rotations import body_from_euler_rates, euler_rates_from_body, quat_f
 from btsmc.state import Disturbance, State, Vec4
 from btsmc.vehicle import Vehicle, motor_lag_factor
 
-_State12 = State12
 _GYRO_SIGNS = {"paper": 1.0, "physical": -1.0, "none": 0.0}
 
 
@@ -86,7 +85,7 @@ class AnalyticPlant:
         self._acting: Vec4 = (0.0, 0.0, 0.0, 0.0)  # w_i^2 acting [rad^2/s^2], behind the command
         self._body = body_constants(vehicle)
         self._rotor = rotor_constants(vehicle)
-        self._x: _State12 = (0.0,) * 12  # type: ignore[assignment]
+        self._x: State12 = (0.0,) * 12  # type: ignore[assignment]
         self._t = 0.0
         self._speeds: Vec4 = (0.0, 0.0, 0.0, 0.0)
         self._state: State | None = None
@@ -105,9 +104,7 @@ class AnalyticPlant:
         self._state = self._read()
         return self._state
 
-    def derivative(
-        self, x: _State12, u1: float, tau: Vec3, xi: float, dist: Disturbance
-    ) -> _State12:
+    def derivative(self, x: State12, u1: float, tau: Vec3, xi: float, dist: Disturbance) -> State12:
         """The time derivative of the 12-state at thrust u1 [N], rotor torques tau [N m]
         (d u2, d u3, yaw), residual Xi-bar [rad/s] and a physical disturbance: Eq. 12
         (btsmc/plants/eq12.py eq12_rates), or its variant under the keyword options."""
@@ -115,7 +112,7 @@ class AnalyticPlant:
 
     def _variant_rates(
         self,
-        x: _State12,
+        x: State12,
         u1: float,
         tau: Vec3,
         xi: float,
@@ -123,10 +120,11 @@ class AnalyticPlant:
         force_z: float,
         body: tuple[float, ...],
         horizontal: bool,
-    ) -> _State12:
+    ) -> State12:
         """eq12_rates under the keyword options: signed friction, and/or slots 9-11 holding the
         body rates (p, q, r) of Euler's equations J W' = -W x J W + torques
-        (docs/model.md#newton-euler-equations-eq-1-9), the angles moving by the inverse of Eq. 3."""
+        (docs/model.md#newton-euler-equations-eq-1-9), the angles moving by the inverse of Eq. 3.
+        The per-case plant only: `horizontal` is always True here."""
         _, _, _, dx, dy, dz, phi, theta, psi, w1, w2, w3 = x
         m, jx, jy, jz, jr, kfd0, kfd1, kfd2, kfa0, kfa1, kfa2, g = body
         if self.euler_as_body_rates:
