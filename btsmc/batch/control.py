@@ -1,7 +1,7 @@
 """One case's control step, compiled with numba for both plants' kernels: the references, the
 controller, the mixer under the rotor limits, the anti-windup that follows a saturated step, the
-metrics, the kept sample and the flight envelope, in the loop's order (btsmc/loop.py); and the
-rotors' lag.
+metrics, the kept sample and the flight envelope, in the loop's order (btsmc/loop.py). The rotors'
+lag is btsmc/plants/rotors.py's, called by btsmc/batch/step.py.
 
 Every law here is the domain module's own function, compiled in (btsmc/batch/laws.py lists
 them): `command` and `control_step` only route a case's array rows to them.
@@ -21,7 +21,6 @@ from btsmc.controllers.pid import MEMORY_COLS, pid_law, pid_unwind
 from btsmc.controllers.smc import smc_law
 from btsmc.envelope import ENV_COLS, inside
 from btsmc.mixer import MIX_COLS, channel_given_up, mix, realised_u
-from btsmc.rotations import body_from_euler_rates
 
 CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
 
@@ -36,8 +35,6 @@ __all__ = [
     "ControlRecord",
     "command",
     "control_step",
-    "euler_body_rates",
-    "lag",
 ]
 
 
@@ -133,24 +130,6 @@ def command(
         else:
             pid_unwind(gains, memory, u, got)
     return u, sat
-
-
-@njit(cache=True)
-def lag(k: float, acting: np.ndarray, wsq: np.ndarray) -> tuple[float, float, float, float]:
-    """The w_i^2 acting this physics step: with a lag factor k < 1 each closes a share k of its
-    gap to the command (`acting` updated in place), else the command itself."""
-    if k < 1.0:
-        a = acting
-        a[0] = a[0] + k * (wsq[0] - a[0])
-        a[1] = a[1] + k * (wsq[1] - a[1])
-        a[2] = a[2] + k * (wsq[2] - a[2])
-        a[3] = a[3] + k * (wsq[3] - a[3])
-        return (a[0], a[1], a[2], a[3])
-    return (wsq[0], wsq[1], wsq[2], wsq[3])
-
-
-euler_body_rates = njit(cache=True)(body_from_euler_rates)
-"""Eq. 3, btsmc/rotations.py's own function compiled for the kernels: (p, q, r) [rad/s]."""
 
 
 @njit(cache=True)

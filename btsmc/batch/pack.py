@@ -24,6 +24,7 @@ from btsmc.dynamics import ModelCoefficients
 from btsmc.envelope import Envelope
 from btsmc.metrics import RunMetrics, new_accumulator, step_plan
 from btsmc.mixer import Mixer
+from btsmc.plants.eq12 import body_constants, rotor_constants
 from btsmc.scenario import Scenario
 from btsmc.signals import P_KIND, PUSH_NOISE, PUSH_NONE
 from btsmc.vehicle import Vehicle, motor_lag_factor
@@ -77,8 +78,10 @@ class Packed:
     sub: int
     log_sub: int
     n_steps: int
-    plant: np.ndarray
-    """(cases, PLANT_COLS) the analytic plant's constants (btsmc/batch/analytic.py PC_*)"""
+    body: np.ndarray
+    """(cases, BODY_CONSTANTS) the analytic plant's body constants (btsmc/plants/eq12.py)"""
+    rotor: np.ndarray
+    """(cases, ROTOR_CONSTANTS) the analytic plant's rotor constants (btsmc/plants/eq12.py)"""
     mix: np.ndarray
     """(cases, control.MIX_COLS) the mixer's constants (btsmc/batch/control.py MX_*)"""
     lag: np.ndarray
@@ -112,22 +115,6 @@ def _reference_row(signal: Any) -> list[float]:
     return row
 
 
-def _plant_row(v: Vehicle) -> list[float]:
-    """AnalyticPlant's constants, in btsmc/batch/analytic.py's PC_* order."""
-    return [
-        v.mass_kg,
-        *v.inertia_kgm2,
-        v.rotor_inertia_kgm2,
-        v.arm_length_m,
-        v.thrust_coeff,
-        v.yaw_drag_coeff,
-        *v.yaw_signs,
-        *v.translational_drag,
-        *v.rotational_drag,
-        v.gravity_m_s2,
-    ]
-
-
 def _gains_row(name: str, params: Any) -> list[float]:
     row = [0.0] * laws.GAIN_COLS
     if name == "pid":
@@ -156,7 +143,7 @@ def pack(cases: Sequence[Case]) -> Packed:
     plan = np.zeros((n, 4, laws.STEP_COLS))
     plan[:, :, 0] = -1.0  # no step channel
     acc = np.zeros((n, laws.METRIC_COLS))
-    plant, mix, model, gains, bt_p, bt_m, env = [], [], [], [], [], [], []
+    body, rotor, mix, model, gains, bt_p, bt_m, env = [], [], [], [], [], [], [], []
     lag = np.ones(n)
     initial = np.zeros((n, 8))
     hover = np.zeros(n)
@@ -173,7 +160,8 @@ def pack(cases: Sequence[Case]) -> Packed:
         acc[ci] = new_accumulator()
         params = flown_params(sc)
         coeffs = ModelCoefficients.from_vehicle(case.controller_vehicle, params.yaw_convention)
-        plant.append(_plant_row(case.vehicle))
+        body.append(body_constants(case.vehicle))
+        rotor.append(rotor_constants(case.vehicle))
         rotors = sc.actuation == "rotors"
         mixer = Mixer(case.vehicle, params.yaw_convention, limits=rotors, allocation=sc.allocation)  # type: ignore[arg-type]
         mix.append(mixer.constants())
@@ -199,7 +187,8 @@ def pack(cases: Sequence[Case]) -> Packed:
         sub=first.control_substeps,
         log_sub=first.log_substeps,
         n_steps=first.n_steps,
-        plant=np.array(plant),
+        body=np.array(body),
+        rotor=np.array(rotor),
         mix=np.array(mix),
         lag=lag,
         env=np.array(env),
