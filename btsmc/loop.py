@@ -90,6 +90,18 @@ class RunResult:
     exit_code: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
 
+    @classmethod
+    def of(cls, scenario: Scenario, **outcome: Any) -> RunResult:
+        """The result of a run of `scenario`: its name, plant, actuation and controller, and
+        the outcome's fields (status, steps, wall_s, metrics, ...)."""
+        return cls(
+            scenario=scenario.name,
+            plant=scenario.plant,
+            actuation=scenario.actuation,
+            controller=scenario.controller,
+            **outcome,
+        )
+
     def as_json(self) -> dict[str, Any]:
         """The run as `btsmc run --json` prints it (docs/commands.md)."""
         return {
@@ -405,11 +417,8 @@ def run(
         summary = RunSummary(status, steps, wall, metrics.result(), message, exit_code)
         for rec in started:
             rec.close(summary)
-    return RunResult(
-        scenario=scenario.name,
-        plant=scenario.plant,
-        actuation=scenario.actuation,
-        controller=scenario.controller,
+    return RunResult.of(
+        scenario,
         status=status,
         steps=steps,
         wall_s=wall,

@@ -56,7 +56,7 @@ def simulate(
     Args:
         recorders: told of the run before its first step, of each logged sample, and closed
             whatever ends the run.
-        log: an MCAP log of the run (docs/logging.md): a directory to write it in, True for the
+        log: an MCAP log of the run (docs/replay.md, docs/scenarios.md#log): a directory to write it in, True for the
             scenario's `log.dir`, None or False for none. The file is
             `<scenario>_<controller>_<plant>[_ideal]_<UTC time>[-k].mcap`
             (btsmc/recorders/mcap/writer.py); `result.log` is its path.

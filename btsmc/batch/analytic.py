@@ -3,7 +3,8 @@ into one function (`advance`), no Python per step.
 
 `advance` runs physics steps [n0, n1) of one case, without the GIL (btsmc/batch/blocks.py runs
 the cases on a thread pool), through the order of btsmc/loop.py `run`: per step n at t = n dt,
-btsmc/batch/step.py's disturbance, control step (every control period) and rotor lag; then one
+the disturbance (btsmc/batch/step.py), the control step every control period
+(btsmc/batch/control.py `control_step`) and the rotor lag; then one
 RK4 step with the command held, and the health check. A case that fails the check or leaves
 the envelope stops there with its status set (the caller re-runs it per case for the exact
 message). The RK4 step is btsmc/plants/eq12.py's `eq12_step` of `eq12_rates`, the very source
@@ -18,20 +19,25 @@ import numpy as np
 from numba import njit
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
-from btsmc.batch.control import CTRL_BTSMC, CTRL_PID, CTRL_SMC
+from btsmc.batch.control import (
+    CTRL_BTSMC,
+    CTRL_PID,
+    CTRL_SMC,
+    ControlLaw,
+    ControlRecord,
+    control_step,
+)
 from btsmc.batch.inputs import (
     STATUS_FAILED,
     STATUS_LOST,
     STATUS_RUNNING,
     AnalyticCases,
-    Controls,
-    Kept,
     Outcome,
     Rotors,
     Timing,
 )
 from btsmc.batch.laws import healthy
-from btsmc.batch.step import acting, control, control_inputs, disturbed, pushed
+from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
 from btsmc.rotations import body_from_euler_rates
 
@@ -57,9 +63,10 @@ def advance(
     timing: Timing,
     plant: AnalyticCases,
     rotors: Rotors,
-    controls: Controls,
+    law: ControlLaw,
+    record: ControlRecord,
+    pushes: np.ndarray,
     draws: np.ndarray,
-    kept: Kept,
     outcome: Outcome,
 ) -> None:
     """Physics steps [n0, n1) of case c, if it is still running (see the module docstring).
@@ -69,10 +76,11 @@ def advance(
     timing: the block's clock (inputs.Timing).
     plant: the cases' constants and 12-states (inputs.AnalyticCases), states in place.
     rotors: their lag, acting and commanded w_i^2 (inputs.Rotors), in place.
-    controls: the control side's arrays (inputs.Controls), memory in place.
+    law: the controller, its constants and memory rows (control.ControlLaw), memory in place.
+    record: the metrics' accumulators and the kept samples (control.ControlRecord), in place.
+    pushes: (cases, pushes, PUSH_COLS) the disturbances (btsmc/signals.py push rows).
     draws: (cases, n1 - n0, noise pushes) float64 this stretch's standard normal draws, row
         n - n0 for step n; (cases, 1, ...) of zeros, never read, when no case has noise.
-    kept: (inputs.Kept) written at every log_sub-th control sample when timing.keep.
     outcome: status and steps done per case (inputs.Outcome), in place.
     """
     status, steps = outcome.status, outcome.steps
@@ -85,9 +93,9 @@ def advance(
     rotor = to_fixed_tuple(plant.rotor[c], ROTOR_CONSTANTS)
     x = to_fixed_tuple(state, 12)
     sp = (spd[0], spd[1], spd[2], spd[3])
-    on, push = disturbed(c, controls), controls.pushes[c]
+    push = pushes[c]
+    on = disturbed(push)
     k, act, cmd = rotors.lag[c], rotors.acting[c], rotors.command[c]
-    law, record = control_inputs(timing, controls, kept)
     for n in range(n0, n1):
         t = n * dt
         dist = (0.0, 0.0, 0.0, 0.0)
@@ -97,7 +105,7 @@ def advance(
             xs = (x[6], x[7], x[8], x[2])
             dxs = (x[9], x[10], x[11], x[5])
             pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
-            if not control(c, t, xs, dxs, sp, pqr, rotors, law, record):
+            if not control_step(c, t, xs, dxs, sp, pqr, cmd, law, record):
                 status[c] = STATUS_LOST
                 break
         w = acting(k, act, cmd)

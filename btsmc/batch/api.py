@@ -201,11 +201,8 @@ def run_cases(
                     res = _simulate(c)
                 else:
                     finished = int(run.steps[j]) == sc.n_steps
-                    res = RunResult(
-                        scenario=sc.name,
-                        plant=sc.plant,
-                        actuation=sc.actuation,
-                        controller=sc.controller,
+                    res = RunResult.of(
+                        sc,
                         status="ok" if finished else "interrupted",
                         steps=int(run.steps[j]),
                         wall_s=share,

@@ -18,12 +18,11 @@ import numba
 import numpy as np
 
 from btsmc.batch.analytic import advance
+from btsmc.batch.control import ControlLaw, ControlRecord
 from btsmc.batch.inputs import (
     STATUS_FAILED,
     STATUS_RUNNING,
     AnalyticCases,
-    Controls,
-    Kept,
     MujocoCases,
     Outcome,
     Rotors,
@@ -73,17 +72,15 @@ class _Noise:
         return self.block
 
 
-def _timing(packed: Packed, keep: bool) -> Timing:
-    return Timing(
-        packed.dt, packed.control_dt, packed.sub, packed.log_sub, packed.ctype, bool(keep)
-    )
+def _timing(packed: Packed) -> Timing:
+    return Timing(packed.dt, packed.sub)
 
 
-def _controls(packed: Packed) -> Controls:
+def _law(packed: Packed) -> ControlLaw:
     p = packed
-    return Controls(
-        p.mix, p.env, p.model, p.gains, p.bt_params, p.bt_memory, p.integral, p.refs, p.pushes,
-        p.plan, p.acc,
+    return ControlLaw(
+        p.ctype, p.control_dt, p.refs, p.mix, p.env, p.model, p.gains, p.bt_params, p.bt_memory,
+        p.integral, p.plan,
     )  # fmt: skip
 
 
@@ -98,17 +95,25 @@ def _outcome(packed: Packed) -> Outcome:
     return Outcome(np.zeros(packed.size, dtype=np.int64), np.zeros(packed.size, dtype=np.int64))
 
 
-def _kept(packed: Packed, keep: bool) -> Kept:
+def _record(packed: Packed, keep: bool) -> ControlRecord:
+    """The metrics' accumulators and, with `keep`, room for every log_sub-th control sample."""
     n = packed.size
     samples = 0
     if keep:
         samples = math.ceil(math.ceil(packed.n_steps / packed.sub) / packed.log_sub)
-    return Kept(
+    return ControlRecord(
+        bool(keep),
+        packed.log_sub,
+        packed.acc,
         np.zeros((n, samples)),
         np.zeros((n, samples, 4)),
         np.zeros((n, samples, 4)),
         np.zeros((n, samples, 4)),
     )
+
+
+def _kept(record: ControlRecord) -> dict[str, np.ndarray]:
+    return dict(zip(KEEP_FIELDS, record[3:], strict=True))
 
 
 def run_analytic(
@@ -125,8 +130,8 @@ def run_analytic(
     state[:, 6:12] = ini[:, 0:6]
     speeds = np.repeat(packed.hover[:, None], 4, axis=1)
     plant = AnalyticCases(packed.body, packed.rotor, state, speeds)
-    timing, controls, rotors = _timing(packed, keep), _controls(packed), _rotors(packed)
-    outcome, kept = _outcome(packed), _kept(packed, keep)
+    timing, law, rotors = _timing(packed), _law(packed), _rotors(packed)
+    outcome, record = _outcome(packed), _record(packed, keep)
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
     stopped = False
@@ -141,7 +146,9 @@ def run_analytic(
             draws = noise.next_block() if noisy else noise.block
 
             def stretch(c: int, n0: int = n0, n1: int = n1, draws: np.ndarray = draws) -> None:
-                advance(c, n0, n1, timing, plant, rotors, controls, draws, kept, outcome)
+                advance(
+                    c, n0, n1, timing, plant, rotors, law, record, packed.pushes, draws, outcome
+                )
 
             running = np.flatnonzero(outcome.status == STATUS_RUNNING).tolist()
             list(pool.map(stretch, running))
@@ -149,7 +156,7 @@ def run_analytic(
                 progress(n1)
             if not (outcome.status == STATUS_RUNNING).any():
                 break
-    return BlockRun(outcome.status, outcome.steps, packed.acc, kept._asdict(), stopped)
+    return BlockRun(outcome.status, outcome.steps, packed.acc, _kept(record), stopped)
 
 
 def run_mujoco(
@@ -211,8 +218,8 @@ def run_mujoco(
         rd[i, R_PSI] = ini.psi  # the unwrap's previous psi
     batch.forward()
     plant = MujocoCases(lay, drag, qpos, qvel, ctrl, qfrc, batch.warning, rd)
-    timing, controls, rotors = _timing(packed, keep), _controls(packed), _rotors(packed)
-    outcome, kept = _outcome(packed), _kept(packed, keep)
+    timing, law, rotors = _timing(packed), _law(packed), _rotors(packed)
+    outcome, record = _outcome(packed), _record(packed, keep)
     status = outcome.status
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
@@ -223,7 +230,9 @@ def run_mujoco(
 
     def call(k: int, check: bool, setup: bool) -> int:
         row = k % BLOCK_STEPS if noisy else 0
-        return between(k, check, setup, timing, plant, rotors, controls, draws, row, kept, outcome)
+        return between(
+            k, check, setup, timing, plant, rotors, law, record, packed.pushes, draws, row, outcome
+        )
 
     for k in range(packed.n_steps):
         if k % BLOCK_STEPS == 0:
@@ -248,4 +257,4 @@ def run_mujoco(
         call(packed.n_steps, True, False)
         if progress is not None:
             progress(packed.n_steps)
-    return BlockRun(status, outcome.steps, packed.acc, kept._asdict(), stopped)
+    return BlockRun(status, outcome.steps, packed.acc, _kept(record), stopped)

@@ -21,6 +21,7 @@ from btsmc.controllers.pid import MEMORY_COLS, pid_law, pid_unwind
 from btsmc.controllers.smc import smc_law
 from btsmc.envelope import ENV_COLS, inside
 from btsmc.mixer import MIX_COLS, channel_given_up, mix, realised_u
+from btsmc.state import Vec3, Vec4
 
 CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
 
@@ -92,12 +93,12 @@ def command(
     c: int,
     t: float,
     s: tuple[float, float, float, float, float, float, float, float, float],
-    speeds: tuple[float, float, float, float],
-    xd: tuple[float, float, float, float],
-    dxd: tuple[float, float, float, float],
-    ddxd: tuple[float, float, float, float],
+    speeds: Vec4,
+    xd: Vec4,
+    dxd: Vec4,
+    ddxd: Vec4,
     wsq: np.ndarray,
-) -> tuple[tuple[float, float, float, float], bool]:
+) -> tuple[Vec4, bool]:
     """One control step of case `c`: the controller's u, the mixer's w_i^2 into `wsq`, and the
     anti-windup when the mixer gave something up; returns (u, any rotor saturated).
 
@@ -136,10 +137,10 @@ def command(
 def control_step(
     c: int,
     t: float,
-    xs: tuple[float, float, float, float],
-    dxs: tuple[float, float, float, float],
-    sp: tuple[float, float, float, float],
-    pqr: tuple[float, float, float],
+    xs: Vec4,
+    dxs: Vec4,
+    sp: Vec4,
+    pqr: Vec3,
     wsq: np.ndarray,
     law: ControlLaw,
     record: ControlRecord,

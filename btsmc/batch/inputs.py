@@ -15,46 +15,12 @@ STATUS_RUNNING, STATUS_FAILED, STATUS_LOST = 0, 1, 2
 
 
 class Timing(NamedTuple):
-    """The block's clock and what its cases share.
-
-    dt: the physics step [s]; control_dt: the control period [s]; sub: physics steps per
-    control step; log_sub: control steps per kept sample; ctype: the controller
-    (btsmc/batch/control.py CTRL_*); keep: whether the kept samples are written.
-    """
+    """The block's clock: dt, the physics step [s]; sub, physics steps per control step. What
+    the control step takes (the controller, its rows, the metrics and the kept samples) is
+    btsmc/batch/control.py's ControlLaw and ControlRecord."""
 
     dt: float
-    control_dt: float
     sub: int
-    log_sub: int
-    ctype: int
-    keep: bool
-
-
-class Controls(NamedTuple):
-    """The control side's per-case arrays, handed to btsmc/batch/control.py `control_step` as
-    they are (btsmc/batch/pack.py builds them; btsmc/batch/laws.py and control.py name the
-    columns).
-
-    mix: (cases, MIX_COLS) the mixer's constants; env: (cases, ENV_COLS) the flight envelope's
-    bounds; model: (cases, MODEL_COLS) Eq. 13's coefficients; gains: (cases, GAIN_COLS) PID's or
-    SMC's gains; bt_params: (cases, 4, P) BTSMC's constants; bt_memory: (cases, M) BTSMC's
-    state, in place; integral: (cases, PID_COLS) PID's integrals, in place; refs: (cases, 4,
-    REF_COLS) the references; pushes: (cases, pushes, PUSH_COLS) the disturbances; plan:
-    (cases, 4, STEP_COLS) the step responses' metric plan; acc: (cases, METRIC_COLS) the metrics'
-    accumulators, in place.
-    """
-
-    mix: np.ndarray
-    env: np.ndarray
-    model: np.ndarray
-    gains: np.ndarray
-    bt_params: np.ndarray
-    bt_memory: np.ndarray
-    integral: np.ndarray
-    refs: np.ndarray
-    pushes: np.ndarray
-    plan: np.ndarray
-    acc: np.ndarray
 
 
 class Rotors(NamedTuple):
@@ -68,19 +34,6 @@ class Rotors(NamedTuple):
     lag: np.ndarray
     acting: np.ndarray
     command: np.ndarray
-
-
-class Kept(NamedTuple):
-    """The kept samples, every log_sub-th control step, written when Timing.keep.
-
-    t: (cases, samples) [s]; x, ref: (cases, samples, 4) the state and the reference of (phi,
-    theta, psi [rad], z [m]); u: (cases, samples, 4) the controller's (u1..u4).
-    """
-
-    t: np.ndarray
-    x: np.ndarray
-    ref: np.ndarray
-    u: np.ndarray
 
 
 class Outcome(NamedTuple):

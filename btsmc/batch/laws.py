@@ -52,6 +52,7 @@ from btsmc.signals import (
     sine_at,
     step_at,
 )
+from btsmc.state import Vec3, Vec4
 
 LAWS = (
     constant_at,
@@ -100,7 +101,7 @@ __all__ = [
 
 
 @njit(cache=True)
-def reference(ref: np.ndarray, t: float) -> tuple[float, float, float]:
+def reference(ref: np.ndarray, t: float) -> Vec3:
     """(value, rate, acceleration) of one channel's reference at t [s]; `ref` is its REF_COLS
     row (btsmc/signals.py `Signal.row`)."""
     kind = ref[0]
@@ -128,9 +129,9 @@ def metrics_add(
     acc: np.ndarray,
     plan: np.ndarray,
     t: float,
-    x: tuple[float, float, float, float],
-    r: tuple[float, float, float, float],
-    u: tuple[float, float, float, float],
+    x: Vec4,
+    r: Vec4,
+    u: Vec4,
     saturated: bool,
 ) -> None:
     """btsmc/metrics.py's `accumulate`: one control sample into the (METRIC_COLS,) row `acc`,

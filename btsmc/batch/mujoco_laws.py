@@ -3,7 +3,7 @@
 `between` reads each running case's state from the batch's live qpos/qvel rows as
 btsmc/plants/mujoco_plant.py `_read` does (btsmc/rotations.py `euler_state`: Euler angles from
 the quaternion, psi unwrapped, Euler rates from the body rates), checks its health, and, for the
-next physics step n, runs btsmc/batch/step.py's disturbance, control step and rotor lag, then
+next physics step n, runs the disturbance (btsmc/batch/step.py), the control step (btsmc/batch/control.py) and the rotor lag, then
 writes the rotor and spin-servo controls and the drag and disturbance forces with
 btsmc/plants/mujoco_io.py `write_inputs`, the very source MujocoPlant.step runs.
 
@@ -17,19 +17,18 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from btsmc.batch.control import ControlLaw, ControlRecord, control_step
 from btsmc.batch.inputs import (
     STATUS_FAILED,
     STATUS_LOST,
     STATUS_RUNNING,
-    Controls,
-    Kept,
     MujocoCases,
     Outcome,
     Rotors,
     Timing,
 )
 from btsmc.batch.laws import healthy
-from btsmc.batch.step import acting, control, control_inputs, disturbed, pushed
+from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.mujoco_io import write_inputs
 from btsmc.rotations import euler_state
 
@@ -68,10 +67,11 @@ def between(
     timing: Timing,
     plant: MujocoCases,
     rotors: Rotors,
-    controls: Controls,
+    law: ControlLaw,
+    record: ControlRecord,
+    pushes: np.ndarray,
     draws: np.ndarray,
     draw_row: int,
-    kept: Kept,
     outcome: Outcome,
 ) -> int:
     """Read the state (after step n - 1 when `check`: a MuJoCo warning or a failed health
@@ -84,10 +84,11 @@ def between(
     plant: the batch's rows and the model's layout (inputs.MujocoCases), ctrl, qfrc and the
         read state in place.
     rotors: the lag, acting and commanded w_i^2 (inputs.Rotors), in place.
-    controls: the control side's arrays (inputs.Controls), memory in place.
+    law: the controller, its constants and memory rows (control.ControlLaw), memory in place.
+    record: the metrics' accumulators and the kept samples (control.ControlRecord), in place.
+    pushes: (cases, pushes, PUSH_COLS) the disturbances (btsmc/signals.py push rows).
     draws: (cases, rows, noise pushes) float64 standard normal draws; draws[:, draw_row] are
         step n's.
-    kept: (inputs.Kept) written at every log_sub-th control sample when timing.keep.
     outcome: status and steps done per case (inputs.Outcome), in place.
     Returns how many cases are still running.
     """
@@ -97,7 +98,6 @@ def between(
     spin = (lay[6], lay[7], lay[8], lay[9])
     warning = plant.warning
     running = 0
-    law, record = control_inputs(timing, controls, kept)
     for c in range(plant.qpos.shape[0]):
         if status[c] != STATUS_RUNNING:
             continue
@@ -116,13 +116,13 @@ def between(
         if not setup:
             continue
         t = n * timing.dt
-        dist = pushed(disturbed(c, controls), controls.pushes[c], draws[c, draw_row], t)
+        dist = pushed(disturbed(pushes[c]), pushes[c], draws[c, draw_row], t)
         pqr = (r[R_P], r[R_Q], r[R_R])
         if n % timing.sub == 0:
             xs = (r[R_PHI], r[R_THETA], r[R_PSI], r[R_Z])
             dxs = (r[R_DPHI], r[R_DTHETA], r[R_DPSI], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
-            if not control(c, t, xs, dxs, sp, pqr, rotors, law, record):
+            if not control_step(c, t, xs, dxs, sp, pqr, rotors.command[c], law, record):
                 status[c] = STATUS_LOST
                 running -= 1
                 continue

@@ -54,6 +54,8 @@ import math
 import numpy as np
 from numba import njit
 
+from btsmc.state import Vec4
+
 DIAGNOSTICS_PER_CHANNEL = (
     "surface",  # s, Eq. 18
     "zeta",  # zeta, Eq. 20
@@ -207,15 +209,15 @@ def rbf_estimate_and_adapt(
 @njit(cache=True)
 def btsmc_law(
     t: float,
-    x: tuple[float, float, float, float],
-    dx: tuple[float, float, float, float],
-    xd: tuple[float, float, float, float],
-    dxd: tuple[float, float, float, float],
-    ddxd: tuple[float, float, float, float],
-    gains: tuple[float, float, float, float],
+    x: Vec4,
+    dx: Vec4,
+    xd: Vec4,
+    dxd: Vec4,
+    ddxd: Vec4,
+    gains: Vec4,
     params: np.ndarray,
     memory: np.ndarray,
-) -> tuple[float, float, float, float]:
+) -> Vec4:
     """(u1, u2, u3, u4) at time t [s], updating `memory` (states and diagnostics) in place.
 
     x, dx: (phi, theta, psi, z) and their rates; xd, dxd, ddxd: the references and their first
@@ -311,8 +313,8 @@ def btsmc_law(
 @njit(cache=True)
 def btsmc_unwind(
     t: float,
-    given_up: tuple[float, float, float, float],
-    gains: tuple[float, float, float, float],
+    given_up: Vec4,
+    gains: Vec4,
     params: np.ndarray,
     memory: np.ndarray,
 ) -> None:
