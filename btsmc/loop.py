@@ -33,6 +33,8 @@ from btsmc.metrics import RunMetrics
 from btsmc.mixer import Mixer, MixerOutput
 from btsmc.plants import make_plant
 from btsmc.plants.base import Plant
+from btsmc.position.metrics import new_position_accumulator, position_accumulate, position_result
+from btsmc.position.outer import PositionLoop, position_loop
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
 from btsmc.signals import DisturbanceSet, ReferenceSet
@@ -171,6 +173,8 @@ class Rig:
     references: ReferenceSet
     disturbances: DisturbanceSet
     envelope: Envelope = field(default_factory=Envelope)
+    position: PositionLoop | None = None
+    """the position loop that sets the inner references (references.position), or None"""
 
     @property
     def vehicle(self) -> Vehicle:
@@ -234,6 +238,7 @@ def build(
         scenario.references(),
         scenario.disturbances(),
         Envelope(scenario.limits),
+        position_loop(scenario, controller_vehicle if controller_vehicle is not None else vehicle),
     )
 
 
@@ -297,6 +302,8 @@ def run(
     started: list[Recorder] = []
     status, message, exit_code = "ok", "", 0
     steps = 0
+    position_acc: list[float] | None = None
+    position_acc_add = position_accumulate
     try:
         for rec in recorders:
             rec.start(info)
@@ -342,6 +349,10 @@ def run(
         # run that never saturates never makes the call); the envelope every control step
         realised = controller.realised if controller is not None else None
         outside = rig.envelope.check
+        outer = rig.position  # None: the references as they are, the old path exactly
+        if outer is not None:
+            outer.reset()
+            position_acc = new_position_accumulator()
         for chunk0 in range(0, n_steps, CHUNK_STEPS):
             if should_stop is not None and should_stop():
                 raise RunStopped
@@ -352,7 +363,11 @@ def run(
                 if disturbed:
                     dist = disturbances(t)
                 if n % sub == 0:
-                    ref = references(t)
+                    if outer is None:
+                        ref = references(t)
+                    else:  # the position loop sets phi, theta and z (docs/trajectories.md)
+                        ref = outer(t, state)
+                        position_acc_add(position_acc, state.position, outer.point)
                     if recorded is None:
                         try:  # (no cost in Python 3.11+ until something raises)
                             u = controller(t, state, ref)  # type: ignore[misc]
@@ -414,7 +429,10 @@ def run(
         raise
     finally:
         wall = time.perf_counter() - wall0
-        summary = RunSummary(status, steps, wall, metrics.result(), message, exit_code)
+        result = metrics.result()
+        if rig.position is not None and position_acc is not None:
+            result.update(position_result(position_acc))
+        summary = RunSummary(status, steps, wall, result, message, exit_code)
         for rec in started:
             rec.close(summary)
     return RunResult.of(

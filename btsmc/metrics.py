@@ -55,7 +55,7 @@ def step_references(scenario: Any) -> dict[int, tuple[float, float, float]]:
     refs = scenario.spec.references
     out = {}
     for i, c in enumerate(CHANNELS):
-        spec = getattr(refs, c)
+        spec = getattr(refs, c, None)  # None: set by the position loop
         if getattr(spec, "type", None) == "step":
             out[i] = (float(spec.from_), float(spec.value), float(spec.start))
     return out

@@ -21,7 +21,8 @@ from btsmc.envelope import LimitsSpec
 from btsmc.plants.base import InitialState
 from btsmc.scenario.paths import delete_path, set_path
 from btsmc.scenario.spec import PulseDist, ScenarioSpec, SineDist, StepDist
-from btsmc.signals import DisturbanceSet, Push, ReferenceSet
+from btsmc.signals import Constant, DisturbanceSet, Push, ReferenceSet
+from btsmc.trajectories.spec import Path as PositionPath
 from btsmc.vehicle import DEFAULT_MODEL, PROJECT_ROOT
 
 
@@ -208,7 +209,22 @@ class Scenario:
     def references(self) -> ReferenceSet:
         """The four reference signals, phi, theta, psi [rad] and z [m] (`references`)."""
         refs = self.spec.references
-        return ReferenceSet({c: getattr(refs, c).signal() for c in CHANNELS})
+        return ReferenceSet(
+            {
+                # a channel the position loop sets (references.position): 0 until it does
+                c: getattr(refs, c).signal() if hasattr(refs, c) else Constant(0.0)
+                for c in CHANNELS
+            }
+        )
+
+    @property
+    def position_path(self) -> PositionPath | None:
+        """The position path (`references.position`), or None: no position loop. Planned once
+        (a waypoint path's minimum-snap solve), when the scenario loads."""
+        if not hasattr(self, "_position_path"):
+            position = getattr(self.spec.references, "position", None)
+            self._position_path = None if position is None else position.path()
+        return self._position_path
 
     def disturbances(self) -> DisturbanceSet:
         """The summed disturbances (`disturbances`): torques [N m] and the z force [N]."""

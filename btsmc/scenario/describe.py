@@ -38,6 +38,12 @@ def describe_error(err: dict[str, Any], data: Any) -> tuple[list[str | int], str
     kind = err["type"]
     ctx = err.get("ctx") or {}
     value = err.get("input")
+    if kind == "union_tag_invalid" and path[:2] == ["references", "position"]:
+        from btsmc.trajectories.spec import PATH_TYPES
+
+        return [*path, "type"], (
+            f"unknown path type {ctx.get('tag')!r} (expected one of: {', '.join(PATH_TYPES)})"
+        )
     if kind == "union_tag_invalid":
         expected = REFERENCE_TYPES if "references" in path else DISTURBANCE_TYPES
         what = "reference" if "references" in path else "disturbance"

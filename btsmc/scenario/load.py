@@ -15,6 +15,7 @@ from enum import Enum
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from pydantic import ValidationError
 
 from btsmc.controllers.params import ControllerParams
@@ -29,6 +30,7 @@ from btsmc.scenario.describe import (
     model_keys,
     type_name,
 )
+from btsmc.scenario.position import OUTER_CHANNELS, PositionScenarioSpec, flies_a_path
 from btsmc.scenario.spec import ConstantRef, RampRef, ScenarioSpec, SineRef, StepRef
 from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
 
@@ -89,10 +91,14 @@ def scenario_from_document(doc: YamlDocument, file: str, path: Path | None, text
     data = doc.data
     if not isinstance(data, dict):
         raise ScenarioError(file, f"a scenario must be a mapping of keys, not {type_name(data)}", 1)
+    spec_cls: type[ScenarioSpec] = ScenarioSpec
+    if flies_a_path(data):  # references.position: its own format (btsmc/position/spec.py)
+        _check_path_channels(file, doc, data)
+        spec_cls = PositionScenarioSpec
     try:
-        spec = ScenarioSpec.model_validate(data)
+        spec = spec_cls.model_validate(data)
     except ValidationError as exc:
-        _raise_validation(file, doc, exc)
+        _raise_validation(file, doc, exc, model=spec_cls)
     _check_registered(file, doc, "plant", spec.plant, PLANTS.names())
     # the controller and its own parameters
     from btsmc.controllers import resolve_controller
@@ -111,6 +117,7 @@ def scenario_from_document(doc: YamlDocument, file: str, path: Path | None, text
     _check_angles(file, doc, spec)
     scenario = Scenario(spec, path, text, params, data)
     _check_model(file, doc, scenario)
+    _check_path(file, doc, scenario)
     if spec.controller.type not in CONTROLLERS:  # a user controller: its first call, once
         from btsmc.controllers.discovery import probe
 
@@ -175,6 +182,48 @@ def log_dir_problem(path: Path) -> str | None:
 Scenario.from_document = staticmethod(scenario_from_document)  # what Scenario.derive validates with
 
 
+def _check_path_channels(file: str, doc: YamlDocument, data: dict) -> None:
+    """A file with `references.position` gives no phi, theta or z reference (the position loop
+    sets them): bad input, naming the first one given."""
+    refs = data.get("references")
+    if not isinstance(refs, dict):
+        return
+    for c in OUTER_CHANNELS:
+        if c in refs:
+            field = ("references", c)
+            raise ScenarioError(
+                file,
+                "not allowed with references.position (the position loop sets phi, theta "
+                "and z; give only psi beside the path)",
+                doc.line_of(field),
+                dotted(list(field)),
+            )
+
+
+def _check_path(file: str, doc: YamlDocument, scenario: Scenario) -> None:
+    """The position path is planned when the file loads: a planner that fails, or a path that is
+    not finite, is bad input."""
+    if not flies_a_path(doc.data):
+        return
+    field = ("references", "position")
+    try:
+        path = scenario.position_path
+        finite = path is not None and bool(np.isfinite(path.row).all())
+        finite = finite and bool(np.isfinite(path.coeffs).all())  # type: ignore[union-attr]
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ScenarioError(
+            file, f"the path cannot be planned: {message}", doc.line_of(field), dotted(list(field))
+        ) from None
+    if not finite:
+        raise ScenarioError(
+            file,
+            "the path is not finite (its numbers are too large)",
+            doc.line_of(field),
+            dotted(list(field)),
+        )
+
+
 def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
     def fail(field: tuple, message: str) -> None:
         raise ScenarioError(file, message, doc.line_of(field), dotted(list(field)))
@@ -214,6 +263,16 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
             ("log", "rate"),
             f"{spec.log.rate} Hz is faster than the control rate {control_rate:g} Hz",
         )
+    outer = getattr(spec, "position_controller", None)
+    if (
+        outer is not None
+        and outer.rate is not None
+        and outer.rate > control_rate * (1 + TIME_TOLERANCE)
+    ):
+        fail(
+            ("position_controller", "rate"),
+            f"{outer.rate} Hz is faster than the control rate {control_rate:g} Hz",
+        )
     for i, d in enumerate(spec.disturbances):
         if d.start >= spec.duration:
             fail(
@@ -230,7 +289,7 @@ def _angles(spec: ScenarioSpec) -> list[tuple[tuple, float]]:
     the initial angles."""
     out: list[tuple[tuple, float]] = []
     for c in ("phi", "theta", "psi"):
-        ref = getattr(spec.references, c)
+        ref = getattr(spec.references, c, None)  # None: set by the position loop
         at = ("references", c)
         if isinstance(ref, StepRef):
             out += [((*at, "value"), abs(ref.value)), ((*at, "from"), abs(ref.from_))]

@@ -270,3 +270,12 @@ typo_optional_key.yaml:
 typo_disturbance_key.yaml:
   field: disturbances[0].magnitud
   message: "'magnitud' (line 14) is not a key; did you mean 'magnitude', which is missing?"
+position_with_phi.yaml:
+  field: references.phi
+  message: not allowed with references.position
+position_unknown_path.yaml:
+  field: references.position.type
+  message: unknown path type 'spiral'
+position_times_not_increasing.yaml:
+  field: references.position
+  message: times must increase

@@ -1,0 +1,61 @@
+"""Position metrics, accumulated as the run goes, only for a run with a position path
+(docs/metrics.md#position):
+
+  position_rmse         sqrt(mean(e^2)) per axis x, y, z, e = p - p_r [m], and `path`: the
+                        distance |p - p_r| to the reference point [m]
+  position_max_error    max |e| per axis, and the largest distance [m]
+  position_final_error  |e| at the last sample per axis, and the last distance [m]
+
+over every control sample of the run, like the channel metrics (btsmc/metrics.py).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import MutableSequence, Sequence
+from typing import Any
+
+from numba.extending import register_jitable
+
+POSITION_METRIC_NAMES = ("position_rmse", "position_max_error", "position_final_error")
+AXES = ("x", "y", "z", "path")
+# the accumulator row: per axis (x, y, z, path) the sum of e^2, the max |e|, the last |e|; count
+PM_SUM_SQ, PM_MAX, PM_LAST, PM_COUNT = 0, 4, 8, 12
+POSITION_METRIC_COLS = 13
+
+
+def new_position_accumulator() -> list[float]:
+    return [0.0] * POSITION_METRIC_COLS
+
+
+@register_jitable
+def position_accumulate(
+    acc: MutableSequence[float], p: Sequence[float], r: Sequence[float]
+) -> None:
+    """Add one sample: the position p and the reference point r [m] (x, y, z)."""
+    ex, ey, ez = abs(p[0] - r[0]), abs(p[1] - r[1]), abs(p[2] - r[2])
+    d = math.sqrt(ex * ex + ey * ey + ez * ez)
+    acc[0] += ex * ex
+    acc[1] += ey * ey
+    acc[2] += ez * ez
+    acc[3] += d * d
+    if ex > acc[4]:
+        acc[4] = ex
+    if ey > acc[5]:
+        acc[5] = ey
+    if ez > acc[6]:
+        acc[6] = ez
+    if d > acc[7]:
+        acc[7] = d
+    acc[8], acc[9], acc[10], acc[11] = ex, ey, ez, d
+    acc[12] += 1.0
+
+
+def position_result(acc: Sequence[float]) -> dict[str, dict[str, Any]]:
+    """The POSITION_METRIC_NAMES of an accumulator row, per axis x, y, z and `path`."""
+    n = max(acc[PM_COUNT], 1.0)
+    return {
+        "position_rmse": {a: math.sqrt(acc[PM_SUM_SQ + i] / n) for i, a in enumerate(AXES)},
+        "position_max_error": {a: float(acc[PM_MAX + i]) for i, a in enumerate(AXES)},
+        "position_final_error": {a: float(acc[PM_LAST + i]) for i, a in enumerate(AXES)},
+    }
