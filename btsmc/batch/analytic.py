@@ -9,8 +9,9 @@ RK4 step with the command held, and the health check. A case that fails the chec
 the envelope stops there with its status set (the caller re-runs it per case for the exact
 message). The RK4 step is btsmc/plants/eq12.py's `eq12_step` of `eq12_rates`, the very source
 AnalyticPlant runs, with its default options (the paper's gyroscopic sign and friction, Euler
-rates as body rates), without the x and y rows: they feed no other row, and nothing the batch
-reports reads them, so x, y and their rates stay 0 (eq12_rates' `horizontal`).
+rates as body rates), without the x and y rows unless a position loop reads them
+(references.position): they feed no other row, and nothing else the batch reports reads them, so
+x, y and their rates stay 0 then (eq12_rates' `horizontal`).
 """
 
 from __future__ import annotations
@@ -96,6 +97,7 @@ def advance(
     push = pushes[c]
     on = disturbed(push)
     k, act, cmd = rotors.lag[c], rotors.acting[c], rotors.command[c]
+    horizontal = law.outer[c] != 0.0  # x and y integrated only where a position loop reads them
     for n in range(n0, n1):
         t = n * dt
         dist = (0.0, 0.0, 0.0, 0.0)
@@ -105,12 +107,15 @@ def advance(
             xs = (x[6], x[7], x[8], x[2])
             dxs = (x[9], x[10], x[11], x[5])
             pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
-            if not control_step(c, t, xs, dxs, sp, pqr, cmd, law, record):
+            pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
+            if not control_step(c, t, xs, dxs, sp, pqr, cmd, law, record, pos, vel):
                 status[c] = STATUS_LOST
                 break
         w = acting(k, act, cmd)
         torque = (dist[0], dist[1], dist[2])
-        x, sp = eq12_step(eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER, False)
+        x, sp = eq12_step(
+            eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER, horizontal
+        )
         steps[c] = n + 1
         if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
             status[c] = STATUS_FAILED

@@ -206,7 +206,9 @@ def run_cases(
                         status="ok" if finished else "interrupted",
                         steps=int(run.steps[j]),
                         wall_s=share,
-                        metrics=metrics_of(sc, run.acc[j]),
+                        metrics=metrics_of(
+                            sc, run.acc[j], None if run.pos_acc is None else run.pos_acc[j]
+                        ),
                         message="" if finished else "stopped by a signal",
                         exit_code=0 if finished else 130,
                     )

@@ -49,6 +49,8 @@ class BlockRun:
     acc: np.ndarray
     kept: dict[str, np.ndarray]
     stopped: bool = False
+    pos_acc: np.ndarray | None = None
+    """the position metrics' accumulator rows (btsmc/position/metrics.py)"""
 
 
 class _Noise:
@@ -77,10 +79,11 @@ def _timing(packed: Packed) -> Timing:
 
 
 def _law(packed: Packed) -> ControlLaw:
-    p = packed
+    p, o = packed, packed.outer
     return ControlLaw(
         p.ctype, p.control_dt, p.refs, p.mix, p.env, p.model, p.gains, p.bt_params, p.bt_memory,
-        p.integral, p.plan,
+        p.integral, p.plan, o.on, o.paths, o.coeffs, o.gains, o.vehicle, o.memory, o.held, o.sub,
+        o.dt,
     )  # fmt: skip
 
 
@@ -109,11 +112,12 @@ def _record(packed: Packed, keep: bool) -> ControlRecord:
         np.zeros((n, samples, 4)),
         np.zeros((n, samples, 4)),
         np.zeros((n, samples, 4)),
+        packed.outer.acc,
     )
 
 
 def _kept(record: ControlRecord) -> dict[str, np.ndarray]:
-    return dict(zip(KEEP_FIELDS, record[3:], strict=True))
+    return dict(zip(KEEP_FIELDS, record[3:7], strict=True))
 
 
 def run_analytic(
@@ -156,7 +160,9 @@ def run_analytic(
                 progress(n1)
             if not (outcome.status == STATUS_RUNNING).any():
                 break
-    return BlockRun(outcome.status, outcome.steps, packed.acc, _kept(record), stopped)
+    return BlockRun(
+        outcome.status, outcome.steps, packed.acc, _kept(record), stopped, packed.outer.acc
+    )
 
 
 def run_mujoco(
@@ -257,4 +263,4 @@ def run_mujoco(
         call(packed.n_steps, True, False)
         if progress is not None:
             progress(packed.n_steps)
-    return BlockRun(status, outcome.steps, packed.acc, _kept(record), stopped)
+    return BlockRun(status, outcome.steps, packed.acc, _kept(record), stopped, packed.outer.acc)

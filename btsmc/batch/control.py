@@ -21,7 +21,10 @@ from btsmc.controllers.pid import MEMORY_COLS, pid_law, pid_unwind
 from btsmc.controllers.smc import smc_law
 from btsmc.envelope import ENV_COLS, inside
 from btsmc.mixer import MIX_COLS, channel_given_up, mix, realised_u
+from btsmc.position.law import inner_reference, position_law
+from btsmc.position.metrics import position_accumulate
 from btsmc.state import Vec3, Vec4
+from btsmc.trajectories.paths import path_at
 
 CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
 
@@ -66,6 +69,24 @@ class ControlLaw(NamedTuple):
     """(cases, PID_COLS) PID's integrals and last steps, or SMC's diagnostics, in place"""
     plan: np.ndarray
     """(cases, 4, STEP_COLS) the metrics' step plan (btsmc/metrics.py `step_plan`, padded)"""
+    outer: np.ndarray
+    """(cases,) 1.0 where a position loop sets phi, theta and z (references.position), else 0.0"""
+    paths: np.ndarray
+    """(cases, PATH_COLS) the position paths (btsmc/trajectories/paths.py `path_row`)"""
+    path_coeffs: np.ndarray
+    """(cases, segments, 3, POLY_COEFFS) their waypoint polynomials (zeros: none)"""
+    pos_gains: np.ndarray
+    """(cases, position GAIN_COLS) the position loop's gains (btsmc/position/law.py)"""
+    pos_vehicle: np.ndarray
+    """(cases, VEHICLE_COLS) the position loop's vehicle row (btsmc/position/outer.py)"""
+    pos_memory: np.ndarray
+    """(cases, position MEMORY_COLS) its integrals, in place"""
+    pos_held: np.ndarray
+    """(cases, 6) its last output (phi_d, theta_d, their rates and accelerations), in place"""
+    pos_sub: np.ndarray
+    """(cases,) int64 control steps per position-loop step"""
+    pos_dt: np.ndarray
+    """(cases,) the position loop's period [s]"""
 
 
 class ControlRecord(NamedTuple):
@@ -85,6 +106,9 @@ class ControlRecord(NamedTuple):
     """(cases, samples, 4) the references, same order and units"""
     kept_u: np.ndarray
     """(cases, samples, 4) the commanded u1..u4 [N, N, N, N m or rad^2/s^2]"""
+    pos_acc: np.ndarray
+    """(cases, POSITION_METRIC_COLS) the position metrics' accumulators
+    (btsmc/position/metrics.py `position_accumulate`), in place"""
 
 
 @njit(cache=True)
@@ -144,6 +168,8 @@ def control_step(
     wsq: np.ndarray,
     law: ControlLaw,
     record: ControlRecord,
+    pos: Vec3,
+    vel: Vec3,
 ) -> bool:
     """One control step of case `c` at time t [s], for both plants' kernels, in the loop's order
     (btsmc/loop.py): the references, the command (controller, mixer into `wsq`, anti-windup),
@@ -151,19 +177,35 @@ def control_step(
 
     xs: (phi, theta, psi [rad], z [m]); dxs: their rates [rad/s, m/s]; sp: the rotor speeds
     w_i [rad/s]; pqr: the body rates [rad/s]; wsq: (4,) out, the commanded w_i^2
-    [rad^2/s^2]; law: the block's ControlLaw; record: the block's ControlRecord (written)."""
+    [rad^2/s^2]; law: the block's ControlLaw; record: the block's ControlRecord (written);
+    pos, vel: the position [m] and velocity [m/s] (world x, y, z), which only a position loop
+    reads (btsmc/position/outer.py's PositionLoop, step for step)."""
     refs = law.refs
-    r0 = reference(refs[c, 0], t)
-    r1 = reference(refs[c, 1], t)
-    r2 = reference(refs[c, 2], t)
-    r3 = reference(refs[c, 3], t)
-    xd = (r0[0], r1[0], r2[0], r3[0])
-    dxd = (r0[1], r1[1], r2[1], r3[1])
-    ddxd = (r0[2], r1[2], r2[2], r3[2])
-    s = (t, xs[0], xs[1], xs[2], dxs[0], dxs[1], dxs[2], xs[3], dxs[3])
-    u, sat = command(law, c, t, s, sp, xd, dxd, ddxd, wsq)
     acc = record.acc[c]
     k = int(acc[M_COUNT])
+    if law.outer[c] != 0.0:  # the position loop sets phi, theta and z (docs/trajectories.md)
+        p = path_at(law.paths[c], law.path_coeffs[c], t)
+        r2 = reference(refs[c, 2], t)
+        held = law.pos_held[c]
+        if k % law.pos_sub[c] == 0:
+            out = position_law(
+                law.pos_gains[c], law.pos_vehicle[c], law.pos_memory[c], law.pos_dt[c], pos,
+                vel, p, r2[0], r2[1], r2[2],
+            )  # fmt: skip
+            for i in range(6):
+                held[i] = out[i]
+        xd, dxd, ddxd = inner_reference(held, p, r2)
+        position_accumulate(record.pos_acc[c], pos, (p[0], p[1], p[2]))
+    else:
+        r0 = reference(refs[c, 0], t)
+        r1 = reference(refs[c, 1], t)
+        r2 = reference(refs[c, 2], t)
+        r3 = reference(refs[c, 3], t)
+        xd = (r0[0], r1[0], r2[0], r3[0])
+        dxd = (r0[1], r1[1], r2[1], r3[1])
+        ddxd = (r0[2], r1[2], r2[2], r3[2])
+    s = (t, xs[0], xs[1], xs[2], dxs[0], dxs[1], dxs[2], xs[3], dxs[3])
+    u, sat = command(law, c, t, s, sp, xd, dxd, ddxd, wsq)
     metrics_add(acc, law.plan[c], t, xs, xd, u, sat)
     if record.keep and k % record.log_sub == 0:
         j = k // record.log_sub

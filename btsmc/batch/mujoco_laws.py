@@ -36,7 +36,8 @@ from btsmc.rotations import euler_state
 R_PHI, R_THETA, R_PSI, R_DPHI, R_DTHETA, R_DPSI, R_Z, R_DZ = range(8)
 R_VX, R_VY, R_VZ, R_P, R_Q, R_R = range(8, 14)
 R_SPEED = 14  # 4 rotor speeds [rad/s]
-READ_COLS = 18
+R_X, R_Y = 18, 19  # the horizontal position [m]
+READ_COLS = 20
 
 # the model's layout: layout[:] = qpos0, dof0, spin dofs (4), spin directions (4)
 LAYOUT_COLS = 10
@@ -53,6 +54,7 @@ def read_state(qpos: np.ndarray, qvel: np.ndarray, lay: np.ndarray, rd: np.ndarr
     for i in range(6):
         rd[R_PHI + i] = att[i]
     rd[R_Z], rd[R_DZ] = qpos[q0 + 2], qvel[v0 + 2]
+    rd[R_X], rd[R_Y] = qpos[q0], qpos[q0 + 1]
     rd[R_VX], rd[R_VY], rd[R_VZ] = qvel[v0], qvel[v0 + 1], qvel[v0 + 2]
     rd[R_P], rd[R_Q], rd[R_R] = p, q, r
     for i in range(4):
@@ -122,7 +124,10 @@ def between(
             xs = (r[R_PHI], r[R_THETA], r[R_PSI], r[R_Z])
             dxs = (r[R_DPHI], r[R_DTHETA], r[R_DPSI], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
-            if not control_step(c, t, xs, dxs, sp, pqr, rotors.command[c], law, record):
+            pos = (r[R_X], r[R_Y], r[R_Z])
+            vel = (r[R_VX], r[R_VY], r[R_VZ])
+            cmd = rotors.command[c]
+            if not control_step(c, t, xs, dxs, sp, pqr, cmd, law, record, pos, vel):
                 status[c] = STATUS_LOST
                 running -= 1
                 continue

@@ -25,8 +25,12 @@ from btsmc.envelope import Envelope
 from btsmc.metrics import RunMetrics, new_accumulator, step_plan
 from btsmc.mixer import Mixer
 from btsmc.plants.eq12 import body_constants, rotor_constants
+from btsmc.position.law import GAIN_COLS, MEMORY_COLS, VEHICLE_COLS
+from btsmc.position.metrics import new_position_accumulator, position_result
+from btsmc.position.outer import position_loop, vehicle_row
 from btsmc.scenario import Scenario
 from btsmc.signals import P_KIND, PUSH_NOISE, PUSH_NONE
+from btsmc.trajectories.paths import PATH_COLS, POLY_COEFFS
 from btsmc.vehicle import Vehicle, motor_lag_factor
 
 CONTROLLER_CODES = {"pid": 0, "smc": 1, "btsmc": 2}
@@ -102,10 +106,59 @@ class Packed:
     """(cases, 8): phi, theta, psi, their rates, z, z_rate at the start"""
     hover: np.ndarray
     """(cases,) the rotor speed that holds each vehicle's weight [rad/s]"""
+    outer: Outer
+    """the position loops (references.position; rows of zeros where there is none)"""
 
     @property
     def size(self) -> int:
         return len(self.cases)
+
+
+@dataclass
+class Outer:
+    """The position loops of a block, one row per case (ControlLaw's outer .. pos_dt and
+    ControlRecord's pos_acc, btsmc/batch/control.py), from the case's own PositionLoop."""
+
+    on: np.ndarray
+    paths: np.ndarray
+    coeffs: np.ndarray
+    gains: np.ndarray
+    vehicle: np.ndarray
+    memory: np.ndarray
+    held: np.ndarray
+    sub: np.ndarray
+    dt: np.ndarray
+    acc: np.ndarray
+
+
+def pack_outer(cases: Sequence[Case]) -> Outer:
+    """The position loops of `cases`, built as btsmc/loop.py's `build` builds them."""
+    n = len(cases)
+    loops = [position_loop(c.scenario, c.controller_vehicle) for c in cases]
+    segments = max((lp.path.coeffs.shape[0] for lp in loops if lp is not None), default=1)
+    out = Outer(
+        on=np.zeros(n),
+        paths=np.zeros((n, PATH_COLS)),
+        coeffs=np.zeros((n, segments, 3, POLY_COEFFS)),
+        gains=np.zeros((n, GAIN_COLS)),
+        vehicle=np.zeros((n, VEHICLE_COLS)),
+        memory=np.zeros((n, MEMORY_COLS)),
+        held=np.zeros((n, 6)),
+        sub=np.ones(n, dtype=np.int64),
+        dt=np.zeros(n),
+        acc=np.array([new_position_accumulator() for _ in range(n)]).reshape(n, -1),
+    )
+    for ci, lp in enumerate(loops):
+        if lp is None:
+            continue
+        out.on[ci] = 1.0
+        out.paths[ci] = lp.path.row
+        out.coeffs[ci, : lp.path.coeffs.shape[0]] = lp.path.coeffs
+        out.gains[ci] = lp.spec.params.row()
+        out.vehicle[ci] = vehicle_row(cases[ci].controller_vehicle)
+        out.sub[ci] = lp.substeps
+        out.dt[ci] = lp.period_s
+    return out
 
 
 def _reference_row(signal: Any) -> list[float]:
@@ -204,10 +257,17 @@ def pack(cases: Sequence[Case]) -> Packed:
         acc=acc,
         initial=initial,
         hover=hover,
+        outer=pack_outer(cases),
     )
 
 
-def metrics_of(scenario: Scenario, acc: np.ndarray) -> dict[str, dict[str, Any]]:
+def metrics_of(
+    scenario: Scenario, acc: np.ndarray, pos_acc: np.ndarray | None = None
+) -> dict[str, dict[str, Any]]:
     """RunMetrics.result() of a case from its accumulator row (RunMetrics.from_accumulator), so
-    that the final arithmetic (rmse, the held last input, settling) is the one code."""
-    return RunMetrics.from_accumulator(scenario, acc).result()
+    that the final arithmetic (rmse, the held last input, settling) is the one code; with a
+    position path, the position metrics from its `pos_acc` row too (btsmc/position/metrics.py)."""
+    out = RunMetrics.from_accumulator(scenario, acc).result()
+    if pos_acc is not None and scenario.position_path is not None:
+        out.update(position_result([float(v) for v in pos_acc]))
+    return out

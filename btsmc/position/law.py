@@ -132,3 +132,17 @@ def position_law(
     if abs(theta) > tilt:
         theta, dtheta, ddtheta = math.copysign(tilt, theta), 0.0, 0.0
     return (phi, theta, dphi, dtheta, ddphi, ddtheta)
+
+
+@register_jitable
+def inner_reference(
+    held: Sequence[float], path: Sequence[float], psi: Sequence[float]
+) -> tuple[tuple[float, float, float, float], ...]:
+    """The inner controller's (x_d, x_d', x_d'') in CHANNELS order: phi_d, theta_d from the
+    position loop's last output `held` (`position_law`'s six floats), psi_d from its reference
+    `psi` (value, rate, acceleration), z_d from the path's z (`path_at`'s 15 floats)."""
+    return (
+        (held[0], held[1], psi[0], path[2]),
+        (held[2], held[3], psi[1], path[5]),
+        (held[4], held[5], psi[2], path[8]),
+    )

@@ -1,15 +1,25 @@
 """The position loop as the per-case loop runs it: the path, the yaw reference and the gains
 around `position_law` (docs/trajectories.md#the-position-loop).
 
-`PositionLoop(t, state)` gives the Reference the inner controller tracks: phi_d, theta_d from
-`position_law`, psi_d from the scenario's psi reference, z_d from the path's z, each with its rate
-and acceleration. At a `rate` slower than the control rate it computes a new one every
-`substeps` control steps and holds it in between.
+`PositionLoop(t, state)` gives the Reference the inner controller tracks (`inner_reference`):
+phi_d, theta_d from `position_law`, psi_d from the scenario's psi reference, z_d from the path's
+z, each with its rate and acceleration. At a `rate` slower than the control rate `position_law`
+runs every `substeps` control steps and its phi_d, theta_d (with their derivatives) are held in
+between; psi_d and z_d follow their references at every control step.
 """
 
 from __future__ import annotations
 
-from btsmc.position.law import MEMORY_COLS, V_G, V_KFD_X, V_MASS, VEHICLE_COLS, position_law
+from btsmc.position.law import (
+    MEMORY_COLS,
+    V_G,
+    V_KFD_X,
+    V_MASS,
+    VEHICLE_COLS,
+    AttitudeReference,
+    inner_reference,
+    position_law,
+)
 from btsmc.position.spec import PositionControllerSpec
 from btsmc.signals import Signal
 from btsmc.state import Reference, State
@@ -61,10 +71,10 @@ class PositionLoop:
         self.reset()
 
     def reset(self) -> None:
-        """Before a run: the integrals to 0, nothing held."""
+        """Before a run: the integrals to 0, level flight held."""
         self._memory = [0.0] * MEMORY_COLS
         self._count = 0
-        self._ref: Reference | None = None
+        self._held: AttitudeReference = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         self.point: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __call__(self, t: float, state: State) -> Reference:
@@ -72,27 +82,21 @@ class PositionLoop:
         self._count = count + 1
         p = path_at(self._row, self._coeffs, t)
         self.point = (p[0], p[1], p[2])
-        if count % self.substeps != 0 and self._ref is not None:
-            return self._ref
-        psi, dpsi, ddpsi = self._psi(t)
-        phi, theta, dphi, dtheta, ddphi, ddtheta = position_law(
-            self._gains,
-            self._vehicle,
-            self._memory,
-            self.period_s,
-            state.position,
-            state.velocity,
-            p,
-            psi,
-            dpsi,
-            ddpsi,
-        )
-        ref = _new(
-            Reference,
-            ((phi, theta, psi, p[2]), (dphi, dtheta, dpsi, p[5]), (ddphi, ddtheta, ddpsi, p[8])),
-        )
-        self._ref = ref
-        return ref
+        psi = self._psi(t)
+        if count % self.substeps == 0:  # else the last phi_d, theta_d held
+            self._held = position_law(
+                self._gains,
+                self._vehicle,
+                self._memory,
+                self.period_s,
+                state.position,
+                state.velocity,
+                p,
+                psi[0],
+                psi[1],
+                psi[2],
+            )
+        return _new(Reference, inner_reference(self._held, p, psi))
 
 
 def position_loop(scenario: object, vehicle: Vehicle) -> PositionLoop | None:
