@@ -34,7 +34,7 @@ from btsmc.mixer import Mixer, MixerOutput
 from btsmc.plants import make_plant
 from btsmc.plants.base import Plant
 from btsmc.position.metrics import new_position_accumulator, position_accumulate, position_result
-from btsmc.position.outer import PositionLoop, position_loop
+from btsmc.position.outer import PositionLoop, position_loop, sampled_path
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
 from btsmc.signals import DisturbanceSet, ReferenceSet
@@ -269,6 +269,7 @@ def run_info(
         scenario_path=str(scenario.path) if scenario.path else None,
         controller_params=(params or scenario.controller_params).resolved(),
         vehicle=vehicle,
+        position_path=sampled_path(scenario.position_path, scenario.duration_s),
     )
 
 
@@ -398,6 +399,8 @@ def run(
                         sample.u_cmd = u
                         sample.mix = mix
                         sample.disturbance = dist
+                        if outer is not None:
+                            sample.position_ref = outer.point
                         if record_one is not None:
                             record_one(sample)
                         else:

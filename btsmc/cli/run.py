@@ -45,6 +45,10 @@ def describe(result: RunResult) -> str:
         head,
         common.metrics_table(result.metrics, ("rmse", "max_abs_error", "final_abs_error")),
     ]
+    if "position_rmse" in result.metrics:  # a run that flies a position path
+        from btsmc.position.metrics import position_table
+
+        lines.append(position_table(result.metrics))
     if result.message:
         lines.append(f"{result.status}: {result.message}")
     if result.log:  # the path alone on its line (scripts read it), then the size

@@ -59,3 +59,16 @@ def position_result(acc: Sequence[float]) -> dict[str, dict[str, Any]]:
         "position_max_error": {a: float(acc[PM_MAX + i]) for i, a in enumerate(AXES)},
         "position_final_error": {a: float(acc[PM_LAST + i]) for i, a in enumerate(AXES)},
     }
+
+
+def position_table(metrics: dict[str, dict[str, Any]]) -> str:
+    """The position metrics as a table, one row per axis and `path` [m]; '' without them."""
+    if POSITION_METRIC_NAMES[0] not in metrics:
+        return ""
+    heads = ("position", "rmse [m]", "max error [m]", "final error [m]")
+    rows = [f"{heads[0]:<14}" + "".join(f"{h:>18}" for h in heads[1:])]
+    for axis in AXES:
+        values = [metrics[name][axis] for name in POSITION_METRIC_NAMES]
+        cells = "".join(f"{v:>18.6g}" if v is not None else f"{'-':>18}" for v in values)
+        rows.append(f"{axis:<14}{cells}")
+    return "\n".join(rows)

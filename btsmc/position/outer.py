@@ -113,3 +113,16 @@ def position_loop(scenario: object, vehicle: Vehicle) -> PositionLoop | None:
         vehicle,
         scenario.control_period_s,  # type: ignore[attr-defined]
     )
+
+
+PATH_SAMPLE_HZ = 20.0
+"""how densely `sampled_path` samples a path for the 3-D view [Hz of simulated time]"""
+
+
+def sampled_path(path: Path | None, duration_s: float) -> tuple[tuple[float, float, float], ...]:
+    """The path's points [m] from 0 to `duration_s` at PATH_SAMPLE_HZ (the 3-D view's line),
+    or () for no path."""
+    if path is None:
+        return ()
+    n = max(2, int(duration_s * PATH_SAMPLE_HZ) + 1)
+    return tuple(path.position(duration_s * i / (n - 1)) for i in range(n))

@@ -37,6 +37,9 @@ class RunInfo:
     scenario_path: str | None = None
     controller_params: dict[str, Any] = field(default_factory=dict)
     vehicle: dict[str, Any] = field(default_factory=dict)
+    position_path: tuple[tuple[float, float, float], ...] = ()
+    """the position path's points [m] over the run (references.position), sampled for the 3-D
+    view; empty: the run flies no path"""
 
 
 @dataclass(slots=True)
@@ -52,6 +55,8 @@ class Sample:
     """rotor speeds and the (u1..u4) they realise"""
     disturbance: Disturbance
     diagnostics: list[float]
+    position_ref: tuple[float, float, float] | None = None
+    """the position path's point [m] (references.position), or None: no path"""
 
 
 @dataclass(frozen=True)

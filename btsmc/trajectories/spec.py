@@ -33,7 +33,7 @@ class Path:
     def position(self, t: float) -> tuple[float, float, float]:
         """The reference point [m] at t [s]."""
         p = self.at(t)
-        return (p[0], p[1], p[2])
+        return (float(p[0]), float(p[1]), float(p[2]))
 
 
 class HoverPath(BaseModel):

@@ -50,6 +50,8 @@ def test_classic_layout_format(layout: dict) -> None:
 
 def test_layout_plots_tracking_diagnostics_and_inputs(layout: dict) -> None:
     paths = set(plot_paths(layout))
+    for a in "xyz":  # a position path's x, y, z against their references
+        assert {f"/quad/position.reference.{a}", f"/quad/position.state.{a}"} <= paths
     for c in CHANNELS:
         assert {f"/quad/tracking.{c}.reference", f"/quad/tracking.{c}.state"} <= paths
         assert f"/quad/tracking.{c}.error" in paths
@@ -69,8 +71,14 @@ def test_every_plot_path_resolves_against_a_real_log(layout: dict, tmp_path: Pat
     ROS 1 decoder, and follow every plot path of the layout down to a number."""
     result = simulate(load_scenario(btsmc_scenario(tmp_path, duration=0.15)), log=tmp_path)
     first = first_messages(result.log)
+    # /quad/position is written only by a run that flies a position path: its own log
+    path_run = load_scenario(ROOT / "scenarios" / "rotors_figure8.yaml").derive(
+        duration=0.05, timestep=0.001, plant="analytic"
+    )
+    first.update(first_messages(simulate(path_run, log=tmp_path).log))
+    assert "/quad/position" not in first_messages(result.log)  # a default run has none
     paths = plot_paths(layout)
-    assert len(paths) == 36
+    assert len(paths) == 43
     for path in paths:
         value = resolve_plot_path(first, path)
         assert isinstance(value, float | bool), f"{path}: not a number ({type(value).__name__})"

@@ -7,7 +7,11 @@
                   body_rates (p, q, r) [rad/s]
     /quad/scene   foxglove.SceneUpdate  the vehicle (hub, arms, nose, rotor discs with a blade
                   each in the spinning rotor frames) and its translucent ghost in the
-                  `reference` frame; frame-locked, lifetime forever; every SCENE_PERIOD_S
+                  `reference` frame; frame-locked, lifetime forever; every SCENE_PERIOD_S.
+                  A run that flies a position path (references.position) adds two lines in
+                  `world`: the reference path (`path`, the whole run's) and the flown path
+                  (`flown`, the positions at the 3-D rate so far); its ghost sits at the path's
+                  point rather than above the vehicle
 
 Frames carry the run's prefix ('analytic/base_link'); 'world' is shared by every run of a file.
 The vehicle is drawn in the plus layout of docs/model.md (rotor 1 on -y, 2 on +x, 3 on +y, 4 on
@@ -28,6 +32,9 @@ from foxglove.messages import (
     Duration,
     FrameTransform,
     FrameTransforms,
+    LinePrimitive,
+    LinePrimitiveLineType,
+    Point3,
     Pose,
     Quaternion,
     SceneEntity,
@@ -66,6 +73,7 @@ class SceneWriter:
         log_body: the /quad/body channel's raw log call (data, log time [ns], sink id).
         sample_period_s: time between logged samples [s].
         arm_length_m: centre to rotor axis [m].
+        position_path: the position path's points [m] (RunInfo.position_path); () for none.
     """
 
     def __init__(
@@ -76,6 +84,7 @@ class SceneWriter:
         log_body: Callable[[bytes, int, Any], Any],
         sample_period_s: float,
         arm_length_m: float,
+        position_path: tuple[tuple[float, float, float], ...] = (),
     ) -> None:
         self.frame_prefix = frame_prefix
         self._log_body = log_body
@@ -92,6 +101,8 @@ class SceneWriter:
         self._rotor_xyz = ((0.0, -arm, _HUB_HEIGHT_M), (arm, 0.0, _HUB_HEIGHT_M),
                            (0.0, arm, _HUB_HEIGHT_M), (-arm, 0.0, _HUB_HEIGHT_M))  # fmt: skip
         self._rotor_angle = [0.0, 0.0, 0.0, 0.0]
+        self._path = [Point3(x=x, y=y, z=z) for x, y, z in position_path]
+        self._flown: list[Point3] = []
 
     def frame(self, name: str) -> str:
         return name if name == "world" else self.frame_prefix + name
@@ -140,12 +151,16 @@ class SceneWriter:
             )
         rv = sample.ref.value
         qx, qy, qz, qw = quat_from_euler(rv[0], rv[1], rv[2])
+        px, py, pz = st.position[0], st.position[1], rv[3]
+        if self._path:  # a position path: the ghost at the path's point, the flown path grows
+            px, py, pz = sample.position_ref or (px, py, pz)
+            self._flown.append(Point3(x=st.position[0], y=st.position[1], z=st.position[2]))
         transforms.append(
             FrameTransform(
                 timestamp=stamp,
                 parent_frame_id="world",
                 child_frame_id=self.frame("reference"),
-                translation=Vector3(x=st.position[0], y=st.position[1], z=rv[3]),
+                translation=Vector3(x=px, y=py, z=pz),
                 rotation=Quaternion(x=qx, y=qy, z=qz, w=qw),
             )
         )
@@ -155,6 +170,9 @@ class SceneWriter:
         entities = [self._vehicle_entity(stamp, base, "vehicle", 1.0)]
         entities += [self._rotor_entity(stamp, i) for i in range(4)]
         entities.append(self._vehicle_entity(stamp, self.frame("reference"), "reference", 0.25))
+        if self._path:
+            entities.append(_line(stamp, "path", self._path, Color(r=0.5, g=0.7, b=1.0, a=0.8)))
+            entities.append(_line(stamp, "flown", self._flown, Color(r=0.8, g=0.3, b=0.1, a=1.0)))
         self._scene.log(SceneUpdate(entities=entities), log_time=ns)
 
     def _vehicle_entity(
@@ -230,6 +248,28 @@ class SceneWriter:
                 )
             ],
         )
+
+
+def _line(stamp: Timestamp, ident: str, points: list[Point3], color: Color) -> SceneEntity:
+    """A line strip through `points` [m] in the world frame, lifetime forever (replaced by the
+    next one of the same id)."""
+    return SceneEntity(
+        timestamp=stamp,
+        frame_id="world",
+        id=ident,
+        lifetime=Duration(0, 0),
+        frame_locked=False,
+        lines=[
+            LinePrimitive(
+                type=LinePrimitiveLineType.LineStrip,
+                pose=_pose(0.0, 0.0, 0.0),
+                thickness=2.0,
+                scale_invariant=True,
+                points=list(points),
+                color=color,
+            )
+        ],
+    )
 
 
 def _pose(x: float, y: float, z: float) -> Pose:

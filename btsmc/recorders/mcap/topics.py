@@ -4,6 +4,9 @@
     <prefix>/quad/diagnostics  btsmc/<Ctrl>Diagnostics  every logged step (when the controller
                                has diagnostics)
     <prefix>/quad/body         btsmc/Body        at the 3-D rate (btsmc/recorders/mcap/scene.py)
+    <prefix>/quad/position     btsmc/PositionTracking  every logged step, only for a run that
+                               flies a position path (references.position): the path's point,
+                               the position and their difference [m] per axis, and the distance
 
 The messages are fixed-size ROS 1 messages (btsmc/recorders/mcap/ros1.py says why and how).
 `sample_writer` builds the closure the recorder calls at every logged step: it packs one
@@ -71,6 +74,44 @@ BODY = Ros1Message(
         ("body_rates", "btsmc/BodyRates"),
     ),
 )
+
+POSITION = Ros1Message(
+    "btsmc/PositionTracking",
+    (
+        ("reference", _XYZ),
+        ("state", _XYZ),
+        ("error", _XYZ),
+        ("", (("distance", _F),)),
+    ),
+    (("reference", "btsmc/Vector3"), ("state", "btsmc/Vector3"), ("error", "btsmc/Vector3")),
+)
+"""/quad/position: the position path's point and the vehicle's position [m, world]"""
+
+
+def position_writer(
+    log_position: Callable[[bytes, int], Any], record: Callable[[Sample], None]
+) -> Callable[[Sample], None]:
+    """`record` followed by one /quad/position message (a run that flies a position path), its
+    Header seq counting the samples as /quad/tracking's does."""
+    pack = POSITION.packer().pack
+    seq = 0
+
+    def record_with_position(sample: Sample) -> None:
+        nonlocal seq
+        record(sample)
+        seq += 1
+        r = sample.position_ref
+        if r is None:
+            return
+        x, y, z = sample.state.position
+        ex, ey, ez = x - r[0], y - r[1], z - r[2]
+        ns = round(sample.t * 1e9)
+        sec, nsec = divmod(ns, NS_PER_S)
+        d = (ex * ex + ey * ey + ez * ez) ** 0.5
+        log_position(pack(seq - 1, sec, nsec, 0, *r, x, y, z, ex, ey, ez, d), ns)
+
+    return record_with_position
+
 
 _STATE_CHANNEL_FIELDS = ("phi", "theta", "psi", "phi_rate", "theta_rate", "psi_rate", "z", "z_rate")
 if State._fields[1:9] != _STATE_CHANNEL_FIELDS:  # record() unpacks state[1:9] in this order

@@ -41,8 +41,10 @@ from btsmc.recorders.mcap.ros1 import Ros1Message
 from btsmc.recorders.mcap.scene import SceneWriter
 from btsmc.recorders.mcap.topics import (
     BODY,
+    POSITION,
     TRACKING,
     diagnostics_message,
+    position_writer,
     sample_writer,
     topic_name,
 )
@@ -277,6 +279,7 @@ class McapRecorder:
             log_body,
             period,
             float(info.vehicle.get("arm_length_m", 0.225)),
+            info.position_path,
         )
         self._channels += scene.channels
         self._wall_zero: float | None = None
@@ -293,6 +296,8 @@ class McapRecorder:
             log.flush_if_due,
             self._pace if log.live else None,
         )
+        if info.position_path:  # a run that flies a position path: /quad/position too
+            self.record = position_writer(numeric("position", POSITION), self.record)  # type: ignore[method-assign]
         log.flush()
 
     def _pace(self, t: float) -> None:
