@@ -56,7 +56,6 @@ DESCRIPTIONS: dict[str, str] = {
     "ScenarioSpec.model": "the MJCF file of the vehicle, relative to the scenario file; default: the bundled quadrotor",
     "ScenarioSpec.controller": "the controller and its parameters",
     "ScenarioSpec.initial_state": "where the run starts; anything left out is 0",
-    "ScenarioSpec.references": "the reference of each channel",
     "ScenarioSpec.disturbances": "physical pushes: body torques [N m] on phi, theta, psi, a world force [N] on z",
     "ScenarioSpec.log": "the MCAP log",
     "ControllerSpec.type": "a built-in controller, a name registered under the entry-point group `btsmc.controllers`, or `package.module:ClassName` (docs/controllers.md)",
@@ -65,6 +64,11 @@ DESCRIPTIONS: dict[str, str] = {
     "References.theta": "pitch reference [rad]",
     "References.psi": "yaw reference [rad]",
     "References.z": "height reference [m]",
+    "ScenarioSpec.references": "the reference of each channel, or a position path and psi",
+    "PositionReferences.position": "the position path: hover, circle, figure8 or waypoints [m, s]",
+    "PositionReferences.psi": "yaw reference [rad]",
+    "PositionScenarioSpec.position_controller": "the position loop around the inner controller",
+    "PositionControllerSpec.params": "the position loop's gains",
     "InitialStateSpec.phi": "roll [rad]",
     "InitialStateSpec.theta": "pitch [rad]",
     "InitialStateSpec.psi": "yaw [rad]",
@@ -121,6 +125,7 @@ def scenario_schema() -> dict[str, Any]:
         plant["enum"] = list(PLANTS.names())
     if "ControllerSpec" in defs:
         defs.update(_controller_defs(defs["ControllerSpec"]))
+    _add_position(raw, defs)
     raw.pop("title", None)
     raw.pop("description", None)
     return {
@@ -136,6 +141,34 @@ def scenario_schema() -> dict[str, Any]:
         ),
         **raw,
         "$defs": defs,
+    }
+
+
+def _add_position(raw: dict[str, Any], defs: dict[str, Any]) -> None:
+    """The position path's format (btsmc/scenario/position.py): `references` is either the four
+    channels or `position` with `psi`, and `position_controller` asks for the latter."""
+    from btsmc.scenario.position import PositionScenarioSpec
+
+    pos = PositionScenarioSpec.model_json_schema(by_alias=True, mode="validation")
+    _strip(pos, "discriminator")
+    classes = {cls.__name__: cls for cls in _reachable(PositionScenarioSpec)}
+    for name, node in pos.pop("$defs", {}).items():
+        if name in defs:
+            continue
+        if name in classes:
+            _describe_properties(node, classes[name])
+        defs[name] = node
+    _describe_properties(pos, PositionScenarioSpec)
+    props = raw["properties"]
+    props["position_controller"] = pos["properties"]["position_controller"]
+    props["references"] = {
+        "description": props["references"].get("description", ""),
+        "anyOf": [{"$ref": "#/$defs/References"}, {"$ref": "#/$defs/PositionReferences"}],
+    }
+    raw["dependentSchemas"] = {
+        "position_controller": {
+            "properties": {"references": {"$ref": "#/$defs/PositionReferences"}}
+        }
     }
 
 

@@ -42,6 +42,7 @@ class HoverPath(BaseModel):
     model_config = STRICT
     type: Literal["hover"]
     center: Point
+    """the point held [m]"""
 
     def path(self) -> Path:
         return Path(path_row("hover", self.center), NO_COEFFS)
@@ -93,7 +94,9 @@ class WaypointsPath(BaseModel):
     model_config = STRICT
     type: Literal["waypoints"]
     points: Annotated[list[Point], Field(min_length=2, max_length=MAX_SEGMENTS + 1)]
+    """the waypoints [m], [x, y, z] each (2 to 33)"""
     times: Annotated[list[NonNegative], Field(min_length=2, max_length=MAX_SEGMENTS + 1)]
+    """the time of each waypoint [s], increasing"""
 
     @model_validator(mode="after")
     def _times_match(self) -> WaypointsPath:
