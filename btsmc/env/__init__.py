@@ -89,5 +89,6 @@ def from_scenario(
         rig.disturbances,
         action=action,
         reward_weights=reward_weights,
+        position=rig.position,
     )
     return control.Environment(physics, task, n_sub_steps=scenario.control_substeps)

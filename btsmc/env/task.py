@@ -83,6 +83,7 @@ class QuadrotorTask(base.Task):
         *,
         action: str = "u",
         reward_weights: Vec4 = (1.0, 1.0, 1.0, 1.0),
+        position: Any = None,
     ) -> None:
         if action not in ACTIONS:
             raise ValueError(f"action must be one of {ACTIONS}, not {action!r}")
@@ -93,6 +94,8 @@ class QuadrotorTask(base.Task):
         self.disturbances = disturbances
         self.action = action
         self.reward_weights = tuple(float(w) for w in reward_weights)
+        self.position = position
+        """the position loop (references.position: btsmc/position/outer.py), or None"""
         self.metrics = RunMetrics(scenario)
         self.state: State | None = None
         self.reference: Reference | None = None
@@ -107,8 +110,16 @@ class QuadrotorTask(base.Task):
         )
         self.metrics = RunMetrics(self.scenario)
         self.time = 0.0
-        self.reference = self.references(0.0)
+        if self.position is not None:
+            self.position.reset()
+        self.reference = self._reference_at(0.0)
         super().initialize_episode(physics)
+
+    def _reference_at(self, t: float) -> Reference:
+        """The references at t, from the position loop when the scenario flies a path."""
+        if self.position is None:
+            return self.references(t)
+        return self.position(t, self.state)
 
     def before_step(self, action: Any, physics: QuadrotorPhysics) -> None:
         """The action becomes the w_i^2 held over the control period; the metrics take it."""
@@ -137,7 +148,7 @@ class QuadrotorTask(base.Task):
     def after_step(self, physics: QuadrotorPhysics) -> None:
         self.state = physics.vehicle_state
         self.time = physics.elapsed_s
-        self.reference = self.references(self.time)
+        self.reference = self._reference_at(self.time)
         super().after_step(physics)
 
     # --- what the agent sees -------------------------------------------------------------------
@@ -159,8 +170,9 @@ class QuadrotorTask(base.Task):
         return specs.BoundedArray((4,), np.float64, low, high, name="u")
 
     def observation_spec(self, physics: QuadrotorPhysics) -> OrderedDict[str, specs.Array]:
+        shapes = {**OBSERVATION_SHAPES, **({"position_error": (3,)} if self.position else {})}
         return OrderedDict(
-            (k, specs.Array(shape, np.float64, name=k)) for k, shape in OBSERVATION_SHAPES.items()
+            (k, specs.Array(shape, np.float64, name=k)) for k, shape in shapes.items()
         )
 
     def get_observation(self, physics: QuadrotorPhysics) -> OrderedDict[str, np.ndarray]:
@@ -169,7 +181,7 @@ class QuadrotorTask(base.Task):
         x = np.array((s.phi, s.theta, s.psi, s.z))
         dx = np.array((s.phi_rate, s.theta_rate, s.psi_rate, s.z_rate))
         xd, dxd = np.array(r.value), np.array(r.rate)
-        return OrderedDict(
+        out = OrderedDict(
             time=np.array(self.time),
             channels=x,
             channel_rates=dx,
@@ -182,6 +194,9 @@ class QuadrotorTask(base.Task):
             quaternion=np.array(s.quat_xyzw),
             rotor_speeds=np.array(s.rotor_speeds),
         )
+        if self.position is not None:  # a position path: p - p_r [m], world x, y, z
+            out["position_error"] = np.subtract(s.position, self.position.point)
+        return out
 
     def get_reward(self, physics: QuadrotorPhysics) -> float:
         s, r = self.state, self.reference

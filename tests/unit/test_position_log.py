@@ -70,3 +70,21 @@ def test_a_run_without_a_path_is_as_before(tmp_path: Path) -> None:
     result = simulate(sc, log=tmp_path)
     assert set(result.metrics) == OLD_METRICS
     assert "/quad/position" not in first_messages(result.log)
+
+
+def test_the_environment_observes_the_position_error_of_a_path() -> None:
+    import numpy as np
+
+    import btsmc.env
+
+    env = btsmc.env.load(FIGURE8, duration=0.05, timestep=0.001, control_period=None)
+    assert "position_error" in env.observation_spec()
+    step = env.reset()
+    np.testing.assert_allclose(step.observation["position_error"], (0.0, 0.0, 0.0))
+    hover = env.physics.plant.vehicle.mass_kg * env.physics.plant.vehicle.gravity_m_s2
+    for _ in range(20):
+        step = env.step(np.array([hover * 0.5, 0.0, 0.0, 0.0]))  # too little thrust: it sinks
+    assert step.observation["position_error"].shape == (3,)
+    assert step.observation["position_error"][2] < -1e-4  # below the path's z
+    plain = btsmc.env.load(ROOT / "scenarios" / "pid_step.yaml", duration=0.01, timestep=0.001)
+    assert "position_error" not in plain.observation_spec()
