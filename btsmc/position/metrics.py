@@ -34,21 +34,14 @@ def position_accumulate(
 ) -> None:
     """Add one sample: the position p and the reference point r [m] (x, y, z)."""
     ex, ey, ez = abs(p[0] - r[0]), abs(p[1] - r[1]), abs(p[2] - r[2])
-    d = math.sqrt(ex * ex + ey * ey + ez * ez)
-    acc[0] += ex * ex
-    acc[1] += ey * ey
-    acc[2] += ez * ez
-    acc[3] += d * d
-    if ex > acc[4]:
-        acc[4] = ex
-    if ey > acc[5]:
-        acc[5] = ey
-    if ez > acc[6]:
-        acc[6] = ez
-    if d > acc[7]:
-        acc[7] = d
-    acc[8], acc[9], acc[10], acc[11] = ex, ey, ez, d
-    acc[12] += 1.0
+    errors = (ex, ey, ez, math.sqrt(ex * ex + ey * ey + ez * ez))
+    for i in range(4):  # x, y, z, path: the sum of squares, the max, the last
+        e = errors[i]
+        acc[PM_SUM_SQ + i] += e * e
+        if e > acc[PM_MAX + i]:
+            acc[PM_MAX + i] = e
+        acc[PM_LAST + i] = e
+    acc[PM_COUNT] += 1.0
 
 
 def position_result(acc: Sequence[float]) -> dict[str, dict[str, Any]]:

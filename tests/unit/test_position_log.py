@@ -8,21 +8,13 @@ from pathlib import Path
 
 from mcap.reader import make_reader
 
+from btsmc.metrics import METRIC_NAMES
 from btsmc.scenario import load_scenario
 from btsmc.simulation import simulate
 from tests.helpers import ROOT, first_messages
 
 FIGURE8 = ROOT / "scenarios" / "rotors_figure8.yaml"
-OLD_METRICS = {
-    "rmse",
-    "max_abs_error",
-    "final_abs_error",
-    "overshoot",
-    "settling_time",
-    "control_effort",
-    "chattering",
-    "saturation_share",
-}
+OLD_METRICS = set(METRIC_NAMES)
 
 
 def _run(tmp_path: Path):  # type: ignore[no-untyped-def]
