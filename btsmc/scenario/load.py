@@ -188,6 +188,14 @@ def _check_path_channels(file: str, doc: YamlDocument, data: dict) -> None:
     refs = data.get("references")
     if not isinstance(refs, dict):
         return
+    if "position" not in refs:  # position_controller without a path to fly
+        field = ("position_controller",)
+        raise ScenarioError(
+            file,
+            "needs references.position (a path for the position loop to fly)",
+            doc.line_of(field),
+            dotted(list(field)),
+        )
     for c in OUTER_CHANNELS:
         if c in refs:
             field = ("references", c)

@@ -279,3 +279,6 @@ position_unknown_path.yaml:
 position_times_not_increasing.yaml:
   field: references.position
   message: times must increase
+position_controller_without_path.yaml:
+  field: position_controller
+  message: needs references.position
