@@ -31,6 +31,7 @@ import numpy as np
 
 from btsmc import CHANNELS
 from btsmc.metrics import RunMetrics
+from btsmc.position.metrics import PositionReplay
 from btsmc.recorders.envelope import EnvelopeSeries
 from btsmc.recorders.mcap.reader import (
     OMEGA,
@@ -151,7 +152,10 @@ class Replay:
     `recording(zoom)` for the figures (empty when `figures` is False)."""
 
     def __init__(self, header: RunHeader, figures: bool, max_points: int) -> None:
-        self.metrics = RunMetrics(scenario_of(header))
+        scenario = scenario_of(header)
+        self.metrics = RunMetrics(scenario)
+        # a run that flew a position path: its position metrics from /quad/position
+        self.position = PositionReplay() if scenario.position_path is not None else None
         self.samples = 0
         self.figures = figures
         info = header.info
@@ -217,9 +221,13 @@ def replay_log(
     with LogStream(path, prefix) as stream:
         replay = Replay(stream.header, figures, max_points)
         names = ("tracking", "diagnostics") if figures and replay.names else ("tracking",)
+        if replay.position is not None:
+            names = (*names, "position")
         for batch in stream.batches(names):
             if batch.topic == "tracking":
                 replay.tracking(batch.t, batch.rows)
+            elif batch.topic == "position":
+                replay.position.add(batch.rows)  # type: ignore[union-attr]
             else:
                 replay.diagnostics(batch.t, batch.rows)
     return stream.header, replay
@@ -249,6 +257,9 @@ def report_run(
     tracking = run.topics.get("tracking")
     if tracking is not None:
         replay.tracking(sample_times(run), tracking)
+    position = run.topics.get("position")
+    if position is not None and replay.position is not None:
+        replay.position.add(position)
     diag = run.topics.get("diagnostics")
     if diag is not None:
         replay.diagnostics(times_of(run.log_times["diagnostics"], run.info.timestep_s), diag)
@@ -274,7 +285,10 @@ def _report(header: RunHeader, replay: Replay, out_dir: Path | None) -> LogRepor
         controller=info.controller,
         status=status,
         samples=replay.samples,
-        metrics=replay.metrics.result(),
+        metrics={
+            **replay.metrics.result(),
+            **(replay.position.result() if replay.position is not None else {}),
+        },
         run_metrics=header.summary_metrics,
         every_control_step=every,
         note=note,

@@ -65,3 +65,22 @@ def position_table(metrics: dict[str, dict[str, Any]]) -> str:
         cells = "".join(f"{v:>18.6g}" if v is not None else f"{'-':>18}" for v in values)
         rows.append(f"{axis:<14}{cells}")
     return "\n".join(rows)
+
+
+class PositionReplay:
+    """The position metrics of a logged run, from its /quad/position rows (`btsmc report`,
+    btsmc/report.py): the same accumulator, fed the logged reference and state."""
+
+    def __init__(self) -> None:
+        self._acc = new_position_accumulator()
+
+    def add(self, rows: Any) -> None:
+        """One batch of /quad/position messages (a structured array: reference.x .. state.z)."""
+        ref = [rows[f"reference.{a}"].tolist() for a in "xyz"]
+        pos = [rows[f"state.{a}"].tolist() for a in "xyz"]
+        acc = self._acc
+        for rx, ry, rz, px, py, pz in zip(*ref, *pos, strict=True):
+            position_accumulate(acc, (px, py, pz), (rx, ry, rz))
+
+    def result(self) -> dict[str, dict[str, Any]]:
+        return position_result(self._acc)

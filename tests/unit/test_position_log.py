@@ -9,6 +9,7 @@ from pathlib import Path
 from mcap.reader import make_reader
 
 from btsmc.metrics import METRIC_NAMES
+from btsmc.report import report_log
 from btsmc.scenario import load_scenario
 from btsmc.simulation import simulate
 from tests.helpers import ROOT, first_messages
@@ -53,6 +54,9 @@ def test_a_path_run_logs_its_position_and_draws_both_paths(tmp_path: Path) -> No
     assert counts["/quad/position"] == counts["/quad/tracking"]  # one per logged step
     scene = last["/quad/scene"].data  # type: ignore[attr-defined]
     assert b"flown" in scene and b"path" in scene  # the two lines of the 3-D view
+    report = report_log(result.log, figures=False)  # the metrics again, from the log alone
+    assert report.metrics["position_rmse"] == result.metrics["position_rmse"]
+    assert report.matches_run is True
 
 
 def test_a_run_without_a_path_is_as_before(tmp_path: Path) -> None:
