@@ -13,6 +13,7 @@ from btsmc.compare import (
     DIVERGENCE_CHANNELS,
 )
 from tests.helpers import (
+    ROOT,
     first_messages,
     json_lines,
     plot_paths,
@@ -179,6 +180,18 @@ def test_compare_layout_is_the_single_layout_doubled_and_resolves_on_a_compare_l
     first = first_messages(json.loads(proc.stdout)["log"])
     for topic in three_d["topics"]:
         assert topic in {c.topic for c in _channels(json.loads(proc.stdout)["log"])}
+    # /quad/position is logged only by a run that flies a position path: a compare of one
+    assert not any(t.endswith("/quad/position") for t in first)
+    path_run = tmp_path / "path_run.yaml"
+    text = (ROOT / "scenarios" / "rotors_figure8.yaml").read_text(encoding="utf-8")
+    path_run.write_text(
+        text.replace("duration: 20.0", "duration: 0.05").replace(
+            "timestep: 0.0001", "timestep: 0.001"
+        )
+    )
+    proc = run_cli("compare", str(path_run), "--json", "--log-dir", logs)
+    assert proc.returncode == 0, proc.stderr
+    first.update(first_messages(json.loads(proc.stdout)["log"]))
     for p in paths:
         value = resolve_plot_path(first, p)
         assert isinstance(value, float | bool), p
