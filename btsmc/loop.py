@@ -35,6 +35,7 @@ from btsmc.plants import make_plant
 from btsmc.plants.base import Plant
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
+from btsmc.sensing.pipeline import Sensing, make_sensing
 from btsmc.signals import DisturbanceSet, ReferenceSet
 from btsmc.state import NO_DISTURBANCE, Reference
 from btsmc.vehicle import Vehicle
@@ -171,6 +172,9 @@ class Rig:
     references: ReferenceSet
     disturbances: DisturbanceSet
     envelope: Envelope = field(default_factory=Envelope)
+    sensing: Sensing | None = None
+    """the sensors and estimator between the plant and the controller (docs/sensing.md);
+    None: the controller reads the true state"""
 
     @property
     def vehicle(self) -> Vehicle:
@@ -234,6 +238,7 @@ def build(
         scenario.references(),
         scenario.disturbances(),
         Envelope(scenario.limits),
+        make_sensing(scenario, vehicle.gravity_m_s2),
     )
 
 
@@ -342,6 +347,10 @@ def run(
         # run that never saturates never makes the call); the envelope every control step
         realised = controller.realised if controller is not None else None
         outside = rig.envelope.check
+        sensing = rig.sensing  # None: the controller reads the true state
+        if sensing is not None:
+            sensing.reset()
+        seen = state
         for chunk0 in range(0, n_steps, CHUNK_STEPS):
             if should_stop is not None and should_stop():
                 raise RunStopped
@@ -351,11 +360,14 @@ def run(
                 # (noise draws one value per step, logging on or off)
                 if disturbed:
                     dist = disturbances(t)
+                if sensing is not None:  # the sensors and estimator, every physics step
+                    seen = sensing(n, state)
                 if n % sub == 0:
                     ref = references(t)
                     if recorded is None:
                         try:  # (no cost in Python 3.11+ until something raises)
-                            u = controller(t, state, ref)  # type: ignore[misc]
+                            # the estimate with sensors (docs/sensing.md), else the truth
+                            u = controller(t, state if sensing is None else seen, ref)  # type: ignore[misc]
                         except Exception as exc:
                             raise _controller_error(controller, "__call__", t, exc) from exc  # type: ignore[arg-type]
                         mix = mixer(u)
@@ -383,6 +395,9 @@ def run(
                         sample.u_cmd = u
                         sample.mix = mix
                         sample.disturbance = dist
+                        if sensing is not None:
+                            sample.estimate = seen
+                            sample.imu = sensing.imu_reading()
                         if record_one is not None:
                             record_one(sample)
                         else:
@@ -414,7 +429,10 @@ def run(
         raise
     finally:
         wall = time.perf_counter() - wall0
-        summary = RunSummary(status, steps, wall, metrics.result(), message, exit_code)
+        result = metrics.result()
+        if rig.sensing is not None:  # the estimation errors, only with sensors
+            result.update(rig.sensing.metrics())
+        summary = RunSummary(status, steps, wall, result, message, exit_code)
         for rec in started:
             rec.close(summary)
     return RunResult.of(

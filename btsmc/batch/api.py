@@ -76,6 +76,8 @@ class BatchResult:
 
 def supported(scenario: Scenario) -> str | None:
     """Why the batch cannot fly `scenario`, or None when it can."""
+    if scenario.spec.sensors is not None:
+        return "the batch does not fly sensors and estimators yet (docs/sensing.md)"
     return unbatched_reason(scenario.plant, scenario.controller)
 
 

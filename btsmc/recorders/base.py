@@ -52,6 +52,10 @@ class Sample:
     """rotor speeds and the (u1..u4) they realise"""
     disturbance: Disturbance
     diagnostics: list[float]
+    estimate: State | None = None
+    """the state the controller saw, with sensors (docs/sensing.md); None: the truth"""
+    imu: tuple[float, ...] | None = None
+    """the IMU reading behind it: gyro (p, q, r) [rad/s], accelerometer [m/s^2]"""
 
 
 @dataclass(frozen=True)

@@ -109,6 +109,7 @@ def scenario_from_document(doc: YamlDocument, file: str, path: Path | None, text
     params = validate_params(params_cls, spec.controller.params, file, doc)
     _check_timing(file, doc, spec)
     _check_angles(file, doc, spec)
+    _check_sensing(file, doc, spec)
     scenario = Scenario(spec, path, text, params, data)
     _check_model(file, doc, scenario)
     if spec.controller.type not in CONTROLLERS:  # a user controller: its first call, once
@@ -222,6 +223,19 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
             )
         if d.end is not None and d.end <= d.start:
             fail(("disturbances", i, "end"), f"end ({d.end}) must come after start ({d.start})")
+
+
+def _check_sensing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
+    """The sensors' rates, latency and what the estimator needs (btsmc/sensing/checks.py)."""
+    from btsmc.sensing.checks import sensing_problem
+
+    problem = sensing_problem(spec)
+    if problem is not None:
+        field, message = problem
+        line = doc.line_of(field)
+        if line is None and len(field) > 1:  # a sensor left out: the line of its block
+            line = doc.line_of(field[:-1])
+        raise ScenarioError(file, message, line, dotted(list(field)))
 
 
 def _angles(spec: ScenarioSpec) -> list[tuple[tuple, float]]:

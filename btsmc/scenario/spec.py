@@ -14,6 +14,7 @@ from btsmc.envelope import LimitsSpec
 from btsmc.errors import STRICT
 from btsmc.mixer import MixerSpec
 from btsmc.plants.base import InitialState
+from btsmc.sensing.spec import EstimatorSpec, SensorsSpec
 from btsmc.signals import Constant, Ramp, Signal, Sine, Step
 
 Positive = Annotated[float, Field(gt=0.0)]
@@ -199,3 +200,8 @@ class ScenarioSpec(BaseModel):
     """the flight envelope (btsmc/envelope.py, docs/allocation.md)"""
     mixer: MixerSpec = Field(default_factory=MixerSpec)
     """the mixer's allocation rule under rotor limits (docs/allocation.md)"""
+    sensors: SensorsSpec | None = None
+    """what the vehicle senses (docs/sensing.md); absent: the controller reads the true state"""
+    estimator: EstimatorSpec | None = None
+    """the filter from the sensors to the controller (docs/sensing.md#estimators); absent:
+    `complementary` with sensors, `truth` without"""

@@ -45,6 +45,11 @@ SCHEMA_CANNOT_TELL = {
     "timestep_longer_than_run.yaml": "compared with the duration",
     "too_many_steps.yaml": "a ratio of two fields",
     "unknown_controller.yaml": "any name may be an installed plug-in",
+    "sensors_rate_above_control.yaml": "compared with the control rate",
+    "sensors_latency_fraction.yaml": "a whole multiple of another field",
+    "estimator_needs_imu.yaml": "the estimator's type against the sensors given",
+    "estimator_needs_heading.yaml": "the estimator's type against the sensors given",
+    "estimator_without_sensors.yaml": "the estimator's type against the sensors given",
 }
 
 

@@ -270,3 +270,21 @@ typo_optional_key.yaml:
 typo_disturbance_key.yaml:
   field: disturbances[0].magnitud
   message: "'magnitud' (line 14) is not a key; did you mean 'magnitude', which is missing?"
+sensors_negative_noise.yaml:
+  field: sensors.imu.gyro_noise_density
+  message: '>= 0'
+sensors_rate_above_control.yaml:
+  field: sensors.imu.rate
+  message: faster than the control rate
+sensors_latency_fraction.yaml:
+  field: sensors.latency
+  message: whole multiple of the time step
+estimator_needs_imu.yaml:
+  field: sensors.imu
+  message: needs the gyro and accelerometer
+estimator_needs_heading.yaml:
+  field: sensors.heading
+  message: needs yaw
+estimator_without_sensors.yaml:
+  field: estimator.type
+  message: needs sensors

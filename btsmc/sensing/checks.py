@@ -1,0 +1,59 @@
+"""The load-time checks of a scenario's `sensors:` and `estimator:` (docs/sensing.md#checks).
+
+Each problem is (the field's path, what is wrong); btsmc/scenario/load.py turns the first into
+the one-line bad-input error (exit 2). Negative noise is refused by the format itself
+(btsmc/sensing/spec.py).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+TIME_TOLERANCE = 1e-9
+
+Problem = tuple[tuple[Any, ...], str]
+
+
+def sensing_problem(spec: Any) -> Problem | None:
+    """The first problem of `spec`'s sensing (a ScenarioSpec), or None."""
+    sensors, estimator = spec.sensors, spec.estimator
+    if sensors is None:
+        if estimator is not None and estimator.type != "truth":
+            return (
+                ("estimator", "type"),
+                f"{estimator.type!r} needs sensors, and the file has no `sensors:` block",
+            )
+        return None
+    control_rate = 1.0 / (spec.control_period or spec.timestep)
+    for name in ("imu", "altimeter", "heading", "position"):
+        sensor = getattr(sensors, name)
+        if sensor is not None and sensor.rate > control_rate * (1 + TIME_TOLERANCE):
+            return (
+                ("sensors", name, "rate"),
+                f"{sensor.rate:g} Hz is faster than the control rate {control_rate:g} Hz",
+            )
+    steps = sensors.latency / spec.timestep
+    if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
+        return (
+            ("sensors", "latency"),
+            f"must be a whole multiple of the time step {spec.timestep} s, not "
+            f"{sensors.latency} s ({steps:.6g} steps)",
+        )
+    kind = estimator.type if estimator is not None else "complementary"
+    if kind == "complementary":
+        needs = (
+            ("imu", sensors.imu is not None, "the gyro and accelerometer"),
+            (
+                "altimeter",
+                sensors.altimeter is not None or sensors.position is not None,
+                "z (an altimeter, or a position sensor)",
+            ),
+            ("heading", sensors.heading is not None, "yaw (a heading sensor)"),
+        )
+        for name, given, what in needs:
+            if not given:
+                return (
+                    ("sensors", name),
+                    f"the {kind} estimator needs {what}; add `sensors.{name}`",
+                )
+    return None

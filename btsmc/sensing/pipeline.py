@@ -1,0 +1,227 @@
+"""The sensing of one run in the per-case loop: the plan, the sensor generator, the arrays
+`sense_step` works on, and the `State` the controller sees (docs/sensing.md).
+
+The sensor draws come from a generator of their own, seeded from the scenario's `seed` and the
+stream number SENSOR_STREAM (numpy's SeedSequence of [seed, SENSOR_STREAM]), independent of the
+disturbance noise (seeded by `seed` alone), so that a run without sensors draws exactly what it
+drew before. One row of SENSOR_DRAWS per physics step, in blocks of BLOCK_ROWS rows, whether a
+sensor samples or not: two controllers flown on one scenario see the same noise.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from btsmc.rotations import quat_from_euler
+from btsmc.sensing.filters import FILTER_COLS, filter_output
+from btsmc.sensing.measure import (
+    BIAS_COLS,
+    M_ACCEL,
+    M_GYRO,
+    M_POSITION,
+    MEASUREMENT_COLS,
+    SENSOR_DRAWS,
+)
+from btsmc.sensing.noise import walk_sigma, white_sigma
+from btsmc.sensing.spec import EstimatorSpec, SensorsSpec
+from btsmc.sensing.step import (
+    ESTIMATOR_TRUTH,
+    ESTIMATORS,
+    P_ALT_STD,
+    P_BANDWIDTH,
+    P_DT,
+    P_DT_IMU,
+    P_ESTIMATOR,
+    P_GRAVITY,
+    P_HEADING_STD,
+    P_HEADING_WEIGHT,
+    P_K_ALT,
+    P_K_HEADING,
+    P_K_IMU,
+    P_K_POSITION,
+    P_KI,
+    P_KP,
+    P_LATENCY,
+    P_POSITION_STD,
+    P_SIGMAS,
+    PLAN_COLS,
+    sense_step,
+)
+from btsmc.state import State
+
+SENSOR_STREAM = 0x5E4502
+"""the sensor generator's stream number beside the seed"""
+BLOCK_ROWS = 4096
+"""physics steps of sensor draws drawn at once (the disturbances' block size)"""
+
+ESTIMATE_CHANNELS = ("phi", "theta", "psi", "phi_rate", "theta_rate", "psi_rate", "z", "z_rate")
+
+
+def period_steps(rate_hz: float, timestep_s: float) -> int:
+    """A sensor's sample period in whole physics steps: round(1 / (rate dt)), at least 1."""
+    return max(1, round(1.0 / (rate_hz * timestep_s)))
+
+
+def latency_steps(latency_s: float, timestep_s: float) -> int:
+    """The latency in whole physics steps (a whole multiple, checked at load)."""
+    return round(latency_s / timestep_s)
+
+
+def sensing_plan(
+    sensors: SensorsSpec, estimator: EstimatorSpec, timestep_s: float, gravity_m_s2: float
+) -> np.ndarray:
+    """The PLAN_COLS row `sense_step` reads (btsmc/sensing/step.py)."""
+    plan = np.zeros(PLAN_COLS)
+    plan[P_DT] = timestep_s
+    plan[P_GRAVITY] = gravity_m_s2
+    plan[P_LATENCY] = latency_steps(sensors.latency, timestep_s)
+    plan[P_ESTIMATOR] = ESTIMATORS[estimator.type]
+    plan[P_HEADING_WEIGHT] = estimator.heading_gain
+    plan[P_KP] = estimator.attitude_gain
+    plan[P_KI] = estimator.bias_gain
+    plan[P_BANDWIDTH] = estimator.altitude_bandwidth
+    imu = sensors.imu
+    if imu is not None:
+        k = period_steps(imu.rate, timestep_s)
+        dt = k * timestep_s
+        plan[P_K_IMU] = k
+        plan[P_DT_IMU] = dt
+        plan[P_SIGMAS : P_SIGMAS + 4] = (
+            white_sigma(imu.gyro_noise_density, dt),
+            walk_sigma(imu.gyro_bias_random_walk, dt),
+            white_sigma(imu.accel_noise_density, dt),
+            walk_sigma(imu.accel_bias_random_walk, dt),
+        )
+    for spec, k_col, std_col in (
+        (sensors.altimeter, P_K_ALT, P_ALT_STD),
+        (sensors.heading, P_K_HEADING, P_HEADING_STD),
+        (sensors.position, P_K_POSITION, P_POSITION_STD),
+    ):
+        if spec is not None:
+            plan[k_col] = period_steps(spec.rate, timestep_s)
+            plan[std_col] = spec.noise_std
+    return plan
+
+
+def sensor_generator(seed: int) -> np.random.Generator:
+    """The run's sensor generator (the module's docstring)."""
+    return np.random.default_rng([seed, SENSOR_STREAM])
+
+
+class Sensing:
+    """The sensors and estimator of one run, stepped by the loop once per physics step.
+
+    `__call__(n, state)` runs `sense_step` and, on a control step, returns the `State` the
+    controller sees (None on the steps between). `errors` keeps the running sums of the
+    squared estimation errors, per ESTIMATE_CHANNELS, over the control steps."""
+
+    def __init__(
+        self,
+        sensors: SensorsSpec,
+        estimator: EstimatorSpec,
+        timestep_s: float,
+        control_substeps: int,
+        gravity_m_s2: float,
+        seed: int,
+    ) -> None:
+        self.sensors = sensors
+        self.estimator = estimator
+        self.plan = sensing_plan(sensors, estimator, timestep_s, gravity_m_s2)
+        self.sub = control_substeps
+        self.seed = seed
+        self.truth = self.plan[P_ESTIMATOR] == ESTIMATOR_TRUTH
+        self.reset()
+
+    def reset(self) -> None:
+        self._rng = sensor_generator(self.seed)
+        self._block = np.zeros((0, SENSOR_DRAWS))
+        self.bias = np.zeros(BIAS_COLS)
+        self.held = np.zeros(MEASUREMENT_COLS)
+        self.ring = np.zeros((int(self.plan[P_LATENCY]) + 1, MEASUREMENT_COLS))
+        self.filt = np.zeros(FILTER_COLS)
+        self._v_before = (0.0, 0.0, 0.0)
+        self.errors = [0.0] * len(ESTIMATE_CHANNELS)
+        self.count = 0
+        self.seen: np.ndarray = self.held
+
+    def __call__(self, n: int, state: State) -> State | None:
+        row = n % BLOCK_ROWS
+        if row == 0:
+            self._block = self._rng.standard_normal((BLOCK_ROWS, SENSOR_DRAWS))
+        out = sense_step(
+            n,
+            self.plan,
+            state.quat_xyzw,
+            state.body_rates,
+            state.velocity,
+            self._v_before,
+            state.position,
+            state.psi,
+            self._block[row],
+            self.bias,
+            self.held,
+            self.ring,
+            self.filt,
+        )
+        self._v_before = state.velocity
+        if n % self.sub:
+            return None
+        self.seen = seen = self.ring[out]
+        if self.truth:
+            return state
+        est = tuple(map(float, filter_output(self.filt, seen)))
+        errors = self.errors
+        for i in range(8):
+            e = est[i] - state[i + 1]
+            errors[i] += e * e
+        self.count += 1
+        x, y, z, w = quat_from_euler(est[0], est[1], est[2])
+        px, py = (seen[M_POSITION], seen[M_POSITION + 1]) if self.plan[P_K_POSITION] else (0.0, 0.0)
+        p = seen[M_GYRO] - self.filt[4]
+        q = seen[M_GYRO + 1] - self.filt[5]
+        r = seen[M_GYRO + 2] - self.filt[6]
+        return State(
+            state.t,
+            *est,
+            (float(px), float(py), est[6]),
+            (0.0, 0.0, est[7]),
+            (x, y, z, w),
+            (float(p), float(q), float(r)),
+            state.rotor_speeds,  # the ESCs' measured speeds (docs/sensing.md#what-the-controller-sees)
+        )
+
+    def imu_reading(self) -> tuple[float, ...]:
+        """The IMU reading the controller's estimate last used: gyro (3), accelerometer (3)."""
+        m = self.seen
+        return tuple(float(v) for v in m[M_GYRO : M_ACCEL + 3])
+
+    def metrics(self) -> dict[str, dict[str, Any]]:
+        """{'estimation_rmse': {channel: RMSE of the estimate against the truth}} over the
+        control steps (docs/metrics.md#estimation), empty with the truth estimator."""
+        if self.truth or not self.count:
+            return {}
+        return {
+            "estimation_rmse": {
+                c: math.sqrt(s / self.count)
+                for c, s in zip(ESTIMATE_CHANNELS, self.errors, strict=True)
+            }
+        }
+
+
+def make_sensing(scenario: Any, gravity_m_s2: float) -> Sensing | None:
+    """The scenario's sensing, or None when it has no `sensors:` (the controller reads the true
+    state, as in the paper)."""
+    spec = scenario.spec
+    if spec.sensors is None:
+        return None
+    return Sensing(
+        spec.sensors,
+        spec.estimator if spec.estimator is not None else EstimatorSpec(type="complementary"),
+        scenario.timestep_s,
+        scenario.control_substeps,
+        gravity_m_s2,
+        scenario.seed,
+    )
