@@ -269,6 +269,7 @@ def run_info(
         scenario_path=str(scenario.path) if scenario.path else None,
         controller_params=(params or scenario.controller_params).resolved(),
         vehicle=vehicle,
+        sensing=scenario.spec.sensors is not None,
     )
 
 

@@ -37,6 +37,8 @@ class RunInfo:
     scenario_path: str | None = None
     controller_params: dict[str, Any] = field(default_factory=dict)
     vehicle: dict[str, Any] = field(default_factory=dict)
+    sensing: bool = False
+    """whether the controller sees sensors through an estimator (docs/sensing.md)"""
 
 
 @dataclass(slots=True)

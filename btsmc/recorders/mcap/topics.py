@@ -4,6 +4,10 @@
     <prefix>/quad/diagnostics  btsmc/<Ctrl>Diagnostics  every logged step (when the controller
                                has diagnostics)
     <prefix>/quad/body         btsmc/Body        at the 3-D rate (btsmc/recorders/mcap/scene.py)
+    <prefix>/quad/estimate     btsmc/Estimate    every logged step, with sensors: the state the
+                               controller saw and its error against the truth (docs/sensing.md)
+    <prefix>/quad/imu          btsmc/Imu         every logged step, with sensors: the gyro and
+                               accelerometer reading behind that estimate
 
 The messages are fixed-size ROS 1 messages (btsmc/recorders/mcap/ros1.py says why and how).
 `sample_writer` builds the closure the recorder calls at every logged step: it packs one
@@ -72,6 +76,22 @@ BODY = Ros1Message(
     ),
 )
 
+ESTIMATE = Ros1Message(
+    "btsmc/Estimate",
+    tuple(
+        (c, tuple((name, _F) for name in ("state", "rate", "error", "error_rate")))
+        for c in CHANNELS
+    ),
+    tuple((c, "btsmc/ChannelEstimate") for c in CHANNELS),
+)
+IMU = Ros1Message(
+    "btsmc/Imu",
+    (("gyro", _XYZ), ("accel", _XYZ)),
+    (("gyro", "btsmc/Vector3"), ("accel", "btsmc/Vector3")),
+)
+SENSING_TOPICS = ("estimate", "imu")
+"""under <prefix>/quad/ at every logged step, only with sensors"""
+
 _STATE_CHANNEL_FIELDS = ("phi", "theta", "psi", "phi_rate", "theta_rate", "psi_rate", "z", "z_rate")
 if State._fields[1:9] != _STATE_CHANNEL_FIELDS:  # record() unpacks state[1:9] in this order
     raise ImportError(f"State's fields 1..8 must be {_STATE_CHANNEL_FIELDS}")
@@ -87,13 +107,40 @@ def topic_name(prefix: str, name: str) -> str:
     return f"{prefix}/quad/{name}"
 
 
-def run_topics(prefix: str, has_diagnostics: bool) -> list[str]:
+def run_topics(prefix: str, has_diagnostics: bool, has_sensing: bool = False) -> list[str]:
     """Every topic of one run, in the order the `btsmc.run` record lists them."""
     return (
         [f"{prefix}/tf"]
         + [topic_name(prefix, t) for t in SCENE_TOPICS]
         + [topic_name(prefix, t) for t in NUMERIC_TOPICS if t != "diagnostics" or has_diagnostics]
+        + ([topic_name(prefix, t) for t in SENSING_TOPICS] if has_sensing else [])
     )
+
+
+def sensing_writer(
+    log_estimate: Callable[[bytes, int], Any], log_imu: Callable[[bytes, int], Any]
+) -> Callable[[Sample, int, int, int, int], None]:
+    """What `record` calls with sensors: one /quad/estimate and one /quad/imu message of the
+    sample's estimate and IMU reading, `(sample, seq, sec, nsec, ns)`."""
+    pack_estimate = ESTIMATE.packer().pack
+    pack_imu = IMU.packer().pack
+
+    def write(sample: Sample, seq: int, sec: int, nsec: int, ns: int) -> None:
+        est, st = sample.estimate, sample.state
+        if est is None or sample.imu is None:
+            return
+        phi, theta, psi, dphi, dtheta, dpsi, z, dz = est[1:9]
+        tphi, ttheta, tpsi, tdphi, tdtheta, tdpsi, tz, tdz = st[1:9]
+        values = (
+            phi, dphi, phi - tphi, dphi - tdphi,
+            theta, dtheta, theta - ttheta, dtheta - tdtheta,
+            psi, dpsi, psi - tpsi, dpsi - tdpsi,
+            z, dz, z - tz, dz - tdz,
+        )  # fmt: skip
+        log_estimate(pack_estimate(seq, sec, nsec, 0, *values), ns)
+        log_imu(pack_imu(seq, sec, nsec, 0, *sample.imu), ns)
+
+    return write
 
 
 def diagnostics_message(
@@ -150,6 +197,7 @@ def sample_writer(
     check_every: int,
     flush_if_due: Callable[[], None],
     pace: Callable[[float], None] | None,
+    write_sensing: Callable[[Sample, int, int, int, int], None] | None = None,
 ) -> Callable[[Sample], None]:
     """The recorder's `record`: one logged control step as one or two ROS 1 messages.
 
@@ -228,6 +276,8 @@ def sample_writer(
                 if reorder is not None:
                     diag = reorder(diag)
                 log_diag(pack_diag(seq, sec, nsec, 0, *diag), ns)  # type: ignore[misc]
+        if write_sensing is not None:
+            write_sensing(sample, seq, sec, nsec, ns)
         if seq % every_3d == 0:
             publish_3d(sample, seq, ns)
         if seq % check_every == 0:

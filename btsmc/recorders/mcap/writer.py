@@ -41,9 +41,12 @@ from btsmc.recorders.mcap.ros1 import Ros1Message
 from btsmc.recorders.mcap.scene import SceneWriter
 from btsmc.recorders.mcap.topics import (
     BODY,
+    ESTIMATE,
+    IMU,
     TRACKING,
     diagnostics_message,
     sample_writer,
+    sensing_writer,
     topic_name,
 )
 
@@ -269,6 +272,9 @@ class McapRecorder:
         log_diag = None
         if names:
             log_diag = numeric("diagnostics", diagnostics_message(info.controller, names)[0])
+        write_sensing = None
+        if info.sensing:  # /quad/estimate and /quad/imu (docs/sensing.md)
+            write_sensing = sensing_writer(numeric("estimate", ESTIMATE), numeric("imu", IMU))
         period = info.sample_period_s
         scene = SceneWriter(
             self.prefix,
@@ -292,6 +298,7 @@ class McapRecorder:
             max(1, min(_FLUSH_CHECK_SAMPLES, int(0.01 / period))),
             log.flush_if_due,
             self._pace if log.live else None,
+            write_sensing,
         )
         log.flush()
 
