@@ -44,6 +44,8 @@ def load(
     *,
     action: str = "u",
     reward_weights: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0),
+    normalized_actions: bool = False,
+    observe_truth: bool = False,
     **overrides: Any,
 ) -> control.Environment:
     """The environment of the scenario file `file`, with `overrides` applied first.
@@ -52,12 +54,20 @@ def load(
     `**{"references.phi.value": 0.1, "plant": "mujoco"}`), validated like the file
     (`Scenario.derive`); bad input raises `ScenarioError` naming the field. `action`: "u"
     ((u1..u4) in SI units) or "omega_sq" (w_i^2 [rad^2/s^2]). `reward_weights`: w_c of the
-    reward -sum_c w_c e_c^2, in phi, theta, psi, z order.
+    reward -sum_c w_c e_c^2, in phi, theta, psi, z order. `normalized_actions`: actions in
+    [-1, 1] mapped affinely onto the SI box (rotor limits only). `observe_truth`: add the true
+    state to the observation (with sensors the observation is otherwise the estimate alone).
     """
     scenario = load_scenario(file)
     if overrides:
         scenario = scenario.derive(**overrides)
-    return from_scenario(scenario, action=action, reward_weights=reward_weights)
+    return from_scenario(
+        scenario,
+        action=action,
+        reward_weights=reward_weights,
+        normalized_actions=normalized_actions,
+        observe_truth=observe_truth,
+    )
 
 
 def from_scenario(
@@ -65,6 +75,8 @@ def from_scenario(
     *,
     action: str = "u",
     reward_weights: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0),
+    normalized_actions: bool = False,
+    observe_truth: bool = False,
 ) -> control.Environment:
     """The environment of a loaded scenario (see `load`)."""
     from btsmc.loop import RecordedCommand, build
@@ -81,7 +93,7 @@ def from_scenario(
         raise ValueError(f"action must be one of {ACTIONS}, not {action!r}")
     # the run's own parts, without a controller: the agent is the command source
     rig = build(scenario, command=RecordedCommand(np.empty((0, 4))))
-    physics = QuadrotorPhysics.over(rig.plant, scenario.n_steps)  # type: ignore[arg-type]
+    physics = QuadrotorPhysics.over(rig.plant, scenario.n_steps, rig.sensing)  # type: ignore[arg-type]
     task = QuadrotorTask(
         scenario,
         rig.mixer,
@@ -89,5 +101,7 @@ def from_scenario(
         rig.disturbances,
         action=action,
         reward_weights=reward_weights,
+        normalized_actions=normalized_actions,
+        observe_truth=observe_truth,
     )
     return control.Environment(physics, task, n_sub_steps=scenario.control_substeps)

@@ -6,6 +6,8 @@ vehicle, while each physics step goes through `MujocoPlant.step` exactly as in `
 the held w_i^2 on the rotor actuators and the spin servos, the translational drag (Eq. 5) and the
 rotational friction (Eq. 8) as generalised forces, the scenario's disturbance of that step, then
 btsmc's health check (a non-finite or runaway state ends the episode: the vehicle is lost).
+With `sensors:` in the scenario, the sensors and the estimator run at every physics step as in
+`btsmc run` (`sensed_state`, docs/sensing.md).
 
 dm_control's own `step` would call `mj_step` n times with nothing in between; here `step(n)` is
 n plant steps, each with its own disturbance value (noise draws one value per physics step, so
@@ -21,6 +23,7 @@ from dm_control.mujoco import wrapper
 
 from btsmc.health import HealthError, check_state
 from btsmc.plants.mujoco_plant import MujocoPlant
+from btsmc.sensing.pipeline import Sensing
 from btsmc.signals import DisturbanceSet
 from btsmc.state import NO_DISTURBANCE, Disturbance, State, Vec4
 
@@ -43,10 +46,19 @@ class QuadrotorPhysics(dm_mujoco.Physics):
     command: Vec4
     """w_i^2 [rad^2/s^2] held over the next steps"""
 
+    sensing: Sensing | None
+    """the scenario's sensors and estimator, or None (the truth is what a controller sees)"""
+
     @classmethod
-    def over(cls, plant: MujocoPlant, n_steps: int) -> QuadrotorPhysics:
-        """The Physics of `plant`'s MjModel and MjData (shared, not copied)."""
+    def over(
+        cls, plant: MujocoPlant, n_steps: int, sensing: Sensing | None = None
+    ) -> QuadrotorPhysics:
+        """The Physics of `plant`'s MjModel and MjData (shared, not copied); `sensing`: the
+        scenario's sensors and estimator (btsmc.loop.build's `rig.sensing`)."""
         physics = cls(wrapper.MjData(plant.data))
+        physics.sensing = sensing
+        physics._sensed_step = -1
+        physics._seen = None
         physics.plant = plant
         physics.n_steps = n_steps
         physics.steps = 0
@@ -65,7 +77,27 @@ class QuadrotorPhysics(dm_mujoco.Physics):
         self.steps = 0
         self.lost = None
         self.command = (0.0, 0.0, 0.0, 0.0)
+        if self.sensing is not None:
+            self.sensing.reset()
+        self._sensed_step = -1
         return self.plant.reset(initial, rotor_speeds)
+
+    def sensed_state(self) -> State:
+        """What a controller sees now: the estimate with sensors (the sensing of this physics
+        step run once, as `btsmc run` runs it before the control step), else the truth."""
+        if self.sensing is None:
+            return self.plant.state
+        self._sense()
+        assert self._seen is not None
+        return self._seen
+
+    def _sense(self) -> None:
+        n = self.steps
+        if self._sensed_step != n and self.sensing is not None:
+            seen = self.sensing(n, self.plant.state)
+            if seen is not None:
+                self._seen = seen
+            self._sensed_step = n
 
     def step(self, nstep: int = 1) -> None:
         """Advance `nstep` physics steps (fewer at the end of the episode, none once lost)."""
@@ -80,6 +112,8 @@ class QuadrotorPhysics(dm_mujoco.Physics):
                 return
             if disturbances is not None:
                 dist = disturbances(n * dt)
+            if self.sensing is not None:
+                self._sense()
             self.steps = n + 1
             try:
                 check_state(plant_step(command, dist))

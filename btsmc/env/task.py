@@ -20,6 +20,15 @@ Observation (all float64, angles in rad, z in m, rates per second):
     quaternion       (4,) attitude body to world, x, y, z, w
     rotor_speeds     (4,) w_1..w_4 [rad/s]
 
+With `sensors:` in the scenario (docs/sensing.md) every field above but the references is what
+a controller would see: the estimator's output. `observe_truth=True` adds the true state as
+`true_channels`, `true_channel_rates` and `true_error` (4,) each. The reward and the metrics are
+always on the true state.
+
+`normalized_actions=True` takes actions in [-1, 1]^4, mapped affinely onto the SI box of
+`action_spec` (a = low + (x + 1)/2 (high - low)), so that agent libraries that expect a
+symmetric unit box (Gymnasium through Shimmy) see one; it needs the rotor limits (`rotors`).
+
 Reward after each step: -sum_c w_c e_c^2 over phi, theta, psi, z at the new time, weights w_c
 (`reward_weights`, default 1 each: rad^2 on the angles, m^2 on z). It is the negative of the
 squared tracking error whose mean over the episode is the run's RMSE squared. A state that is
@@ -64,6 +73,12 @@ OBSERVATION_SHAPES: dict[str, tuple[int, ...]] = {
     "quaternion": (4,),
     "rotor_speeds": (4,),
 }
+TRUTH_SHAPES: dict[str, tuple[int, ...]] = {
+    "true_channels": (4,),
+    "true_channel_rates": (4,),
+    "true_error": (4,),
+}
+"""what `observe_truth` adds to the observation"""
 
 
 class QuadrotorTask(base.Task):
@@ -83,9 +98,17 @@ class QuadrotorTask(base.Task):
         *,
         action: str = "u",
         reward_weights: Vec4 = (1.0, 1.0, 1.0, 1.0),
+        normalized_actions: bool = False,
+        observe_truth: bool = False,
     ) -> None:
         if action not in ACTIONS:
             raise ValueError(f"action must be one of {ACTIONS}, not {action!r}")
+        if normalized_actions and not mixer.limits:
+            raise ValueError("normalized_actions needs rotor limits (actuation: rotors)")
+        self.normalized_actions = normalized_actions
+        self.observe_truth = observe_truth
+        self.truth: State | None = None
+        """the true state (what the reward and metrics use; `state` is what a controller sees)"""
         super().__init__(random=scenario.seed)
         self.scenario = scenario
         self.mixer = mixer
@@ -102,9 +125,10 @@ class QuadrotorTask(base.Task):
 
     def initialize_episode(self, physics: QuadrotorPhysics) -> None:
         hover = physics.plant.vehicle.hover_speed_rad_s
-        self.state = physics.start_episode(
+        self.truth = physics.start_episode(
             self.scenario.initial_state(), (hover, hover, hover, hover), self.disturbances
         )
+        self.state = physics.sensed_state()
         self.metrics = RunMetrics(self.scenario)
         self.time = 0.0
         self.reference = self.references(0.0)
@@ -115,7 +139,9 @@ class QuadrotorTask(base.Task):
         values = np.asarray(action, dtype=float).reshape(-1).tolist()
         if len(values) != 4:
             raise ValueError(f"an action has 4 values, not {len(values)}")
-        state, ref = self.state, self.reference
+        if self.normalized_actions:
+            values = self._si(physics, values)
+        state, ref = self.truth, self.reference
         assert state is not None and ref is not None, "reset() first"
         if self.action == "u":
             mix = self.mixer(tuple(values))  # type: ignore[arg-type]
@@ -126,6 +152,21 @@ class QuadrotorTask(base.Task):
         self.metrics.add(self.time, (state.phi, state.theta, state.psi, state.z), ref.value, u, sat)
         physics.command = omega_sq
 
+    def _si(self, physics: QuadrotorPhysics, values: list[float]) -> list[float]:
+        """A normalised action in [-1, 1] as the SI action: low + (x + 1)/2 (high - low)."""
+        low, high = self._box()
+        return [
+            lo + 0.5 * (x + 1.0) * (hi - lo) for x, lo, hi in zip(values, low, high, strict=True)
+        ]
+
+    def _box(self) -> tuple[np.ndarray, np.ndarray]:
+        """The SI action's bounds under rotor limits (see `action_spec`)."""
+        hi = self.mixer.omega_sq_max
+        if self.action == "omega_sq":
+            return np.zeros(4), np.full(4, hi)
+        m = self.mixer.matrix * hi  # Eq. 10 at the corners of the box [0, w_max^2]^4
+        return np.minimum(m, 0.0).sum(axis=1), np.maximum(m, 0.0).sum(axis=1)
+
     def _limit(self, omega_sq: list[float]) -> tuple[Vec4, bool]:
         """w_i^2 within [0, w_max^2] under rotor limits, and whether one was clamped."""
         if not self.mixer.limits:
@@ -135,7 +176,8 @@ class QuadrotorTask(base.Task):
         return kept, kept != tuple(omega_sq)  # type: ignore[return-value]
 
     def after_step(self, physics: QuadrotorPhysics) -> None:
-        self.state = physics.vehicle_state
+        self.truth = physics.vehicle_state
+        self.state = physics.sensed_state()
         self.time = physics.elapsed_s
         self.reference = self.references(self.time)
         super().after_step(physics)
@@ -148,19 +190,15 @@ class QuadrotorTask(base.Task):
         [0, w_max^2]. Unbounded under `ideal` actuation."""
         if not self.mixer.limits:
             return specs.Array((4,), np.float64, name=self.action)
-        hi = self.mixer.omega_sq_max
-        if self.action == "omega_sq":
-            return specs.BoundedArray(
-                (4,), np.float64, np.zeros(4), np.full(4, hi), name="omega_sq"
-            )
-        m = self.mixer.matrix * hi  # Eq. 10 at the corners of the box [0, w_max^2]^4
-        low = np.minimum(m, 0.0).sum(axis=1)
-        high = np.maximum(m, 0.0).sum(axis=1)
-        return specs.BoundedArray((4,), np.float64, low, high, name="u")
+        if self.normalized_actions:
+            return specs.BoundedArray((4,), np.float64, -np.ones(4), np.ones(4), name=self.action)
+        low, high = self._box()
+        return specs.BoundedArray((4,), np.float64, low, high, name=self.action)
 
     def observation_spec(self, physics: QuadrotorPhysics) -> OrderedDict[str, specs.Array]:
+        shapes = {**OBSERVATION_SHAPES, **(TRUTH_SHAPES if self.observe_truth else {})}
         return OrderedDict(
-            (k, specs.Array(shape, np.float64, name=k)) for k, shape in OBSERVATION_SHAPES.items()
+            (k, specs.Array(shape, np.float64, name=k)) for k, shape in shapes.items()
         )
 
     def get_observation(self, physics: QuadrotorPhysics) -> OrderedDict[str, np.ndarray]:
@@ -169,7 +207,7 @@ class QuadrotorTask(base.Task):
         x = np.array((s.phi, s.theta, s.psi, s.z))
         dx = np.array((s.phi_rate, s.theta_rate, s.psi_rate, s.z_rate))
         xd, dxd = np.array(r.value), np.array(r.rate)
-        return OrderedDict(
+        out = OrderedDict(
             time=np.array(self.time),
             channels=x,
             channel_rates=dx,
@@ -182,9 +220,19 @@ class QuadrotorTask(base.Task):
             quaternion=np.array(s.quat_xyzw),
             rotor_speeds=np.array(s.rotor_speeds),
         )
+        if self.observe_truth:
+            tr = self.truth
+            assert tr is not None
+            tx = np.array((tr.phi, tr.theta, tr.psi, tr.z))
+            out["true_channels"] = tx
+            out["true_channel_rates"] = np.array(
+                (tr.phi_rate, tr.theta_rate, tr.psi_rate, tr.z_rate)
+            )
+            out["true_error"] = tx - xd
+        return out
 
     def get_reward(self, physics: QuadrotorPhysics) -> float:
-        s, r = self.state, self.reference
+        s, r = self.truth, self.reference
         assert s is not None and r is not None
         w = self.reward_weights
         xd = r.value

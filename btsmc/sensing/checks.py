@@ -32,6 +32,11 @@ def sensing_problem(spec: Any) -> Problem | None:
                 ("sensors", name, "rate"),
                 f"{sensor.rate:g} Hz is faster than the control rate {control_rate:g} Hz",
             )
+    if sensors.latency >= spec.duration:
+        return (
+            ("sensors", "latency"),
+            f"{sensors.latency} s is not shorter than the run ({spec.duration} s)",
+        )
     steps = sensors.latency / spec.timestep
     if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
         return (
