@@ -37,9 +37,11 @@ from btsmc.batch.inputs import (
     Timing,
 )
 from btsmc.batch.laws import healthy
+from btsmc.batch.sensing import SensingCases
 from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
-from btsmc.rotations import body_from_euler_rates
+from btsmc.rotations import body_from_euler_rates, quat_from_euler
+from btsmc.sensing.step import seen_on_control_step, sense_step
 
 GYRO_PAPER = 1.0
 """Xi-bar's sign: the paper's (Eq. 9), AnalyticPlant's default"""
@@ -68,6 +70,7 @@ def advance(
     pushes: np.ndarray,
     draws: np.ndarray,
     outcome: Outcome,
+    sensing: SensingCases,
 ) -> None:
     """Physics steps [n0, n1) of case c, if it is still running (see the module docstring).
 
@@ -82,6 +85,9 @@ def advance(
     draws: (cases, n1 - n0, noise pushes) float64 this stretch's standard normal draws, row
         n - n0 for step n; (cases, 1, ...) of zeros, never read, when no case has noise.
     outcome: status and steps done per case (inputs.Outcome), in place.
+    sensing: the block's sensors and estimators (btsmc/batch/sensing.py), in place; with
+        sensors, the x and y rows are integrated too (the accelerometer senses them) and the
+        controller gets the estimate.
     """
     status, steps = outcome.status, outcome.steps
     if status[c] != STATUS_RUNNING:
@@ -96,25 +102,48 @@ def advance(
     push = pushes[c]
     on = disturbed(push)
     k, act, cmd = rotors.lag[c], rotors.acting[c], rotors.command[c]
+    sensed = sensing.on
+    row = 0
+    vb = sensing.v_before[c] if sensed else sensing.v_before[0]
+    v_before = (vb[0], vb[1], vb[2])
     for n in range(n0, n1):
         t = n * dt
         dist = (0.0, 0.0, 0.0, 0.0)
         if on:
             dist = pushed(on, push, draws[c, n - n0 if noisy else 0], t)
+        if sensed:  # the sensors and estimator, every physics step (btsmc/loop.py)
+            velocity = (x[3], x[4], x[5])
+            row = sense_step(
+                n, sensing.plan[c], quat_from_euler(x[6], x[7], x[8]),
+                body_from_euler_rates(x[6], x[7], x[9], x[10], x[11]), velocity, v_before,
+                (x[0], x[1], x[2]), x[8], sensing.draws[c, n - n0], sensing.bias[c],
+                sensing.held[c], sensing.ring[c], sensing.filt[c],
+            )  # fmt: skip
+            v_before = velocity
         if n % timing.sub == 0:
             xs = (x[6], x[7], x[8], x[2])
             dxs = (x[9], x[10], x[11], x[5])
             pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
-            if not control_step(c, t, xs, dxs, sp, pqr, cmd, law, record):
+            sx, sdx = xs, dxs
+            if sensed:
+                truth = (x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5])
+                e = seen_on_control_step(
+                    sensing.plan[c], sensing.filt[c], sensing.ring[c, row], truth,
+                    sensing.errors[c],
+                )  # fmt: skip
+                sx, sdx = (e[0], e[1], e[2], e[6]), (e[3], e[4], e[5], e[7])
+            if not control_step(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record):
                 status[c] = STATUS_LOST
                 break
         w = acting(k, act, cmd)
         torque = (dist[0], dist[1], dist[2])
-        x, sp = eq12_step(eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER, False)
+        x, sp = eq12_step(eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER, sensed)
         steps[c] = n + 1
         if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
             status[c] = STATUS_FAILED
             break
+    if sensed:
+        vb[0], vb[1], vb[2] = v_before
     for j in range(12):
         state[j] = x[j]
     spd[0], spd[1], spd[2], spd[3] = sp

@@ -76,8 +76,6 @@ class BatchResult:
 
 def supported(scenario: Scenario) -> str | None:
     """Why the batch cannot fly `scenario`, or None when it can."""
-    if scenario.spec.sensors is not None:
-        return "the batch does not fly sensors and estimators yet (docs/sensing.md)"
     return unbatched_reason(scenario.plant, scenario.controller)
 
 
@@ -208,7 +206,7 @@ def run_cases(
                         status="ok" if finished else "interrupted",
                         steps=int(run.steps[j]),
                         wall_s=share,
-                        metrics=metrics_of(sc, run.acc[j]),
+                        metrics=metrics_of(sc, run.acc[j], run.sensing, j),
                         message="" if finished else "stopped by a signal",
                         exit_code=0 if finished else 130,
                     )

@@ -29,11 +29,15 @@ from btsmc.batch.inputs import (
     Timing,
 )
 from btsmc.batch.pack import Packed
+from btsmc.batch.sensing import BlockSensing
+from btsmc.sensing.pipeline import BLOCK_ROWS as SENSOR_BLOCK_ROWS
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
 from btsmc.signals import DisturbanceSet
 
 BLOCK_STEPS = DisturbanceSet._BLOCK
 """physics steps per compiled stretch: one block of noise draws"""
+if BLOCK_STEPS != SENSOR_BLOCK_ROWS:  # a stretch reads one block of sensor draws too
+    raise ImportError("the disturbance and sensor draws must come in blocks of one size")
 
 KEEP_FIELDS = ("t", "x", "ref", "u")
 
@@ -49,6 +53,8 @@ class BlockRun:
     acc: np.ndarray
     kept: dict[str, np.ndarray]
     stopped: bool = False
+    sensing: BlockSensing | None = None
+    """the block's sensors and estimators (their estimation metrics), None without"""
 
 
 class _Noise:
@@ -70,6 +76,11 @@ class _Noise:
                 k = int(self.counts[i])
                 self.block[i, :, :k] = rng.standard_normal((BLOCK_STEPS, k))
         return self.block
+
+
+def _sensing(packed: Packed) -> BlockSensing:
+    gravity = np.array([c.vehicle.gravity_m_s2 for c in packed.cases])
+    return BlockSensing([c.scenario for c in packed.cases], gravity)
 
 
 def _timing(packed: Packed) -> Timing:
@@ -134,6 +145,7 @@ def run_analytic(
     outcome, record = _outcome(packed), _record(packed, keep)
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
+    sensing = _sensing(packed)
     stopped = False
     # each case's compiled stretch runs without the GIL; the cases are handed out one by one,
     # so that no thread waits for another's
@@ -144,11 +156,14 @@ def run_analytic(
                 break
             n1 = min(n0 + BLOCK_STEPS, packed.n_steps)
             draws = noise.next_block() if noisy else noise.block
+            if sensing.on:
+                sensing.next_block()
 
             def stretch(c: int, n0: int = n0, n1: int = n1, draws: np.ndarray = draws) -> None:
                 advance(
-                    c, n0, n1, timing, plant, rotors, law, record, packed.pushes, draws, outcome
-                )
+                    c, n0, n1, timing, plant, rotors, law, record, packed.pushes, draws, outcome,
+                    sensing.cases,
+                )  # fmt: skip
 
             running = np.flatnonzero(outcome.status == STATUS_RUNNING).tolist()
             list(pool.map(stretch, running))
@@ -156,7 +171,7 @@ def run_analytic(
                 progress(n1)
             if not (outcome.status == STATUS_RUNNING).any():
                 break
-    return BlockRun(outcome.status, outcome.steps, packed.acc, _kept(record), stopped)
+    return BlockRun(outcome.status, outcome.steps, packed.acc, _kept(record), stopped, sensing)
 
 
 def run_mujoco(
@@ -224,6 +239,7 @@ def run_mujoco(
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
     draws = noise.block
+    sensing = _sensing(packed)
     stopped = False
     ids = None
     alive = n
@@ -231,8 +247,9 @@ def run_mujoco(
     def call(k: int, check: bool, setup: bool) -> int:
         row = k % BLOCK_STEPS if noisy else 0
         return between(
-            k, check, setup, timing, plant, rotors, law, record, packed.pushes, draws, row, outcome
-        )
+            k, check, setup, timing, plant, rotors, law, record, packed.pushes, draws, row, outcome,
+            sensing.cases,
+        )  # fmt: skip
 
     for k in range(packed.n_steps):
         if k % BLOCK_STEPS == 0:
@@ -243,6 +260,8 @@ def run_mujoco(
                 progress(k)
             if noisy:
                 draws = noise.next_block()
+            if sensing.on:
+                sensing.next_block()
         now = call(k, k > 0, True)
         if now != alive:
             alive = now
@@ -257,4 +276,4 @@ def run_mujoco(
         call(packed.n_steps, True, False)
         if progress is not None:
             progress(packed.n_steps)
-    return BlockRun(status, outcome.steps, packed.acc, _kept(record), stopped)
+    return BlockRun(status, outcome.steps, packed.acc, _kept(record), stopped, sensing)

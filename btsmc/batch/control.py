@@ -139,6 +139,8 @@ def control_step(
     t: float,
     xs: Vec4,
     dxs: Vec4,
+    seen_xs: Vec4,
+    seen_dxs: Vec4,
     sp: Vec4,
     pqr: Vec3,
     wsq: np.ndarray,
@@ -149,7 +151,9 @@ def control_step(
     (btsmc/loop.py): the references, the command (controller, mixer into `wsq`, anti-windup),
     the metrics, the kept sample, then the flight envelope. False: the vehicle is lost.
 
-    xs: (phi, theta, psi [rad], z [m]); dxs: their rates [rad/s, m/s]; sp: the rotor speeds
+    xs: (phi, theta, psi [rad], z [m]); dxs: their rates [rad/s, m/s]; seen_xs, seen_dxs:
+    the same as the controller sees them (the estimate with sensors, docs/sensing.md; else xs
+    and dxs themselves: the metrics and the envelope stay on xs and dxs); sp: the rotor speeds
     w_i [rad/s]; pqr: the body rates [rad/s]; wsq: (4,) out, the commanded w_i^2
     [rad^2/s^2]; law: the block's ControlLaw; record: the block's ControlRecord (written)."""
     refs = law.refs
@@ -161,7 +165,11 @@ def control_step(
     dxd = (r0[1], r1[1], r2[1], r3[1])
     ddxd = (r0[2], r1[2], r2[2], r3[2])
     s = (t, xs[0], xs[1], xs[2], dxs[0], dxs[1], dxs[2], xs[3], dxs[3])
-    u, sat = command(law, c, t, s, sp, xd, dxd, ddxd, wsq)
+    seen = (
+        t, seen_xs[0], seen_xs[1], seen_xs[2], seen_dxs[0], seen_dxs[1], seen_dxs[2],
+        seen_xs[3], seen_dxs[3],
+    )  # fmt: skip
+    u, sat = command(law, c, t, seen, sp, xd, dxd, ddxd, wsq)
     acc = record.acc[c]
     k = int(acc[M_COUNT])
     metrics_add(acc, law.plan[c], t, xs, xd, u, sat)

@@ -28,9 +28,11 @@ from btsmc.batch.inputs import (
     Timing,
 )
 from btsmc.batch.laws import healthy
+from btsmc.batch.sensing import SensingCases
 from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.mujoco_io import write_inputs
 from btsmc.rotations import euler_state
+from btsmc.sensing.step import seen_on_control_step, sense_step
 
 # the read state per case: read[:]
 R_PHI, R_THETA, R_PSI, R_DPHI, R_DTHETA, R_DPSI, R_Z, R_DZ = range(8)
@@ -73,6 +75,7 @@ def between(
     draws: np.ndarray,
     draw_row: int,
     outcome: Outcome,
+    sensing: SensingCases,
 ) -> int:
     """Read the state (after step n - 1 when `check`: a MuJoCo warning or a failed health
     check stops the case), then (when `setup`) set up step n of every running case.
@@ -90,11 +93,13 @@ def between(
     draws: (cases, rows, noise pushes) float64 standard normal draws; draws[:, draw_row] are
         step n's.
     outcome: status and steps done per case (inputs.Outcome), in place.
+    sensing: the block's sensors and estimators (btsmc/batch/sensing.py), in place; their
+        draws[:, n % BLOCK_ROWS] are step n's.
     Returns how many cases are still running.
     """
     status, steps = outcome.status, outcome.steps
     lay = plant.layout
-    dof0 = int(lay[1])
+    q0, dof0 = int(lay[0]), int(lay[1])
     spin = (lay[6], lay[7], lay[8], lay[9])
     warning = plant.warning
     running = 0
@@ -118,11 +123,31 @@ def between(
         t = n * timing.dt
         dist = pushed(disturbed(pushes[c]), pushes[c], draws[c, draw_row], t)
         pqr = (r[R_P], r[R_Q], r[R_R])
+        row = 0
+        if sensing.on:  # the sensors and estimator, every physics step (btsmc/loop.py)
+            qp = plant.qpos[c]
+            vb = sensing.v_before[c]
+            velocity = (r[R_VX], r[R_VY], r[R_VZ])
+            row = sense_step(
+                n, sensing.plan[c], (qp[q0 + 4], qp[q0 + 5], qp[q0 + 6], qp[q0 + 3]), pqr,
+                velocity, (vb[0], vb[1], vb[2]), (qp[q0], qp[q0 + 1], qp[q0 + 2]), r[R_PSI],
+                sensing.draws[c, n % sensing.draws.shape[1]], sensing.bias[c], sensing.held[c],
+                sensing.ring[c], sensing.filt[c],
+            )  # fmt: skip
+            vb[0], vb[1], vb[2] = velocity
         if n % timing.sub == 0:
             xs = (r[R_PHI], r[R_THETA], r[R_PSI], r[R_Z])
             dxs = (r[R_DPHI], r[R_DTHETA], r[R_DPSI], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
-            if not control_step(c, t, xs, dxs, sp, pqr, rotors.command[c], law, record):
+            sx, sdx = xs, dxs
+            if sensing.on:
+                truth = (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7])
+                e = seen_on_control_step(
+                    sensing.plan[c], sensing.filt[c], sensing.ring[c, row], truth,
+                    sensing.errors[c],
+                )  # fmt: skip
+                sx, sdx = (e[0], e[1], e[2], e[6]), (e[3], e[4], e[5], e[7])
+            if not control_step(c, t, xs, dxs, sx, sdx, sp, pqr, rotors.command[c], law, record):
                 status[c] = STATUS_LOST
                 running -= 1
                 continue

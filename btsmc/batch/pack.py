@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from btsmc.batch import control, laws
+from btsmc.batch.sensing import sensing_key
 from btsmc.controllers import make_controller
 from btsmc.controllers.base import model_row
 from btsmc.controllers.params import ControllerParams
@@ -63,6 +64,7 @@ def group_key(scenario: Scenario) -> tuple[Any, ...]:
         scenario.control_period_s,
         scenario.log_substeps,
         nodes,
+        sensing_key(scenario),
     )
 
 
@@ -207,7 +209,14 @@ def pack(cases: Sequence[Case]) -> Packed:
     )
 
 
-def metrics_of(scenario: Scenario, acc: np.ndarray) -> dict[str, dict[str, Any]]:
+def metrics_of(
+    scenario: Scenario, acc: np.ndarray, sensing: Any = None, j: int = 0
+) -> dict[str, dict[str, Any]]:
     """RunMetrics.result() of a case from its accumulator row (RunMetrics.from_accumulator), so
-    that the final arithmetic (rmse, the held last input, settling) is the one code."""
-    return RunMetrics.from_accumulator(scenario, acc).result()
+    that the final arithmetic (rmse, the held last input, settling) is the one code; with
+    sensors, the estimation metrics of case j of the block's `sensing` (btsmc/batch/sensing.py)
+    after them, as btsmc/loop.py adds them."""
+    result = RunMetrics.from_accumulator(scenario, acc).result()
+    if sensing is not None:
+        result.update(sensing.metrics(j))
+    return result

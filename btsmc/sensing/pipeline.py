@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from btsmc.rotations import quat_from_euler
-from btsmc.sensing.filters import FILTER_COLS, filter_output
+from btsmc.sensing.filters import FILTER_COLS
 from btsmc.sensing.measure import (
     BIAS_COLS,
     M_ACCEL,
@@ -28,6 +28,7 @@ from btsmc.sensing.measure import (
 from btsmc.sensing.noise import walk_sigma, white_sigma
 from btsmc.sensing.spec import EstimatorSpec, SensorsSpec
 from btsmc.sensing.step import (
+    ERROR_COLS,
     ESTIMATOR_TRUTH,
     ESTIMATORS,
     P_ALT_STD,
@@ -48,6 +49,7 @@ from btsmc.sensing.step import (
     P_POSITION_STD,
     P_SIGMAS,
     PLAN_COLS,
+    seen_on_control_step,
     sense_step,
 )
 from btsmc.state import State
@@ -143,8 +145,7 @@ class Sensing:
         self.ring = np.zeros((int(self.plan[P_LATENCY]) + 1, MEASUREMENT_COLS))
         self.filt = np.zeros(FILTER_COLS)
         self._v_before = (0.0, 0.0, 0.0)
-        self.errors = [0.0] * len(ESTIMATE_CHANNELS)
-        self.count = 0
+        self.errors = np.zeros(ERROR_COLS)
         self.seen: np.ndarray = self.held
 
     def __call__(self, n: int, state: State) -> State | None:
@@ -172,12 +173,9 @@ class Sensing:
         self.seen = seen = self.ring[out]
         if self.truth:
             return state
-        est = tuple(map(float, filter_output(self.filt, seen)))
-        errors = self.errors
-        for i in range(8):
-            e = est[i] - state[i + 1]
-            errors[i] += e * e
-        self.count += 1
+        est = tuple(
+            map(float, seen_on_control_step(self.plan, self.filt, seen, state[1:9], self.errors))
+        )
         x, y, z, w = quat_from_euler(est[0], est[1], est[2])
         px, py = (seen[M_POSITION], seen[M_POSITION + 1]) if self.plan[P_K_POSITION] else (0.0, 0.0)
         p = seen[M_GYRO] - self.filt[4]
@@ -199,16 +197,23 @@ class Sensing:
         return tuple(float(v) for v in m[M_GYRO : M_ACCEL + 3])
 
     def metrics(self) -> dict[str, dict[str, Any]]:
-        """{'estimation_rmse': {channel: RMSE of the estimate against the truth}} over the
-        control steps (docs/metrics.md#estimation), empty with the truth estimator."""
-        if self.truth or not self.count:
-            return {}
-        return {
-            "estimation_rmse": {
-                c: math.sqrt(s / self.count)
-                for c, s in zip(ESTIMATE_CHANNELS, self.errors, strict=True)
-            }
+        """The estimation metrics of the run so far (`estimation_metrics`)."""
+        return estimation_metrics(self.truth, self.errors)
+
+
+def estimation_metrics(truth: bool, errors: np.ndarray) -> dict[str, dict[str, Any]]:
+    """{'estimation_rmse': {channel: RMSE of the estimate against the truth}} from the running
+    sums `errors` (ERROR_COLS) over the control steps (docs/metrics.md#estimation); empty under
+    the truth estimator or before the first control step."""
+    count = float(errors[ERROR_COLS - 1])
+    if truth or not count:
+        return {}
+    return {
+        "estimation_rmse": {
+            c: math.sqrt(float(s) / count)
+            for c, s in zip(ESTIMATE_CHANNELS, errors[: ERROR_COLS - 1], strict=True)
         }
+    }
 
 
 def make_sensing(scenario: Any, gravity_m_s2: float) -> Sensing | None:

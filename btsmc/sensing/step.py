@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba.extending import register_jitable
 
-from btsmc.sensing.filters import complementary_update, filter_start
+from btsmc.sensing.filters import complementary_update, filter_output, filter_start
 from btsmc.sensing.measure import (
     M_ALT,
     M_POSITION,
@@ -33,6 +33,9 @@ from btsmc.sensing.measure import (
 PLAN_COLS = P_SIGMAS + 4
 ESTIMATOR_TRUTH, ESTIMATOR_COMPLEMENTARY = 0, 1
 ESTIMATORS = {"truth": ESTIMATOR_TRUTH, "complementary": ESTIMATOR_COMPLEMENTARY}
+ERROR_COLS = 9
+"""the estimation errors' running sums: the squared error per State field 1..8 (phi, theta,
+psi, their rates, z, z_rate), then the number of control steps"""
 
 
 @register_jitable
@@ -100,3 +103,25 @@ def sense_step(
             plan[P_DT_IMU],
         )
     return out
+
+
+@register_jitable
+def seen_on_control_step(
+    plan: np.ndarray,
+    filt: np.ndarray,
+    seen: np.ndarray,
+    truth: tuple[float, float, float, float, float, float, float, float],
+    errors: np.ndarray,
+) -> tuple[float, float, float, float, float, float, float, float]:
+    """What the controller sees on a control step: (phi, theta, psi, their rates, z, z_rate),
+    the estimator's output on the reading `seen` (the ring row `sense_step` returned), or
+    `truth` itself under the truth estimator; the squared errors against `truth` are added to
+    `errors` (ERROR_COLS)."""
+    if plan[P_ESTIMATOR] == ESTIMATOR_TRUTH:
+        return truth
+    est = filter_output(filt, seen)
+    for i in range(8):
+        e = est[i] - truth[i]
+        errors[i] += e * e
+    errors[8] += 1.0
+    return est

@@ -55,8 +55,6 @@ def unsupported(task: CaseTask) -> str | None:
     case, or what btsmc.batch.api.supported says of its scenario mapping."""
     if task.mcap_dir is not None:
         return "an MCAP log per case (--mcap) is written by the per-case loop"
-    if task.scenario_data.get("sensors") is not None:
-        return "the batch does not fly sensors and estimators yet (docs/sensing.md)"
     ctl = task.scenario_data.get("controller")
     return unbatched_reason(
         str(task.scenario_data.get("plant", "mujoco")),

@@ -172,3 +172,42 @@ def test_the_estimate_tracks_a_still_vehicle() -> None:
     rmse = sensing.metrics()["estimation_rmse"]
     assert set(rmse) == {"phi", "theta", "psi", "phi_rate", "theta_rate", "psi_rate", "z", "z_rate"}
     assert 0.0 < rmse["z"] < 0.05
+
+
+def _short(controller: str = "pid", **changes):
+    from btsmc.scenario import load_scenario
+    from tests.helpers import ROOT
+
+    sc = load_scenario(ROOT / "scenarios" / "rotors_sensors.yaml")
+    return sc.with_overrides(plant="analytic", controller=controller).derive(
+        duration=0.5, **changes
+    )
+
+
+def test_the_same_seed_gives_the_same_run_and_every_controller_the_same_noise() -> None:
+    from btsmc.loop import build, run
+
+    rigs = {c: build(_short(c)) for c in ("pid", "btsmc")}
+    first = {c: run(rig).metrics for c, rig in rigs.items()}
+    assert run(build(_short("pid"))).metrics == first["pid"]  # bit for bit
+    # the IMU's bias walk depends on the draws alone: the same for both controllers
+    assert np.array_equal(rigs["pid"].sensing.bias, rigs["btsmc"].sensing.bias)
+    assert np.any(rigs["pid"].sensing.bias != 0.0)
+    other = build(_short("pid", seed=8))
+    run(other)
+    assert not np.array_equal(other.sensing.bias, rigs["pid"].sensing.bias)
+
+
+def test_sensors_leave_the_disturbance_draws_as_they_were() -> None:
+    from btsmc.recorders.memory import MemoryRecorder
+    from btsmc.simulation import simulate
+
+    noise = [{"channel": "z", "type": "noise", "std": 0.5}]
+    with_sensors = _short(disturbances=noise)
+    without = with_sensors.derive(sensors=None, estimator=None)
+    logged = []
+    for sc in (with_sensors, without):
+        rec = MemoryRecorder()
+        simulate(sc, recorders=[rec])
+        logged.append(rec.disturbance)
+    assert np.array_equal(logged[0], logged[1]) and np.any(logged[0] != 0.0)

@@ -1,0 +1,101 @@
+"""The sensing of a block of cases (docs/sensing.md): the arrays btsmc/sensing/step.py's
+`sense_step` and `seen_on_control_step` work on, one row per case, and the per-case sensor
+generators that fill the draws block by block exactly as btsmc/sensing/pipeline.py's `Sensing`
+does per case (one row of SENSOR_DRAWS per physics step, BLOCK_ROWS rows at a time).
+
+A block's cases all have sensors or all have none, and share one latency (btsmc/batch/pack.py
+`group_key`), so the ring has one shape.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from btsmc.sensing.filters import FILTER_COLS
+from btsmc.sensing.measure import BIAS_COLS, MEASUREMENT_COLS, SENSOR_DRAWS
+from btsmc.sensing.pipeline import (
+    BLOCK_ROWS,
+    EstimatorSpec,
+    estimation_metrics,
+    latency_steps,
+    sensing_plan,
+    sensor_generator,
+)
+from btsmc.sensing.step import ERROR_COLS, ESTIMATOR_TRUTH, P_ESTIMATOR, PLAN_COLS
+
+
+class SensingCases(NamedTuple):
+    """The sensing of every case of a block (each array one row per case, in place but `on`
+    and `plan`).
+
+    on: whether the block's cases have sensors (none of it is read when False); plan:
+    (cases, PLAN_COLS); bias: (cases, BIAS_COLS) the IMU's true biases; held: (cases,
+    MEASUREMENT_COLS) the sensors' held readings; ring: (cases, latency + 1,
+    MEASUREMENT_COLS); filt: (cases, FILTER_COLS) the estimator; v_before: (cases, 3) the
+    velocity of the step before [m/s]; errors: (cases, ERROR_COLS) the estimation errors'
+    sums; draws: (cases, BLOCK_ROWS, SENSOR_DRAWS) this block's standard normal draws.
+    """
+
+    on: bool
+    plan: np.ndarray
+    bias: np.ndarray
+    held: np.ndarray
+    ring: np.ndarray
+    filt: np.ndarray
+    v_before: np.ndarray
+    errors: np.ndarray
+    draws: np.ndarray
+
+
+def sensing_key(scenario: object) -> tuple[int, ...] | None:
+    """What a block's cases must share of their sensing: None without sensors, else the
+    latency in physics steps (the ring's shape)."""
+    spec = scenario.spec  # type: ignore[attr-defined]
+    if spec.sensors is None:
+        return None
+    return (latency_steps(spec.sensors.latency, scenario.timestep_s),)  # type: ignore[attr-defined]
+
+
+class BlockSensing:
+    """The SensingCases of a block and its per-case sensor generators."""
+
+    def __init__(self, scenarios: list, gravity_m_s2: np.ndarray) -> None:
+        n = len(scenarios)
+        key = sensing_key(scenarios[0])
+        self.on = key is not None
+        size = key[0] + 1 if key is not None else 1
+        rows = n if self.on else 1
+        plan = np.zeros((rows, PLAN_COLS))
+        self.rngs = []
+        if self.on:
+            for i, sc in enumerate(scenarios):
+                spec = sc.spec
+                estimator = spec.estimator or EstimatorSpec(type="complementary")
+                plan[i] = sensing_plan(spec.sensors, estimator, sc.timestep_s, gravity_m_s2[i])
+                self.rngs.append(sensor_generator(sc.seed))
+        self.truth = [bool(p[P_ESTIMATOR] == ESTIMATOR_TRUTH) for p in plan]
+        self.cases = SensingCases(
+            self.on,
+            plan,
+            np.zeros((rows, BIAS_COLS)),
+            np.zeros((rows, MEASUREMENT_COLS)),
+            np.zeros((rows, size, MEASUREMENT_COLS)),
+            np.zeros((rows, FILTER_COLS)),
+            np.zeros((rows, 3)),
+            np.zeros((rows, ERROR_COLS)),
+            np.zeros((rows, BLOCK_ROWS if self.on else 1, SENSOR_DRAWS)),
+        )
+
+    def next_block(self) -> None:
+        """The next BLOCK_ROWS physics steps' draws of every case."""
+        draws = self.cases.draws
+        for i, rng in enumerate(self.rngs):
+            draws[i] = rng.standard_normal((BLOCK_ROWS, SENSOR_DRAWS))
+
+    def metrics(self, j: int) -> dict:
+        """Case j's estimation metrics (empty without sensors)."""
+        if not self.on:
+            return {}
+        return estimation_metrics(self.truth[j], self.cases.errors[j])
