@@ -30,8 +30,8 @@ from btsmc.batch.inputs import (
 )
 from btsmc.batch.pack import Packed
 from btsmc.batch.sensing import BlockSensing
-from btsmc.sensing.pipeline import BLOCK_ROWS as SENSOR_BLOCK_ROWS
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
+from btsmc.sensing.pipeline import BLOCK_ROWS as SENSOR_BLOCK_ROWS
 from btsmc.signals import DisturbanceSet
 
 BLOCK_STEPS = DisturbanceSet._BLOCK
