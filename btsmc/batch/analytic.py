@@ -111,11 +111,12 @@ def advance(
         dist = (0.0, 0.0, 0.0, 0.0)
         if on:
             dist = pushed(on, push, draws[c, n - n0 if noisy else 0], t)
+        pqr = (0.0, 0.0, 0.0)
         if sensed:  # the sensors and estimator, every physics step (btsmc/loop.py)
             velocity = (x[3], x[4], x[5])
+            pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
             row = sense_step(
-                n, sensing.plan[c], quat_from_euler(x[6], x[7], x[8]),
-                body_from_euler_rates(x[6], x[7], x[9], x[10], x[11]), velocity, v_before,
+                n, sensing.plan[c], quat_from_euler(x[6], x[7], x[8]), pqr, velocity, v_before,
                 (x[0], x[1], x[2]), x[8], sensing.draws[c, n - n0], sensing.bias[c],
                 sensing.held[c], sensing.ring[c], sensing.filt[c],
             )  # fmt: skip
@@ -123,7 +124,8 @@ def advance(
         if n % timing.sub == 0:
             xs = (x[6], x[7], x[8], x[2])
             dxs = (x[9], x[10], x[11], x[5])
-            pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
+            if not sensed:  # (with sensors: this step's, computed above)
+                pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
             sx, sdx = xs, dxs
             if sensed:
                 truth = (x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5])

@@ -1,0 +1,78 @@
+"""Batch throughput with sensors and the estimator on against off, in one run, as a ratio.
+
+The batch engine (btsmc.batch.api.run_batch) flies --cases copies of scenarios/rotors_sensors.yaml
+(BTSMC, seeds 0..cases-1) for --seconds on one plant, once as the file is (the MEMS IMU,
+altimeter, heading, 2 ms latency, the complementary estimator) and once with `sensors:` and
+`estimator:` removed (the true state). The two are run alternately --repeat times (the machine's
+speed drifts: adjacent runs see the same machine) after one untimed run each (numba's cached
+machine code loads); the ratio is the median of the adjacent pairs' ratios of physics steps per
+second, sensing on / off. Target >= 0.6 (docs/sensing.md#the-batch-engine).
+
+Usage: .venv/bin/python benchmarks/bench_sensing.py [--plant analytic|mujoco] [--cases 32]
+       [--seconds 2.0] [--repeat 3] [--threads 2] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+
+from btsmc.batch.api import run_batch
+from btsmc.scenario import load_scenario
+from btsmc.vehicle import PROJECT_ROOT
+
+SCENARIO = PROJECT_ROOT / "scenarios" / "rotors_sensors.yaml"
+TARGET = 0.6
+
+
+def _steps_per_s(scenarios: list, threads: int) -> float:
+    t0 = time.perf_counter()
+    result = run_batch(scenarios, threads=threads, keep=())
+    wall = time.perf_counter() - t0
+    assert result.per_case == [] and result.rerun == [], "the batch must fly every case"
+    return result.steps / wall
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--plant", default="analytic", choices=("analytic", "mujoco"))
+    ap.add_argument("--cases", type=int, default=32)
+    ap.add_argument("--seconds", type=float, default=2.0)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    base = load_scenario(SCENARIO).derive(duration=args.seconds, plant=args.plant)
+    on = [base.derive(seed=i) for i in range(args.cases)]
+    off = [sc.derive(sensors=None, estimator=None) for sc in on]
+    _steps_per_s(on[:2], args.threads)  # untimed: the compiled code loads
+    _steps_per_s(off[:2], args.threads)
+    rates_on, rates_off = [], []
+    for _ in range(args.repeat):
+        rates_off.append(_steps_per_s(off, args.threads))
+        rates_on.append(_steps_per_s(on, args.threads))
+    ratio = statistics.median(a / b for a, b in zip(rates_on, rates_off, strict=True))
+    out = {
+        "plant": args.plant,
+        "cases": args.cases,
+        "seconds": args.seconds,
+        "threads": args.threads,
+        "steps_per_s_off": rates_off,
+        "steps_per_s_on": rates_on,
+        "ratio_on_over_off": ratio,
+        "target": TARGET,
+        "met": ratio >= TARGET,
+    }
+    if args.json:
+        print(json.dumps(out))
+        return
+    print(f"{args.plant}, {args.cases} cases x {args.seconds} s, {args.threads} threads")
+    for label, rates in (("off", rates_off), ("on", rates_on)):
+        print(f"  sensing {label:3s}: " + ", ".join(f"{r:,.0f}" for r in rates) + " steps/s")
+    print(f"  on / off: {ratio:.3f} (target >= {TARGET}: {'met' if out['met'] else 'MISSED'})")
+
+
+if __name__ == "__main__":
+    main()
