@@ -37,11 +37,11 @@ from btsmc.batch.inputs import (
     Timing,
 )
 from btsmc.batch.laws import healthy
-from btsmc.batch.sensing import SensingCases
+from btsmc.batch.sensing import SensingCases, seen_channels
 from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
-from btsmc.sensing.step import seen_on_control_step, sense_step
+from btsmc.sensing.step import sense_step
 
 GYRO_PAPER = 1.0
 """Xi-bar's sign: the paper's (Eq. 9), AnalyticPlant's default"""
@@ -128,12 +128,7 @@ def advance(
                 pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
             sx, sdx = xs, dxs
             if sensed:
-                truth = (x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5])
-                e = seen_on_control_step(
-                    sensing.plan[c], sensing.filt[c], sensing.ring[c, row], truth,
-                    sensing.errors[c],
-                )  # fmt: skip
-                sx, sdx = (e[0], e[1], e[2], e[6]), (e[3], e[4], e[5], e[7])
+                sx, sdx = seen_channels(sensing, c, row, xs, dxs)
             if not control_step(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record):
                 status[c] = STATUS_LOST
                 break

@@ -28,11 +28,11 @@ from btsmc.batch.inputs import (
     Timing,
 )
 from btsmc.batch.laws import healthy
-from btsmc.batch.sensing import SensingCases
+from btsmc.batch.sensing import SensingCases, seen_channels
 from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.mujoco_io import write_inputs
 from btsmc.rotations import euler_state
-from btsmc.sensing.step import seen_on_control_step, sense_step
+from btsmc.sensing.step import sense_step
 
 # the read state per case: read[:]
 R_PHI, R_THETA, R_PSI, R_DPHI, R_DTHETA, R_DPSI, R_Z, R_DZ = range(8)
@@ -141,12 +141,7 @@ def between(
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
             sx, sdx = xs, dxs
             if sensing.on:
-                truth = (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7])
-                e = seen_on_control_step(
-                    sensing.plan[c], sensing.filt[c], sensing.ring[c, row], truth,
-                    sensing.errors[c],
-                )  # fmt: skip
-                sx, sdx = (e[0], e[1], e[2], e[6]), (e[3], e[4], e[5], e[7])
+                sx, sdx = seen_channels(sensing, c, row, xs, dxs)
             if not control_step(c, t, xs, dxs, sx, sdx, sp, pqr, rotors.command[c], law, record):
                 status[c] = STATUS_LOST
                 running -= 1

@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+from numba.extending import register_jitable
 
 from btsmc.sensing.filters import FILTER_COLS
 from btsmc.sensing.measure import BIAS_COLS, MEASUREMENT_COLS, SENSOR_DRAWS
@@ -23,7 +24,14 @@ from btsmc.sensing.pipeline import (
     sensing_plan,
     sensor_generator,
 )
-from btsmc.sensing.step import ERROR_COLS, ESTIMATOR_TRUTH, P_ESTIMATOR, PLAN_COLS
+from btsmc.sensing.step import (
+    ERROR_COLS,
+    ESTIMATOR_TRUTH,
+    P_ESTIMATOR,
+    PLAN_COLS,
+    seen_on_control_step,
+)
+from btsmc.state import Vec4
 
 
 class SensingCases(NamedTuple):
@@ -47,6 +55,20 @@ class SensingCases(NamedTuple):
     v_before: np.ndarray
     errors: np.ndarray
     draws: np.ndarray
+
+
+@register_jitable
+def seen_channels(
+    sensing: SensingCases, c: int, row: int, xs: Vec4, dxs: Vec4
+) -> tuple[Vec4, Vec4]:
+    """Case c's control step with sensors: the (phi, theta, psi, z) and their rates the
+    controller sees, from the ring row `row` `sense_step` returned, against the true xs, dxs
+    (the estimation errors added up in sensing.errors)."""
+    truth = (xs[0], xs[1], xs[2], dxs[0], dxs[1], dxs[2], xs[3], dxs[3])
+    e = seen_on_control_step(
+        sensing.plan[c], sensing.filt[c], sensing.ring[c, row], truth, sensing.errors[c]
+    )
+    return (e[0], e[1], e[2], e[6]), (e[3], e[4], e[5], e[7])
 
 
 def sensing_key(scenario: object) -> tuple[int, ...] | None:
