@@ -179,7 +179,10 @@ def test_compare_layout_is_the_single_layout_doubled_and_resolves_on_a_compare_l
     first = first_messages(json.loads(proc.stdout)["log"])
     for topic in three_d["topics"]:
         assert topic in {c.topic for c in _channels(json.loads(proc.stdout)["log"])}
+    sensed = ("/quad/estimate.", "/quad/imu.")  # logged only with sensors (docs/sensing.md)
     for p in paths:
+        if any(s in p for s in sensed):
+            continue
         value = resolve_plot_path(first, p)
         assert isinstance(value, float | bool), p
 
