@@ -84,7 +84,8 @@ class LogReport:
         """True when the recomputed metrics equal the run's exactly; None without a summary."""
         if self.run_metrics is None:
             return None
-        return _equal(self.metrics, self.run_metrics)
+        run = {k: v for k, v in self.run_metrics.items() if k not in NOT_REPLAYED}
+        return _equal(self.metrics, run)
 
     def as_json(self) -> dict[str, Any]:
         return {
@@ -101,6 +102,10 @@ class LogReport:
             "figures": self.figures,
             **({"note": self.note} if self.note else {}),
         }
+
+
+NOT_REPLAYED = ("estimation_rmse",)
+"""run metrics a log's replay does not recompute (docs/metrics.md#estimation)"""
 
 
 def _equal(a: Any, b: Any) -> bool:

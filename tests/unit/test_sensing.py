@@ -180,7 +180,7 @@ def _short(controller: str = "pid", **changes):
 
     sc = load_scenario(ROOT / "scenarios" / "rotors_sensors.yaml")
     return sc.with_overrides(plant="analytic", controller=controller).derive(
-        duration=0.5, **changes
+        **{"duration": 0.5, **changes}
     )
 
 
@@ -211,3 +211,19 @@ def test_sensors_leave_the_disturbance_draws_as_they_were() -> None:
         simulate(sc, recorders=[rec])
         logged.append(rec.disturbance)
     assert np.array_equal(logged[0], logged[1]) and np.any(logged[0] != 0.0)
+
+
+def test_a_sensed_log_holds_the_estimate_and_its_report_matches_the_run(tmp_path) -> None:
+    from btsmc.report import report_log
+    from btsmc.simulation import simulate
+    from tests.helpers import first_messages
+
+    result = simulate(_short(duration=0.2), log=tmp_path)
+    report = report_log(result.log, figures=False)
+    assert report.matches_run is True  # the tracking metrics; estimation_rmse is not replayed
+    assert "estimation_rmse" in result.metrics and "estimation_rmse" not in report.metrics
+    first = first_messages(result.log)
+    estimate = first["/quad/estimate"]
+    for c in ("phi", "theta", "psi", "z"):
+        assert isinstance(getattr(estimate, c).error_rate, float)
+    assert first["/quad/imu"].accel.z > 9.0  # specific force: about +g up, in hover
