@@ -65,6 +65,7 @@ nav:
       - Flying a path: trajectories.md
       - From Python: python-api.md
       - Flying within the rotor limits: allocation.md
+      - "Sensing: what the controller sees": sensing.md
       - Design choices: design.md
   - The model:
       - Vehicle model (Eq. 1-14): model.md

@@ -37,6 +37,7 @@ from btsmc.position.metrics import new_position_accumulator, position_accumulate
 from btsmc.position.outer import PositionLoop, position_loop, sampled_path
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
+from btsmc.sensing.pipeline import Sensing, make_sensing
 from btsmc.signals import DisturbanceSet, ReferenceSet
 from btsmc.state import NO_DISTURBANCE, Reference
 from btsmc.vehicle import Vehicle
@@ -175,6 +176,9 @@ class Rig:
     envelope: Envelope = field(default_factory=Envelope)
     position: PositionLoop | None = None
     """the position loop that sets the inner references (references.position), or None"""
+    sensing: Sensing | None = None
+    """the sensors and estimator between the plant and the controller (docs/sensing.md);
+    None: the controller reads the true state"""
 
     @property
     def vehicle(self) -> Vehicle:
@@ -239,6 +243,7 @@ def build(
         scenario.disturbances(),
         Envelope(scenario.limits),
         position_loop(scenario, controller_vehicle if controller_vehicle is not None else vehicle),
+        make_sensing(scenario, vehicle.gravity_m_s2),
     )
 
 
@@ -270,6 +275,7 @@ def run_info(
         controller_params=(params or scenario.controller_params).resolved(),
         vehicle=vehicle,
         position_path=sampled_path(scenario.position_path, scenario.duration_s),
+        sensing=scenario.spec.sensors is not None,
     )
 
 
@@ -354,6 +360,10 @@ def run(
         if outer is not None:
             outer.reset()
             position_acc = new_position_accumulator()
+        sensing = rig.sensing  # None: the controller reads the true state
+        if sensing is not None:
+            sensing.reset()
+        seen = state
         for chunk0 in range(0, n_steps, CHUNK_STEPS):
             if should_stop is not None and should_stop():
                 raise RunStopped
@@ -363,6 +373,8 @@ def run(
                 # (noise draws one value per step, logging on or off)
                 if disturbed:
                     dist = disturbances(t)
+                if sensing is not None:  # the sensors and estimator, every physics step
+                    seen = sensing(n, state)
                 if n % sub == 0:
                     if outer is None:
                         ref = references(t)
@@ -371,7 +383,8 @@ def run(
                         position_acc_add(position_acc, state.position, outer.point)
                     if recorded is None:
                         try:  # (no cost in Python 3.11+ until something raises)
-                            u = controller(t, state, ref)  # type: ignore[misc]
+                            # the estimate with sensors (docs/sensing.md), else the truth
+                            u = controller(t, state if sensing is None else seen, ref)  # type: ignore[misc]
                         except Exception as exc:
                             raise _controller_error(controller, "__call__", t, exc) from exc  # type: ignore[arg-type]
                         mix = mixer(u)
@@ -401,6 +414,9 @@ def run(
                         sample.disturbance = dist
                         if outer is not None:
                             sample.position_ref = outer.point
+                        if sensing is not None:
+                            sample.estimate = seen
+                            sample.imu = sensing.imu_reading()
                         if record_one is not None:
                             record_one(sample)
                         else:
@@ -435,6 +451,8 @@ def run(
         result = metrics.result()
         if rig.position is not None and position_acc is not None:
             result.update(position_result(position_acc))
+        if rig.sensing is not None:  # the estimation errors, only with sensors
+            result.update(rig.sensing.metrics())
         summary = RunSummary(status, steps, wall, result, message, exit_code)
         for rec in started:
             rec.close(summary)

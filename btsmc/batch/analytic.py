@@ -38,9 +38,11 @@ from btsmc.batch.inputs import (
     Timing,
 )
 from btsmc.batch.laws import healthy
+from btsmc.batch.sensing import SensingCases, seen_channels
 from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
-from btsmc.rotations import body_from_euler_rates
+from btsmc.rotations import body_from_euler_rates, quat_from_euler
+from btsmc.sensing.step import sense_step
 
 GYRO_PAPER = 1.0
 """Xi-bar's sign: the paper's (Eq. 9), AnalyticPlant's default"""
@@ -69,6 +71,7 @@ def advance(
     pushes: np.ndarray,
     draws: np.ndarray,
     outcome: Outcome,
+    sensing: SensingCases,
 ) -> None:
     """Physics steps [n0, n1) of case c, if it is still running (see the module docstring).
 
@@ -83,6 +86,9 @@ def advance(
     draws: (cases, n1 - n0, noise pushes) float64 this stretch's standard normal draws, row
         n - n0 for step n; (cases, 1, ...) of zeros, never read, when no case has noise.
     outcome: status and steps done per case (inputs.Outcome), in place.
+    sensing: the block's sensors and estimators (btsmc/batch/sensing.py), in place; with
+        sensors, the x and y rows are integrated too (the accelerometer senses them) and the
+        controller gets the estimate.
     """
     status, steps = outcome.status, outcome.steps
     if status[c] != STATUS_RUNNING:
@@ -98,17 +104,36 @@ def advance(
     on = disturbed(push)
     k, act, cmd = rotors.lag[c], rotors.acting[c], rotors.command[c]
     horizontal = law.outer[c] != 0.0  # x and y integrated only where a position loop reads them
+    sensed = sensing.on
+    horizontal = horizontal or sensed  # (the accelerometer senses x and y too)
+    row = 0
+    vb = sensing.v_before[c] if sensed else sensing.v_before[0]
+    v_before = (vb[0], vb[1], vb[2])
     for n in range(n0, n1):
         t = n * dt
         dist = (0.0, 0.0, 0.0, 0.0)
         if on:
             dist = pushed(on, push, draws[c, n - n0 if noisy else 0], t)
+        pqr = (0.0, 0.0, 0.0)
+        if sensed:  # the sensors and estimator, every physics step (btsmc/loop.py)
+            velocity = (x[3], x[4], x[5])
+            pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
+            row = sense_step(
+                n, sensing.plan[c], quat_from_euler(x[6], x[7], x[8]), pqr, velocity, v_before,
+                (x[0], x[1], x[2]), x[8], sensing.draws[c, n - n0], sensing.bias[c],
+                sensing.held[c], sensing.ring[c], sensing.filt[c],
+            )  # fmt: skip
+            v_before = velocity
         if n % timing.sub == 0:
             xs = (x[6], x[7], x[8], x[2])
             dxs = (x[9], x[10], x[11], x[5])
-            pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
+            if not sensed:  # (with sensors: this step's, computed above)
+                pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
+            sx, sdx = xs, dxs
+            if sensed:
+                sx, sdx = seen_channels(sensing, c, row, xs, dxs)
             pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
-            if not control_step(c, t, xs, dxs, sp, pqr, cmd, law, record, pos, vel):
+            if not control_step(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel):
                 status[c] = STATUS_LOST
                 break
         w = acting(k, act, cmd)
@@ -120,6 +145,8 @@ def advance(
         if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
             status[c] = STATUS_FAILED
             break
+    if sensed:
+        vb[0], vb[1], vb[2] = v_before
     for j in range(12):
         state[j] = x[j]
     spd[0], spd[1], spd[2], spd[3] = sp

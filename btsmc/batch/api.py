@@ -207,7 +207,11 @@ def run_cases(
                         steps=int(run.steps[j]),
                         wall_s=share,
                         metrics=metrics_of(
-                            sc, run.acc[j], None if run.pos_acc is None else run.pos_acc[j]
+                            sc,
+                            run.acc[j],
+                            None if run.pos_acc is None else run.pos_acc[j],
+                            run.sensing,
+                            j,
                         ),
                         message="" if finished else "stopped by a signal",
                         exit_code=0 if finished else 130,

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from btsmc.batch import control, laws
+from btsmc.batch.sensing import sensing_key
 from btsmc.controllers import make_controller
 from btsmc.controllers.base import model_row
 from btsmc.controllers.params import ControllerParams
@@ -67,6 +68,7 @@ def group_key(scenario: Scenario) -> tuple[Any, ...]:
         scenario.control_period_s,
         scenario.log_substeps,
         nodes,
+        sensing_key(scenario),
     )
 
 
@@ -262,12 +264,20 @@ def pack(cases: Sequence[Case]) -> Packed:
 
 
 def metrics_of(
-    scenario: Scenario, acc: np.ndarray, pos_acc: np.ndarray | None = None
+    scenario: Scenario,
+    acc: np.ndarray,
+    pos_acc: np.ndarray | None = None,
+    sensing: Any = None,
+    j: int = 0,
 ) -> dict[str, dict[str, Any]]:
     """RunMetrics.result() of a case from its accumulator row (RunMetrics.from_accumulator), so
     that the final arithmetic (rmse, the held last input, settling) is the one code; with a
-    position path, the position metrics from its `pos_acc` row too (btsmc/position/metrics.py)."""
+    position path, the position metrics from its `pos_acc` row too (btsmc/position/metrics.py);
+    with sensors, the estimation metrics of case j of the block's `sensing`
+    (btsmc/batch/sensing.py) after them, as btsmc/loop.py adds them."""
     out = RunMetrics.from_accumulator(scenario, acc).result()
     if pos_acc is not None and scenario.position_path is not None:
         out.update(position_result([float(v) for v in pos_acc]))
+    if sensing is not None:
+        out.update(sensing.metrics(j))
     return out

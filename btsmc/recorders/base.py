@@ -40,6 +40,8 @@ class RunInfo:
     position_path: tuple[tuple[float, float, float], ...] = ()
     """the position path's points [m] over the run (references.position), sampled for the 3-D
     view; empty: the run flies no path"""
+    sensing: bool = False
+    """whether the controller sees sensors through an estimator (docs/sensing.md)"""
 
 
 @dataclass(slots=True)
@@ -57,6 +59,10 @@ class Sample:
     diagnostics: list[float]
     position_ref: tuple[float, float, float] | None = None
     """the position path's point [m] (references.position), or None: no path"""
+    estimate: State | None = None
+    """the state the controller saw, with sensors (docs/sensing.md); None: the truth"""
+    imu: tuple[float, ...] | None = None
+    """the IMU reading behind it: gyro (p, q, r) [rad/s], accelerometer [m/s^2]"""
 
 
 @dataclass(frozen=True)

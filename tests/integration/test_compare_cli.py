@@ -192,7 +192,10 @@ def test_compare_layout_is_the_single_layout_doubled_and_resolves_on_a_compare_l
     proc = run_cli("compare", str(path_run), "--json", "--log-dir", logs)
     assert proc.returncode == 0, proc.stderr
     first.update(first_messages(json.loads(proc.stdout)["log"]))
+    sensed = ("/quad/estimate.", "/quad/imu.")  # logged only with sensors (docs/sensing.md)
     for p in paths:
+        if any(s in p for s in sensed):
+            continue
         value = resolve_plot_path(first, p)
         assert isinstance(value, float | bool), p
 

@@ -46,6 +46,12 @@ SCHEMA_CANNOT_TELL = {
     "too_many_steps.yaml": "a ratio of two fields",
     "unknown_controller.yaml": "any name may be an installed plug-in",
     "position_times_not_increasing.yaml": "an order among a list's items",
+    "sensors_rate_above_control.yaml": "compared with the control rate",
+    "sensors_latency_fraction.yaml": "a whole multiple of another field",
+    "estimator_needs_imu.yaml": "the estimator's type against the sensors given",
+    "estimator_needs_heading.yaml": "the estimator's type against the sensors given",
+    "estimator_without_sensors.yaml": "the estimator's type against the sensors given",
+    "sensors_with_position_path.yaml": "one block against another",
 }
 
 

@@ -282,3 +282,24 @@ position_times_not_increasing.yaml:
 position_controller_without_path.yaml:
   field: position_controller
   message: needs references.position
+sensors_negative_noise.yaml:
+  field: sensors.imu.gyro_noise_density
+  message: '>= 0'
+sensors_rate_above_control.yaml:
+  field: sensors.imu.rate
+  message: faster than the control rate
+sensors_latency_fraction.yaml:
+  field: sensors.latency
+  message: whole multiple of the time step
+estimator_needs_imu.yaml:
+  field: sensors.imu
+  message: needs the gyro and accelerometer
+estimator_needs_heading.yaml:
+  field: sensors.heading
+  message: needs yaw
+estimator_without_sensors.yaml:
+  field: estimator.type
+  message: needs sensors
+sensors_with_position_path.yaml:
+  field: sensors
+  message: not flown under a position path yet
