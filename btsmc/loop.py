@@ -36,10 +36,12 @@ from btsmc.plants.base import Plant
 from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
 from btsmc.signals import DisturbanceSet, ReferenceSet
-from btsmc.state import NO_DISTURBANCE, Reference
+from btsmc.state import NO_DISTURBANCE, Disturbance, Reference
 from btsmc.vehicle import Vehicle
+from btsmc.wind.field import WindField
 
 _ZEROS = (0.0, 0.0, 0.0, 0.0)
+_new = tuple.__new__
 
 CHUNK_STEPS = 2000
 """physics steps between checks of the stop flag and progress updates"""
@@ -171,6 +173,8 @@ class Rig:
     references: ReferenceSet
     disturbances: DisturbanceSet
     envelope: Envelope = field(default_factory=Envelope)
+    wind: WindField | None = None
+    """the wind on the drag (docs/wind.md); None: still air"""
 
     @property
     def vehicle(self) -> Vehicle:
@@ -234,6 +238,7 @@ def build(
         scenario.references(),
         scenario.disturbances(),
         Envelope(scenario.limits),
+        scenario.wind(),
     )
 
 
@@ -264,6 +269,7 @@ def run_info(
         scenario_path=str(scenario.path) if scenario.path else None,
         controller_params=(params or scenario.controller_params).resolved(),
         vehicle=vehicle,
+        wind=scenario.spec.wind is not None,
     )
 
 
@@ -338,6 +344,9 @@ def run(
         check = check_state
         dist = NO_DISTURBANCE
         disturbed = not disturbances.empty
+        wind = rig.wind
+        if wind is not None:
+            wind.reset()
         # the realised u goes back to the controller only when the mixer gave something up (a
         # run that never saturates never makes the call); the envelope every control step
         realised = controller.realised if controller is not None else None
@@ -351,6 +360,8 @@ def run(
                 # (noise draws one value per step, logging on or off)
                 if disturbed:
                     dist = disturbances(t)
+                if wind is not None:  # the air's velocity, one value per step (docs/wind.md)
+                    dist = _new(Disturbance, (dist[0], dist[1], wind(t)))
                 if n % sub == 0:
                     ref = references(t)
                     if recorded is None:

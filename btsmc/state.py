@@ -59,14 +59,16 @@ class Reference(NamedTuple):
 
 class Disturbance(NamedTuple):
     """A physical push in SI units: body-frame torques and a world-frame z force
-    (docs/scenarios.md#disturbances).
+    (docs/scenarios.md#disturbances), and the wind the translational drag sees.
 
     torque_body: (tau_x, tau_y, tau_z) [N m] about the body axes (channels phi, theta, psi).
     force_z: [N] along the world z axis (channel z).
+    wind: the air's velocity [m/s, world frame] (docs/model.md#wind); still air by default.
     """
 
     torque_body: Vec3
     force_z: float
+    wind: Vec3 = (0.0, 0.0, 0.0)
 
 
 NO_DISTURBANCE = Disturbance((0.0, 0.0, 0.0), 0.0)

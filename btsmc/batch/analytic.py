@@ -10,7 +10,9 @@ the envelope stops there with its status set (the caller re-runs it per case for
 message). The RK4 step is btsmc/plants/eq12.py's `eq12_step` of `eq12_rates`, the very source
 AnalyticPlant runs, with its default options (the paper's gyroscopic sign and friction, Euler
 rates as body rates), without the x and y rows: they feed no other row, and nothing the batch
-reports reads them, so x, y and their rates stay 0 (eq12_rates' `horizontal`).
+reports reads them, so x, y and their rates stay 0 (eq12_rates' `horizontal`), unless the case
+has wind: then they are carried, the drag acting on the airspeed (btsmc/wind/field.py's
+`wind_at` and `wind_advance` once per physics step, as the per-case loop calls them).
 """
 
 from __future__ import annotations
@@ -35,11 +37,13 @@ from btsmc.batch.inputs import (
     Outcome,
     Rotors,
     Timing,
+    WindCases,
 )
 from btsmc.batch.laws import healthy
 from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
 from btsmc.rotations import body_from_euler_rates
+from btsmc.wind.field import WIND_DRAWS, wind_advance, wind_at
 
 GYRO_PAPER = 1.0
 """Xi-bar's sign: the paper's (Eq. 9), AnalyticPlant's default"""
@@ -67,6 +71,8 @@ def advance(
     record: ControlRecord,
     pushes: np.ndarray,
     draws: np.ndarray,
+    wind: WindCases,
+    wind_draws: np.ndarray,
     outcome: Outcome,
 ) -> None:
     """Physics steps [n0, n1) of case c, if it is still running (see the module docstring).
@@ -81,6 +87,9 @@ def advance(
     pushes: (cases, pushes, PUSH_COLS) the disturbances (btsmc/signals.py push rows).
     draws: (cases, n1 - n0, noise pushes) float64 this stretch's standard normal draws, row
         n - n0 for step n; (cases, 1, ...) of zeros, never read, when no case has noise.
+    wind: the cases' wind (inputs.WindCases), the filters in place.
+    wind_draws: (cases, n1 - n0, WIND_DRAWS) this stretch's draws of the turbulence, as `draws`;
+        (cases, 1, WIND_DRAWS) of zeros, never read, when no case is turbulent.
     outcome: status and steps done per case (inputs.Outcome), in place.
     """
     status, steps = outcome.status, outcome.steps
@@ -96,11 +105,19 @@ def advance(
     push = pushes[c]
     on = disturbed(push)
     k, act, cmd = rotors.lag[c], rotors.acting[c], rotors.command[c]
+    windy = wind.windy[c] != 0
+    turbulent = wind_draws.shape[1] > 1
+    wrow, gusts, wf = wind.rows[c], wind.gusts[c], wind.filters[c]
+    filters = (wf[0], wf[1], wf[2], wf[3], wf[4])
+    air = (0.0, 0.0, 0.0)
     for n in range(n0, n1):
         t = n * dt
         dist = (0.0, 0.0, 0.0, 0.0)
         if on:
             dist = pushed(on, push, draws[c, n - n0 if noisy else 0], t)
+        if windy:
+            air = wind_at(wrow, gusts, filters, t)
+            filters = wind_advance(wrow, filters, wind_draws[c, n - n0 if turbulent else 0])
         if n % timing.sub == 0:
             xs = (x[6], x[7], x[8], x[2])
             dxs = (x[9], x[10], x[11], x[5])
@@ -110,7 +127,9 @@ def advance(
                 break
         w = acting(k, act, cmd)
         torque = (dist[0], dist[1], dist[2])
-        x, sp = eq12_step(eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER, False)
+        x, sp = eq12_step(
+            eq12_rates, x, dt, w, torque, dist[3], air, body, rotor, GYRO_PAPER, windy
+        )
         steps[c] = n + 1
         if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
             status[c] = STATUS_FAILED
@@ -118,3 +137,5 @@ def advance(
     for j in range(12):
         state[j] = x[j]
     spd[0], spd[1], spd[2], spd[3] = sp
+    for j in range(WIND_DRAWS):
+        wf[j] = filters[j]

@@ -27,10 +27,12 @@ from btsmc.batch.inputs import (
     Outcome,
     Rotors,
     Timing,
+    WindCases,
 )
 from btsmc.batch.pack import Packed
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
 from btsmc.signals import DisturbanceSet
+from btsmc.wind.field import WIND_DRAWS
 
 BLOCK_STEPS = DisturbanceSet._BLOCK
 """physics steps per compiled stretch: one block of noise draws"""
@@ -69,6 +71,32 @@ class _Noise:
             if rng is not None:
                 k = int(self.counts[i])
                 self.block[i, :, :k] = rng.standard_normal((BLOCK_STEPS, k))
+        return self.block
+
+
+class _WindNoise:
+    """The turbulent cases' draws, block by block, from each case's own WindField (the very
+    object and generator the per-case loop would step), and the cases' WindCases."""
+
+    def __init__(self, packed: Packed) -> None:
+        winds = packed.winds
+        for w in winds:
+            if w is not None:
+                w.reset()
+        self.turbulent = [i for i, w in enumerate(winds) if w is not None and w.turbulent]
+        rows = BLOCK_STEPS if self.turbulent else 1  # none turbulent: never read
+        self.block = np.zeros((packed.size, rows, WIND_DRAWS))
+        filters = np.zeros((packed.size, WIND_DRAWS))
+        for i, w in enumerate(winds):
+            if w is not None:
+                filters[i] = w.filters
+        windy = np.array([w is not None for w in winds], dtype=np.int64)
+        self.cases = WindCases(windy, packed.wind_rows, packed.wind_gusts, filters)
+        self.winds = winds
+
+    def next_block(self) -> np.ndarray:
+        for i in self.turbulent:
+            self.block[i] = self.winds[i].next_block()  # type: ignore[union-attr]
         return self.block
 
 
@@ -134,6 +162,7 @@ def run_analytic(
     outcome, record = _outcome(packed), _record(packed, keep)
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
+    wind = _WindNoise(packed)
     stopped = False
     # each case's compiled stretch runs without the GIL; the cases are handed out one by one,
     # so that no thread waits for another's
@@ -144,11 +173,19 @@ def run_analytic(
                 break
             n1 = min(n0 + BLOCK_STEPS, packed.n_steps)
             draws = noise.next_block() if noisy else noise.block
+            wind_draws = wind.next_block() if wind.turbulent else wind.block
 
-            def stretch(c: int, n0: int = n0, n1: int = n1, draws: np.ndarray = draws) -> None:
+            def stretch(
+                c: int,
+                n0: int = n0,
+                n1: int = n1,
+                draws: np.ndarray = draws,
+                wind_draws: np.ndarray = wind_draws,
+            ) -> None:
                 advance(
-                    c, n0, n1, timing, plant, rotors, law, record, packed.pushes, draws, outcome
-                )
+                    c, n0, n1, timing, plant, rotors, law, record, packed.pushes, draws,
+                    wind.cases, wind_draws, outcome,
+                )  # fmt: skip
 
             running = np.flatnonzero(outcome.status == STATUS_RUNNING).tolist()
             list(pool.map(stretch, running))
@@ -224,15 +261,19 @@ def run_mujoco(
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
     draws = noise.block
+    wind = _WindNoise(packed)
+    wind_draws = wind.block
     stopped = False
     ids = None
     alive = n
 
     def call(k: int, check: bool, setup: bool) -> int:
         row = k % BLOCK_STEPS if noisy else 0
+        wrow = k % BLOCK_STEPS if wind.turbulent else 0
         return between(
-            k, check, setup, timing, plant, rotors, law, record, packed.pushes, draws, row, outcome
-        )
+            k, check, setup, timing, plant, rotors, law, record, packed.pushes, draws, row,
+            wind.cases, wind_draws, wrow, outcome,
+        )  # fmt: skip
 
     for k in range(packed.n_steps):
         if k % BLOCK_STEPS == 0:
@@ -243,6 +284,8 @@ def run_mujoco(
                 progress(k)
             if noisy:
                 draws = noise.next_block()
+            if wind.turbulent:
+                wind_draws = wind.next_block()
         now = call(k, k > 0, True)
         if now != alive:
             alive = now

@@ -33,6 +33,7 @@ KERNEL_MODULES = (
     "btsmc.batch.control",
     "btsmc.batch.analytic",
     "btsmc.batch.mujoco_laws",
+    "btsmc.wind.field",
 )
 """the modules whose compiled functions the batch engine calls"""
 

@@ -80,3 +80,19 @@ class MujocoCases(NamedTuple):
     qfrc: np.ndarray
     warning: np.ndarray
     read: np.ndarray
+
+
+class WindCases(NamedTuple):
+    """The wind of every case (btsmc/wind/field.py).
+
+    windy: (cases,) int64 1 where the case has a `wind:` block (its x, y and their rates are
+    then carried: the drag's airspeed), else 0 (its wind stays (0, 0, 0)); rows: (cases,
+    WIND_COLS) field.wind_row; gusts: (cases, gusts, GUST_COLS) field.gust_rows, padded with
+    rows of duration 0 (never active); filters: (cases, WIND_DRAWS) the turbulence filters'
+    state, in place.
+    """
+
+    windy: np.ndarray
+    rows: np.ndarray
+    gusts: np.ndarray
+    filters: np.ndarray

@@ -26,11 +26,13 @@ from btsmc.batch.inputs import (
     Outcome,
     Rotors,
     Timing,
+    WindCases,
 )
 from btsmc.batch.laws import healthy
 from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.mujoco_io import write_inputs
 from btsmc.rotations import euler_state
+from btsmc.wind.field import WIND_DRAWS, wind_advance, wind_at
 
 # the read state per case: read[:]
 R_PHI, R_THETA, R_PSI, R_DPHI, R_DTHETA, R_DPSI, R_Z, R_DZ = range(8)
@@ -72,6 +74,9 @@ def between(
     pushes: np.ndarray,
     draws: np.ndarray,
     draw_row: int,
+    wind: WindCases,
+    wind_draws: np.ndarray,
+    wind_row: int,
     outcome: Outcome,
 ) -> int:
     """Read the state (after step n - 1 when `check`: a MuJoCo warning or a failed health
@@ -89,6 +94,8 @@ def between(
     pushes: (cases, pushes, PUSH_COLS) the disturbances (btsmc/signals.py push rows).
     draws: (cases, rows, noise pushes) float64 standard normal draws; draws[:, draw_row] are
         step n's.
+    wind: the cases' wind (inputs.WindCases), the filters in place; wind_draws: (cases, rows,
+        WIND_DRAWS) the turbulence's draws, wind_draws[:, wind_row] step n's.
     outcome: status and steps done per case (inputs.Outcome), in place.
     Returns how many cases are still running.
     """
@@ -126,10 +133,18 @@ def between(
                 status[c] = STATUS_LOST
                 running -= 1
                 continue
+        air = (0.0, 0.0, 0.0)
+        if wind.windy[c] != 0:
+            wf = wind.filters[c]
+            filters = (wf[0], wf[1], wf[2], wf[3], wf[4])
+            air = wind_at(wind.rows[c], wind.gusts[c], filters, t)
+            filters = wind_advance(wind.rows[c], filters, wind_draws[c, wind_row])
+            for j in range(WIND_DRAWS):
+                wf[j] = filters[j]
         kd = plant.drag[c]
         write_inputs(
             plant.ctrl[c], plant.qfrc[c], dof0, spin, acting(rotors.lag[c], rotors.acting[c], rotors.command[c]), (kd[0], kd[1], kd[2]),
             (kd[3], kd[4], kd[5]), (r[R_VX], r[R_VY], r[R_VZ]), pqr, (dist[0], dist[1], dist[2]),
-            dist[3],
+            dist[3], air,
         )  # fmt: skip
     return running

@@ -28,6 +28,7 @@ from btsmc.plants.eq12 import body_constants, rotor_constants
 from btsmc.scenario import Scenario
 from btsmc.signals import P_KIND, PUSH_NOISE, PUSH_NONE
 from btsmc.vehicle import Vehicle, motor_lag_factor
+from btsmc.wind.field import GUST_COLS, WIND_COLS, WindField
 
 CONTROLLER_CODES = {"pid": 0, "smc": 1, "btsmc": 2}
 """the controllers the batch has compiled laws for (btsmc/batch/analytic.py CTRL_*)"""
@@ -102,6 +103,12 @@ class Packed:
     """(cases, 8): phi, theta, psi, their rates, z, z_rate at the start"""
     hover: np.ndarray
     """(cases,) the rotor speed that holds each vehicle's weight [rad/s]"""
+    winds: list[WindField | None]
+    """each case's wind (Scenario.wind), None without a `wind:` block"""
+    wind_rows: np.ndarray
+    """(cases, WIND_COLS) the winds' rows (btsmc/wind/field.py), zeros without wind"""
+    wind_gusts: np.ndarray
+    """(cases, gusts, GUST_COLS) their gusts, padded with rows of duration 0"""
 
     @property
     def size(self) -> int:
@@ -147,6 +154,14 @@ def pack(cases: Sequence[Case]) -> Packed:
     lag = np.ones(n)
     initial = np.zeros((n, 8))
     hover = np.zeros(n)
+    winds = [c.scenario.wind() for c in cases]
+    wind_rows = np.zeros((n, WIND_COLS))
+    wind_gusts = np.zeros((n, max((len(w.gusts) for w in winds if w), default=0), GUST_COLS))
+    for ci, wind in enumerate(winds):
+        if wind is not None:
+            wind_rows[ci] = wind.row
+            if wind.gusts:
+                wind_gusts[ci, : len(wind.gusts)] = wind.gusts
     for ci, case in enumerate(cases):
         sc = case.scenario
         rows = rows_of[ci]
@@ -204,6 +219,9 @@ def pack(cases: Sequence[Case]) -> Packed:
         acc=acc,
         initial=initial,
         hover=hover,
+        winds=winds,
+        wind_rows=wind_rows,
+        wind_gusts=wind_gusts,
     )
 
 

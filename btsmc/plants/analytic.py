@@ -108,7 +108,9 @@ class AnalyticPlant:
         """The time derivative of the 12-state at thrust u1 [N], rotor torques tau [N m]
         (d u2, d u3, yaw), residual Xi-bar [rad/s] and a physical disturbance: Eq. 12
         (btsmc/plants/eq12.py eq12_rates), or its variant under the keyword options."""
-        return self._rates(x, u1, tau, xi, dist.torque_body, dist.force_z, self._body, True)
+        return self._rates(
+            x, u1, tau, xi, dist.torque_body, dist.force_z, dist.wind, self._body, True
+        )
 
     def _variant_rates(
         self,
@@ -118,6 +120,7 @@ class AnalyticPlant:
         xi: float,
         torque: Vec3,
         force_z: float,
+        wind: Vec3,
         body: tuple[float, ...],
         horizontal: bool,
     ) -> State12:
@@ -139,9 +142,9 @@ class AnalyticPlant:
         cth, sth = math.cos(theta), math.sin(theta)
         cpsi, spsi = math.cos(psi), math.sin(psi)
         tdx, tdy, tdz = torque
-        ddx = (-kfd0 * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
-        ddy = (-kfd1 * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
-        ddz = (-kfd2 * dz + cphi * cth * u1 + force_z) / m - g
+        ddx = (-kfd0 * (dx - wind[0]) + (cphi * sth * cpsi + sphi * spsi) * u1) / m
+        ddy = (-kfd1 * (dy - wind[1]) + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+        ddz = (-kfd2 * (dz - wind[2]) + cphi * cth * u1 + force_z) / m - g
         dw1 = ((jy - jz) * w3 * w2 - fr[0] - jr * xi * w2 + tau[0] + tdx) / jx
         dw2 = ((jz - jx) * w3 * w1 - fr[1] + jr * xi * w1 + tau[1] + tdy) / jy
         dw3 = ((jx - jy) * w1 * w2 - fr[2] + tau[2] + tdz) / jz
@@ -155,8 +158,8 @@ class AnalyticPlant:
         torque, force_z = disturbance.torque_body, disturbance.force_z
         try:  # a stage that overflows (cos(inf) raises) ends the run: btsmc/health.py
             self._x, self._speeds = eq12_step(
-                self._rates, self._x, h, acting, torque, force_z, self._body, self._rotor,
-                self._gyro_sign, True,
+                self._rates, self._x, h, acting, torque, force_z, disturbance.wind, self._body,
+                self._rotor, self._gyro_sign, True,
             )  # fmt: skip
         except (ValueError, OverflowError) as exc:
             raise self._overflow(acting, disturbance, exc) from None

@@ -28,7 +28,7 @@ from btsmc.vehicle import Vehicle
 State12 = tuple[float, float, float, float, float, float, float, float, float, float, float, float]
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
-Rates = Callable[[State12, float, Vec3, float, Vec3, float, tuple[float, ...], bool], State12]
+Rates = Callable[[State12, float, Vec3, float, Vec3, float, Vec3, tuple[float, ...], bool], State12]
 
 BODY_CONSTANTS = 12
 """the length of `body_constants`' tuple"""
@@ -61,6 +61,7 @@ def eq12_rates(
     xi: float,
     torque: Vec3,
     force_z: float,
+    wind: Vec3,
     body: tuple[float, ...],
     horizontal: bool,
 ) -> State12:
@@ -68,7 +69,9 @@ def eq12_rates(
     (d u2, d u3, yaw) [N m], Xi-bar xi [rad/s] (Eq. 9) and a physical disturbance (body torque
     [N m], z force [N]). Rotational friction is the paper's -K_fa x'^2 (Eq. 8, element-wise
     square, no sign); the disturbance enters as d(t) = torque / J and force_z / m
-    (docs/scenarios.md#disturbances). horizontal False: x'' = y'' = 0, so that x, y and their
+    (docs/scenarios.md#disturbances). The translational drag -K_fd (p' - wind) acts on the
+    airspeed, `wind` [m/s, world] the air's velocity (docs/model.md#wind; (0, 0, 0): Eq. 12's
+    -K_fd p' to the bit). horizontal False: x'' = y'' = 0, so that x, y and their
     rates stay as they are (they feed no other row; the batch, which reports none of them,
     spares their arithmetic)."""
     _, _, _, dx, dy, dz, phi, theta, psi, dphi, dtheta, dpsi = x
@@ -79,10 +82,10 @@ def eq12_rates(
     if horizontal:
         sphi, sth = math.sin(phi), math.sin(theta)
         cpsi, spsi = math.cos(psi), math.sin(psi)
-        ddx = (-kfd0 * dx + (cphi * sth * cpsi + sphi * spsi) * u1) / m
-        ddy = (-kfd1 * dy + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+        ddx = (-kfd0 * (dx - wind[0]) + (cphi * sth * cpsi + sphi * spsi) * u1) / m
+        ddy = (-kfd1 * (dy - wind[1]) + (cphi * sth * spsi - sphi * cpsi) * u1) / m
     tdx, tdy, tdz = torque
-    ddz = (-kfd2 * dz + cphi * cth * u1 + force_z) / m - g
+    ddz = (-kfd2 * (dz - wind[2]) + cphi * cth * u1 + force_z) / m - g
     ddphi = ((jy - jz) * dpsi * dtheta - kfa0 * dphi * dphi - jr * xi * dtheta + tau[0] + tdx) / jx
     ddtheta = (
         (jz - jx) * dpsi * dphi - kfa1 * dtheta * dtheta + jr * xi * dphi + tau[1] + tdy
@@ -117,6 +120,7 @@ def rk4(
     xi: float,
     torque: Vec3,
     force_z: float,
+    wind: Vec3,
     body: tuple[float, ...],
     horizontal: bool,
 ) -> State12:
@@ -126,7 +130,7 @@ def rk4(
     hh = 0.5 * h
     x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
     a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = rates(
-        x, u1, tau, xi, torque, force_z, body, horizontal
+        x, u1, tau, xi, torque, force_z, wind, body, horizontal
     )
     b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = rates(
         (
@@ -148,6 +152,7 @@ def rk4(
         xi,
         torque,
         force_z,
+        wind,
         body,
         horizontal,
     )
@@ -171,6 +176,7 @@ def rk4(
         xi,
         torque,
         force_z,
+        wind,
         body,
         horizontal,
     )
@@ -194,6 +200,7 @@ def rk4(
         xi,
         torque,
         force_z,
+        wind,
         body,
         horizontal,
     )
@@ -222,12 +229,13 @@ def eq12_step(
     acting: Vec4,
     torque: Vec3,
     force_z: float,
+    wind: Vec3,
     body: tuple[float, ...],
     rotor: tuple[float, ...],
     gyro: float,
     horizontal: bool,
 ) -> tuple[State12, Vec4]:
     """One physics step of h [s] of the analytic plant: the acting w_i^2 [rad^2/s^2] through
-    `rotor_drive`, then `rk4` of `rates` (horizontal: see eq12_rates). Returns (the new 12-state, the rotor speeds [rad/s])."""
+    `rotor_drive`, then `rk4` of `rates` (wind, horizontal: see eq12_rates). Returns (the new 12-state, the rotor speeds [rad/s])."""
     u1, tau, xi, speeds = rotor_drive(acting[0], acting[1], acting[2], acting[3], rotor, gyro)
-    return rk4(rates, x, h, u1, tau, xi, torque, force_z, body, horizontal), speeds
+    return rk4(rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal), speeds

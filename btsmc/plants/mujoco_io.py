@@ -11,7 +11,8 @@ thrust and yaw reaction), the spin servos the signed rotor speed, and the free j
 drag and the disturbance as generalised forces (translational DOFs: world-frame forces,
 rotational DOFs: body-frame torques):
 
-  translational drag, Eq. 5: F = -diag(K_fd) p'                         (world frame)
+  translational drag, Eq. 5: F = -diag(K_fd) (p' - w)   (world frame; w the wind,
+                                                         docs/model.md#wind)
   rotational friction, Eq. 8: tau = -diag(K_fa) Omega o |Omega|        (body rates)
 """
 
@@ -39,6 +40,7 @@ def write_inputs(
     pqr: Vec3,
     torque: Vec3,
     force_z: float,
+    wind: Vec3,
 ) -> None:
     """Set one vehicle's inputs for the next step.
 
@@ -46,8 +48,9 @@ def write_inputs(
         over the step, spin1..4 the rotor speed [rad/s] signed by `spin` (+-1: each rotor's
         spin direction about +z), 0 where w_i^2 <= 0.
     qfrc: qfrc_applied; dof0 the free joint's first DOF; slots dof0..dof0+5 get the drag of
-        `velocity` [m/s] (world) with K_fd [N s/m] plus the z force [N], and the friction of
-        the body rates `pqr` [rad/s] with K_fa [N m/(rad/s)^2] plus the body torque [N m].
+        airspeed `velocity` - `wind` [m/s] (world) with K_fd [N s/m] plus the z force [N], and
+        the friction of the body rates `pqr` [rad/s] with K_fa [N m/(rad/s)^2] plus the body
+        torque [N m]. wind (0, 0, 0): the drag of `velocity`, to the bit.
     """
     w1, w2, w3, w4 = acting
     ctrl[0] = w1
@@ -59,9 +62,9 @@ def write_inputs(
     ctrl[6] = spin[2] * math.sqrt(w3) if w3 > 0.0 else 0.0
     ctrl[7] = spin[3] * math.sqrt(w4) if w4 > 0.0 else 0.0
     p, q, r = pqr
-    qfrc[dof0] = -kfd[0] * velocity[0]
-    qfrc[dof0 + 1] = -kfd[1] * velocity[1]
-    qfrc[dof0 + 2] = -kfd[2] * velocity[2] + force_z
+    qfrc[dof0] = -kfd[0] * (velocity[0] - wind[0])
+    qfrc[dof0 + 1] = -kfd[1] * (velocity[1] - wind[1])
+    qfrc[dof0 + 2] = -kfd[2] * (velocity[2] - wind[2]) + force_z
     qfrc[dof0 + 3] = -kfa[0] * p * abs(p) + torque[0]
     qfrc[dof0 + 4] = -kfa[1] * q * abs(q) + torque[1]
     qfrc[dof0 + 5] = -kfa[2] * r * abs(r) + torque[2]

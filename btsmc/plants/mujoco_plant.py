@@ -136,6 +136,7 @@ class MujocoPlant:
         write_inputs(
             self._ctrl, self._qfrc, self._dof0, self._spin_dir, acting, self._kfd, self._kfa,
             st.velocity, st.body_rates, disturbance.torque_body, disturbance.force_z,
+            disturbance.wind,
         )  # fmt: skip
         mujoco.mj_step(self.model, d)
         if self._warnings.pending():  # MuJoCo warned somewhere: btsmc/health.py

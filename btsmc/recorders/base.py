@@ -37,6 +37,8 @@ class RunInfo:
     scenario_path: str | None = None
     controller_params: dict[str, Any] = field(default_factory=dict)
     vehicle: dict[str, Any] = field(default_factory=dict)
+    wind: bool = False
+    """whether the run has wind (docs/wind.md): the log then has /quad/wind"""
 
 
 @dataclass(slots=True)

@@ -23,6 +23,7 @@ from btsmc.scenario.paths import delete_path, set_path
 from btsmc.scenario.spec import PulseDist, ScenarioSpec, SineDist, StepDist
 from btsmc.signals import DisturbanceSet, Push, ReferenceSet
 from btsmc.vehicle import DEFAULT_MODEL, PROJECT_ROOT
+from btsmc.wind.field import WindField, gust_rows, wind_row
 
 
 class Scenario:
@@ -224,3 +225,12 @@ class Scenario:
                 kw["std"] = d.std
             pushes.append(Push(channel=d.channel, kind=d.type, start=d.start, end=end, **kw))
         return DisturbanceSet(pushes, self.seed)
+
+    def wind(self) -> WindField | None:
+        """The wind on the drag (`wind:`, docs/wind.md) at the initial altitude, from the seed's
+        own stream; None when the file has no `wind:` block (still air, the old code path)."""
+        spec = self.spec.wind
+        if spec is None:
+            return None
+        row = wind_row(spec, self.timestep_s, self.initial_state().z)
+        return WindField(row, gust_rows(spec), self.seed)

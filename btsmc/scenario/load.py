@@ -30,6 +30,7 @@ from btsmc.scenario.describe import (
     type_name,
 )
 from btsmc.scenario.spec import ConstantRef, RampRef, ScenarioSpec, SineRef, StepRef
+from btsmc.wind.spec import check_wind
 from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
 
 MAX_STEPS = 1_000_000_000
@@ -222,6 +223,7 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
             )
         if d.end is not None and d.end <= d.start:
             fail(("disturbances", i, "end"), f"end ({d.end}) must come after start ({d.start})")
+    check_wind(spec.wind, spec.duration, fail)
 
 
 def _angles(spec: ScenarioSpec) -> list[tuple[tuple, float]]:

@@ -15,6 +15,7 @@ from btsmc.errors import STRICT
 from btsmc.mixer import MixerSpec
 from btsmc.plants.base import InitialState
 from btsmc.signals import Constant, Ramp, Signal, Sine, Step
+from btsmc.wind.spec import WindSpec
 
 Positive = Annotated[float, Field(gt=0.0)]
 NonNegative = Annotated[float, Field(ge=0.0)]
@@ -199,3 +200,5 @@ class ScenarioSpec(BaseModel):
     """the flight envelope (btsmc/envelope.py, docs/allocation.md)"""
     mixer: MixerSpec = Field(default_factory=MixerSpec)
     """the mixer's allocation rule under rotor limits (docs/allocation.md)"""
+    wind: WindSpec | None = None
+    """mean wind, Dryden turbulence and gusts on the drag (docs/wind.md); none: still air"""

@@ -24,9 +24,9 @@ ROTOR = eq12.rotor_constants(VEHICLE)
 
 
 @njit
-def _compiled_step(x, h, acting, torque, force_z, body, rotor, gyro, horizontal):  # type: ignore[no-untyped-def]
+def _compiled_step(x, h, acting, torque, force_z, wind, body, rotor, gyro, horizontal):  # type: ignore[no-untyped-def]
     return eq12.eq12_step(
-        eq12.eq12_rates, x, h, acting, torque, force_z, body, rotor, gyro, horizontal
+        eq12.eq12_rates, x, h, acting, torque, force_z, wind, body, rotor, gyro, horizontal
     )
 
 
@@ -40,7 +40,8 @@ def test_compiled_eq12_step_is_the_interpreted_one_bit_for_bit(horizontal: bool)
     hover = VEHICLE.hover_speed_rad_s**2
     for i, x in enumerate(_states(20)):
         acting = (hover * 1.1, hover * 0.9, hover * (1.0 + 0.01 * i), -1.0 if i % 5 == 0 else hover)
-        args = (x, 1e-3, acting, (0.01, -0.02, 0.003), 0.4, BODY, ROTOR, 1.0, horizontal)
+        wind = (0.0, 0.0, 0.0) if i % 2 else (3.0, -1.0, 0.5)
+        args = (x, 1e-3, acting, (0.01, -0.02, 0.003), 0.4, wind, BODY, ROTOR, 1.0, horizontal)
         want = eq12.eq12_step(eq12.eq12_rates, *args)
         got = _compiled_step(*args)
         assert got[0] == want[0] and got[1] == want[1], i
@@ -57,8 +58,9 @@ def test_the_analytic_plant_steps_with_eq12_step() -> None:
     cmd = (w * w * 1.05, w * w, w * w * 0.95, w * w)
     state = plant.step(cmd, dist)
     x1, speeds = eq12.eq12_step(
-        eq12.eq12_rates, x0, 1e-3, cmd, dist.torque_body, dist.force_z, BODY, ROTOR, 1.0, True
-    )
+        eq12.eq12_rates, x0, 1e-3, cmd, dist.torque_body, dist.force_z, dist.wind, BODY, ROTOR,
+        1.0, True,
+    )  # fmt: skip
     assert (state.phi, state.theta, state.psi, state.z) == (x1[6], x1[7], x1[8], x1[2])
     assert state.rotor_speeds == speeds
 
@@ -91,8 +93,8 @@ def test_compiled_rotor_lag_is_the_interpreted_one() -> None:
 
 
 @njit
-def _compiled_write(ctrl, qfrc, spin, acting, kfd, kfa, vel, pqr, torque, fz):  # type: ignore[no-untyped-def]
-    mujoco_io.write_inputs(ctrl, qfrc, 0, spin, acting, kfd, kfa, vel, pqr, torque, fz)
+def _compiled_write(ctrl, qfrc, spin, acting, kfd, kfa, vel, pqr, torque, fz, wind):  # type: ignore[no-untyped-def]
+    mujoco_io.write_inputs(ctrl, qfrc, 0, spin, acting, kfd, kfa, vel, pqr, torque, fz, wind)
 
 
 def test_compiled_mujoco_write_is_the_interpreted_one() -> None:
@@ -105,6 +107,7 @@ def test_compiled_mujoco_write_is_the_interpreted_one() -> None:
         (0.4, -0.3, 2.0),
         (0.01, 0.0, -0.02),
         1.5,
+        (0.0, 0.0, 0.0),
     )
     want_ctrl, want_qfrc = np.zeros(8), np.zeros(6)
     mujoco_io.write_inputs(memoryview(want_ctrl), memoryview(want_qfrc), 0, *args)
@@ -123,9 +126,12 @@ def test_the_analytic_kernel_compiles_once_for_every_kind_of_block() -> None:
     noisy = [{"channel": "phi", "type": "noise", "std": 0.02}]
     plain = scenario_with(base, {"duration": 0.01, "plant": "analytic"})
     pushed = scenario_with(base, {"duration": 0.01, "plant": "analytic", "disturbances": noisy})
+    gusty = {"mean": [3.0, 0.0, 0.0], "turbulence": {"intensity": "light"}}
+    windy = scenario_with(base, {"duration": 0.01, "plant": "analytic", "wind": gusty})
     for controller in ("btsmc", "pid"):
         c = {"controller.type": controller}
         run_batch([scenario_with(base, {"duration": 0.01, "plant": "analytic", **c})])
     run_batch([plain, pushed], keep=("t", "x"))
+    run_batch([plain, windy])
     run_batch([plain], keep=())
     assert len(advance.signatures) == 1, advance.signatures

@@ -45,6 +45,7 @@ SCHEMA_CANNOT_TELL = {
     "timestep_longer_than_run.yaml": "compared with the duration",
     "too_many_steps.yaml": "a ratio of two fields",
     "unknown_controller.yaml": "any name may be an installed plug-in",
+    "wind_gust_after_end.yaml": "compared with the duration",
 }
 
 

@@ -83,7 +83,7 @@ def run_metadata(
         "git_commit": git_commit(),
         "wall_clock_start": wall_start.isoformat(),
         "frame_prefix": frame_prefix,
-        "topics": _json(run_topics(prefix, bool(info.diagnostic_names))),
+        "topics": _json(run_topics(prefix, bool(info.diagnostic_names), info.wind)),
     }
 
 

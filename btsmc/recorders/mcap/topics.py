@@ -4,6 +4,8 @@
     <prefix>/quad/diagnostics  btsmc/<Ctrl>Diagnostics  every logged step (when the controller
                                has diagnostics)
     <prefix>/quad/body         btsmc/Body        at the 3-D rate (btsmc/recorders/mcap/scene.py)
+    <prefix>/quad/wind         btsmc/Wind        every logged step, only when the run has wind:
+                               the air's velocity x, y, z [m/s, world] (docs/wind.md)
 
 The messages are fixed-size ROS 1 messages (btsmc/recorders/mcap/ros1.py says why and how).
 `sample_writer` builds the closure the recorder calls at every logged step: it packs one
@@ -72,6 +74,9 @@ BODY = Ros1Message(
     ),
 )
 
+WIND = Ros1Message("btsmc/Wind", (("", _XYZ),))
+"""the wind the drag saw over the step that follows the sample (x, y, z [m/s], world frame)"""
+
 _STATE_CHANNEL_FIELDS = ("phi", "theta", "psi", "phi_rate", "theta_rate", "psi_rate", "z", "z_rate")
 if State._fields[1:9] != _STATE_CHANNEL_FIELDS:  # record() unpacks state[1:9] in this order
     raise ImportError(f"State's fields 1..8 must be {_STATE_CHANNEL_FIELDS}")
@@ -87,12 +92,13 @@ def topic_name(prefix: str, name: str) -> str:
     return f"{prefix}/quad/{name}"
 
 
-def run_topics(prefix: str, has_diagnostics: bool) -> list[str]:
+def run_topics(prefix: str, has_diagnostics: bool, has_wind: bool = False) -> list[str]:
     """Every topic of one run, in the order the `btsmc.run` record lists them."""
     return (
         [f"{prefix}/tf"]
         + [topic_name(prefix, t) for t in SCENE_TOPICS]
         + [topic_name(prefix, t) for t in NUMERIC_TOPICS if t != "diagnostics" or has_diagnostics]
+        + ([topic_name(prefix, "wind")] if has_wind else [])
     )
 
 
@@ -236,3 +242,20 @@ def sample_writer(
                 pace(sample.t)
 
     return record
+
+
+def with_wind(
+    record: Callable[[Sample], None], counter: Counter, log_wind: Callable[[bytes, int], Any]
+) -> Callable[[Sample], None]:
+    """`record` that also logs the sample's wind (Sample.disturbance.wind) on /quad/wind, with
+    the same Header as its tracking message; a run without wind keeps `record` itself."""
+    pack_wind = WIND.packer().pack
+
+    def record_with_wind(sample: Sample) -> None:
+        record(sample)
+        seq = counter.samples - 1
+        ns = round(sample.t * 1e9)
+        sec, nsec = divmod(ns, NS_PER_S)
+        log_wind(pack_wind(seq, sec, nsec, 0, *sample.disturbance.wind), ns)
+
+    return record_with_wind

@@ -42,9 +42,11 @@ from btsmc.recorders.mcap.scene import SceneWriter
 from btsmc.recorders.mcap.topics import (
     BODY,
     TRACKING,
+    WIND,
     diagnostics_message,
     sample_writer,
     topic_name,
+    with_wind,
 )
 
 CHUNK_SIZE = 1 << 20
@@ -293,6 +295,8 @@ class McapRecorder:
             log.flush_if_due,
             self._pace if log.live else None,
         )
+        if info.wind:  # /quad/wind only when the run has wind (docs/wind.md)
+            self.record = with_wind(self.record, self, numeric("wind", WIND))  # type: ignore[method-assign]
         log.flush()
 
     def _pace(self, t: float) -> None:

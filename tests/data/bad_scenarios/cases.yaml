@@ -270,3 +270,24 @@ typo_optional_key.yaml:
 typo_disturbance_key.yaml:
   field: disturbances[0].magnitud
   message: "'magnitud' (line 14) is not a key; did you mean 'magnitude', which is missing?"
+wind_gust_after_end.yaml:
+  field: wind.gusts[0].start
+  message: after the run ends
+wind_gust_negative_duration.yaml:
+  field: wind.gusts[0].duration
+  message: must be > 0
+wind_intensity_and_sigma.yaml:
+  field: wind.turbulence
+  message: give exactly one of
+wind_mean_two_components.yaml:
+  field: wind.mean
+  message: at least 3 items
+wind_negative_sigma.yaml:
+  field: wind.turbulence.sigma[1]
+  message: must be >= 0
+wind_unknown_intensity.yaml:
+  field: wind.turbulence.intensity
+  message: is not one of
+wind_unknown_model.yaml:
+  field: wind.turbulence.model
+  message: is not one of

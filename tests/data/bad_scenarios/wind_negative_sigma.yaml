@@ -1,0 +1,15 @@
+# case: a negative turbulence intensity
+version: 1
+name: bad-case
+duration: 1.0
+timestep: 0.001
+plant: analytic
+controller:
+  type: pid
+references:
+  phi:   {type: step, value: 0.1}
+  theta: {type: constant, value: 0.0}
+  psi:   {type: constant, value: 0.0}
+  z:     {type: constant, value: 0.0}
+wind:
+  turbulence: {model: dryden, sigma: [1.0, -0.5, 0.5]}
