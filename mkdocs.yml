@@ -64,6 +64,7 @@ nav:
       - Batched sweeps: batch.md
       - From Python: python-api.md
       - Flying within the rotor limits: allocation.md
+      - Wind and turbulence: wind.md
       - Design choices: design.md
   - The model:
       - Vehicle model (Eq. 1-14): model.md

@@ -17,13 +17,19 @@
     for each batch size and thread count, and the memory per simulation: the engine's arrays
     (numpy, traced) per case, and on MuJoCo the batch's state row plus each case's own
     compiled model (mj_sizeModel).
+(d) wind: the batch engine's throughput with wind on against off (docs/wind.md#cost): the
+    same --cases BTSMC cases (seeds 0..cases-1, --jobs threads) without a `wind:` block and with
+    scenarios/rotors_wind.yaml's (3 m/s mean, moderate Dryden turbulence, the gust moved inside
+    the run), alternately --repeat times, on the analytic plant (paper_step under `rotors`,
+    --wind-seconds) and on MuJoCo (rotors_wind's step, --mujoco-seconds); the median of the
+    adjacent pairs' ratios wind / still.
 
 Before timing, each path runs once (numba's cached machine code loads, the pool's workers'
 imports are not cached across runs and are part of the pool's time, as a user sees it).
 
 Usage: .venv/bin/python benchmarks/bench_batch.py [--cases 32] [--jobs 2] [--repeat 3]
        [--mujoco-nsim 64] [--mujoco-seconds 0.1] [--mujoco-repeat 9] [--sizes 16,64,256,1024] [--threads 1,2]
-       [--json]
+       [--wind-seconds 0.4096] [--skip sweep,mujoco,scaling,wind] [--json]
 """
 
 from __future__ import annotations
@@ -41,6 +47,7 @@ import mujoco
 import numpy as np
 import yaml
 
+from btsmc.batch import run_batch
 from btsmc.batch.api import make_cases, run_cases
 from btsmc.batch.blocks import run_mujoco
 from btsmc.batch.pack import pack
@@ -51,6 +58,7 @@ from btsmc.vehicle import PROJECT_ROOT, load_model
 SWEEP = PROJECT_ROOT / "benchmarks" / "sweep_paper_step_2s.yaml"
 MUJOCO_SCENARIO = PROJECT_ROOT / "scenarios" / "btsmc_rotors_step.yaml"
 STEP_SCENARIO = PROJECT_ROOT / "scenarios" / "paper_step.yaml"
+WIND_SCENARIO = PROJECT_ROOT / "scenarios" / "rotors_wind.yaml"
 
 
 def _sweep_file(cases: int, out: Path) -> Path:
@@ -178,6 +186,45 @@ def bench_scaling(sizes: list[int], threads: list[int]) -> list[dict[str, Any]]:
     return out
 
 
+def _wind_cases(base: Path, seconds: float, cases: int, wind: Any) -> list[Any]:
+    """`cases` BTSMC cases of `base` under `rotors`, `seconds` long, seeds 0..cases-1, with
+    `wind` (its gust moved to half way) or without (None)."""
+    if wind is not None:
+        wind = {**wind, "gusts": [{**wind["gusts"][0], "start": seconds / 2}]}
+    changes = {"duration": seconds, "actuation": "rotors", "wind": wind}
+    return [scenario_with(base, {**changes, "seed": i}) for i in range(cases)]
+
+
+def _batch_rate(scenarios: list[Any], threads: int) -> float:
+    t0 = time.perf_counter()
+    result = run_batch(scenarios, threads=threads, keep=())
+    wall = time.perf_counter() - t0
+    assert result.per_case == [] and all(r.status == "ok" for r in result.results)
+    return sum(s.n_steps for s in scenarios) / wall
+
+
+def bench_wind(plant: str, seconds: float, cases: int, threads: int, repeat: int) -> dict[str, Any]:
+    wind = yaml.safe_load(WIND_SCENARIO.read_text())["wind"]
+    base = STEP_SCENARIO if plant == "analytic" else WIND_SCENARIO
+    still, windy = _wind_cases(base, seconds, cases, None), _wind_cases(base, seconds, cases, wind)
+    _batch_rate(still[:2], threads), _batch_rate(windy[:2], threads)  # load the kernels
+    still_rates, wind_rates = [], []
+    for _ in range(repeat):
+        still_rates.append(_batch_rate(still, threads))
+        wind_rates.append(_batch_rate(windy, threads))
+    return {
+        "plant": plant,
+        "cases": cases,
+        "threads": threads,
+        "steps_per_case": still[0].n_steps,
+        "still_steps_per_s": statistics.median(still_rates),
+        "wind_steps_per_s": statistics.median(wind_rates),
+        "ratio_median": statistics.median(
+            w / s for w, s in zip(wind_rates, still_rates, strict=True)
+        ),
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", type=int, default=32)
@@ -188,7 +235,10 @@ def main() -> None:
     ap.add_argument("--mujoco-seconds", type=float, default=0.1)
     ap.add_argument("--sizes", default="16,64,256,1024")
     ap.add_argument("--threads", default="1,2")
-    ap.add_argument("--skip", default="", help="comma list of parts to skip: sweep,mujoco,scaling")
+    ap.add_argument("--wind-seconds", type=float, default=0.4096)
+    ap.add_argument(
+        "--skip", default="", help="comma list of parts to skip: sweep,mujoco,scaling,wind"
+    )
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     skip = set(filter(None, args.skip.split(",")))
@@ -224,6 +274,19 @@ def main() -> None:
             print(
                 f"    {r['cases']:5d} cases, {r['threads']} threads: "
                 f"{r['steps_per_s']:,.0f} steps/s, {r['traced_bytes_per_case']:,.0f} B per case"
+            )
+    if "wind" not in skip:
+        report["wind"] = [
+            bench_wind("analytic", args.wind_seconds, args.cases, args.jobs, args.repeat),
+            bench_wind("mujoco", args.mujoco_seconds, args.cases, args.jobs, args.repeat),
+        ]
+        print(f"(d) wind on against off, BTSMC, {args.cases} cases, {args.jobs} threads:")
+        for w in report["wind"]:
+            print(
+                f"    {w['plant']}, {w['steps_per_case']} steps per case: still "
+                f"{w['still_steps_per_s']:,.0f} steps/s, wind {w['wind_steps_per_s']:,.0f} "
+                f"steps/s, wind/still {w['ratio_median']:.2f} (median of {args.repeat})",
+                flush=True,
             )
     if args.json:
         print(json.dumps(report, default=lambda o: float(o) if isinstance(o, np.floating) else o))

@@ -81,6 +81,11 @@ def load_experiments(directory: Path = SCENARIO_DIR) -> dict[str, Scenario]:
     return {name: load_scenario(directory / f) for name, f in EXPERIMENT_FILES.items()}
 
 
+def _starting_before(items: list[dict[str, Any]], end_s: float) -> list[dict[str, Any]]:
+    """The timed entries (disturbances, gusts) of a scenario's mapping that start before end_s."""
+    return [d for d in items if d.get("start", 0.0) < end_s]
+
+
 def shortened(scenario: Scenario, duration_s: float | None, timestep_s: float | None) -> Scenario:
     """The scenario with another duration and/or time step (quick looks; the tables need the
     defaults). Disturbances starting after the new end simply never act; the derived scenario's
@@ -92,12 +97,16 @@ def shortened(scenario: Scenario, duration_s: float | None, timestep_s: float | 
         changes["timestep"] = timestep_s
         changes["control_period"] = None
     if duration_s is not None:
-        # a disturbance past the new end would be refused at load: it never acts, so drop it
-        kept = [
-            d for d in scenario.data.get("disturbances") or [] if d.get("start", 0.0) < duration_s
-        ]
-        if len(kept) != len(scenario.data.get("disturbances") or []):
+        # a disturbance or a gust past the new end would be refused at load: it never acts, so
+        # drop it
+        pushes = scenario.data.get("disturbances") or []
+        kept = _starting_before(pushes, duration_s)
+        if len(kept) != len(pushes):
             changes["disturbances"] = kept
+        gusts = (scenario.data.get("wind") or {}).get("gusts") or []
+        kept_gusts = _starting_before(gusts, duration_s)
+        if len(kept_gusts) != len(gusts):
+            changes["wind.gusts"] = kept_gusts
     return scenario.derive(**changes) if changes else scenario
 
 

@@ -119,8 +119,8 @@ def build_case(
         elif key == DISTURBANCE_SCALE:
             scale = scale * value
         else:
-            try:
-                set_path(data, key, value)
+            try:  # a copy: a later key's path into it (`wind.mean[0]`) must not reach other cases
+                set_path(data, key, copy.deepcopy(value))
             except ValueError as exc:
                 raise CaseKeyError(key, str(exc)) from None
     if scale != 1.0:

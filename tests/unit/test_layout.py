@@ -65,12 +65,15 @@ def test_layout_plots_tracking_diagnostics_and_inputs(layout: dict) -> None:
 
 
 def test_every_plot_path_resolves_against_a_real_log(layout: dict, tmp_path: Path) -> None:
-    """Write a BTSMC log on MuJoCo, decode each topic's first message with the mcap library's
-    ROS 1 decoder, and follow every plot path of the layout down to a number."""
-    result = simulate(load_scenario(btsmc_scenario(tmp_path, duration=0.15)), log=tmp_path)
+    """Write a BTSMC log on MuJoCo (with wind, for /quad/wind), decode each topic's first
+    message with the mcap library's ROS 1 decoder, and follow every plot path of the layout
+    down to a number."""
+    scenario = load_scenario(btsmc_scenario(tmp_path, duration=0.15))
+    windy = scenario.derive(wind={"mean": [3.0, 0.0, 0.0]})
+    result = simulate(windy, log=tmp_path)
     first = first_messages(result.log)
     paths = plot_paths(layout)
-    assert len(paths) == 36
+    assert len(paths) == 39
     for path in paths:
         value = resolve_plot_path(first, path)
         assert isinstance(value, float | bool), f"{path}: not a number ({type(value).__name__})"

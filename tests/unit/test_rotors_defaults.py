@@ -25,7 +25,9 @@ def test_defaults_fly_the_paper_experiments_on_rotors():
 
 
 @pytest.mark.parametrize("controller", ["pid", "smc", "btsmc"])
-@pytest.mark.parametrize("name", ["pid_step", "btsmc_rotors_step", "rotors_manoeuvre"])
+@pytest.mark.parametrize(
+    "name", ["pid_step", "btsmc_rotors_step", "rotors_manoeuvre", "rotors_wind"]
+)
 def test_defaults_fly_the_other_bundled_scenarios_on_rotors(name, controller):
     scenario = load_scenario(ROOT / "scenarios" / f"{name}.yaml").with_overrides(
         "mujoco", "rotors", controller

@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 from mcap.reader import make_reader
 from scipy.signal import welch
 
@@ -20,7 +21,8 @@ from btsmc.plants.mujoco_plant import MujocoPlant
 from btsmc.recorders.mcap.writer import McapRecorder
 from btsmc.simulation import simulate
 from btsmc.state import Disturbance
-from btsmc.sweep import scenario_with
+from btsmc.sweep import load_sweep, run_case, scenario_with
+from btsmc.sweep.batch_engine import run_tasks
 from btsmc.vehicle import DEFAULT_MODEL, PROJECT_ROOT, load_model, vehicle_from_model
 from btsmc.wind.dryden import (
     ALTITUDE_FLOOR_FT,
@@ -199,3 +201,33 @@ def test_without_wind_the_rig_has_none_and_the_turbulence_needs_no_draws() -> No
     mean_only = _field({"mean": [1.0, 0.0, 0.0]}, 1e-3)
     assert not mean_only.turbulent and mean_only(0.0) == (1.0, 0.0, 0.0)
     assert math.isclose(_field(WINDY, 1e-3).row[3], 3.0 / math.hypot(3.0, 1.0))
+
+
+def test_a_sweep_over_wind_gives_the_batch_the_pool_rows(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """`wind.*` keys by the sweep's dotted paths: the batch engine's rows equal the per-case
+    pool's (btsmc/sweep/batch_engine.py against run_case)."""
+    doc = {
+        "version": 1,
+        "name": "wind-sweep",
+        "base": str(BASE),
+        "overrides": {"duration": 0.1, "plant": "analytic", "actuation": "rotors", "wind": WINDY},
+        "grid": {"wind.mean[0]": [0.0, 6.0], "controller.type": ["btsmc", "pid"]},
+        "random": {"wind.turbulence.sigma[2]": {"distribution": "uniform", "low": 0.5, "high": 2}},
+        "samples": 2,
+        "seed": 5,
+    }
+    doc["overrides"]["wind"] = {**WINDY, "turbulence": {"sigma": [1.0, 1.0, 1.0]}}
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    sweep = load_sweep(path)
+    assert len(sweep.tasks) == 8
+    rows: list[dict] = []
+    run_tasks(sweep.tasks, rows.append, None)
+    rows.sort(key=lambda r: r["case"])
+    for task, row in zip(sweep.tasks, rows, strict=True):
+        want = run_case(task)
+        assert row["status"] == want["status"] == "ok"
+        for key in ("_wall_s", "_json"):
+            row.pop(key), want.pop(key)
+        assert row == want
+    assert len({r["rmse.z"] for r in rows}) == 8  # every case flew its own wind
