@@ -219,6 +219,7 @@ def bench_wind(plant: str, seconds: float, cases: int, threads: int, repeat: int
         "steps_per_case": still[0].n_steps,
         "still_steps_per_s": statistics.median(still_rates),
         "wind_steps_per_s": statistics.median(wind_rates),
+        "ratios": [w / s for w, s in zip(wind_rates, still_rates, strict=True)],
         "ratio_median": statistics.median(
             w / s for w, s in zip(wind_rates, still_rates, strict=True)
         ),
@@ -285,7 +286,9 @@ def main() -> None:
             print(
                 f"    {w['plant']}, {w['steps_per_case']} steps per case: still "
                 f"{w['still_steps_per_s']:,.0f} steps/s, wind {w['wind_steps_per_s']:,.0f} "
-                f"steps/s, wind/still {w['ratio_median']:.2f} (median of {args.repeat})",
+                f"steps/s, wind/still {w['ratio_median']:.2f} (median of "
+                + ", ".join(f"{r:.2f}" for r in w["ratios"])
+                + ")",
                 flush=True,
             )
     if args.json:

@@ -231,3 +231,20 @@ def test_a_sweep_over_wind_gives_the_batch_the_pool_rows(tmp_path) -> None:  # t
             row.pop(key), want.pop(key)
         assert row == want
     assert len({r["rmse.z"] for r in rows}) == 8  # every case flew its own wind
+
+
+def test_horizontal_wind_leaves_the_analytic_channels_and_the_noise_draws_as_they_were() -> None:
+    """Eq. 12's x, y rows feed no other row, and the wind draws from its own stream: a
+    turbulent horizontal-only wind (sigma_w = 0) changes nothing the analytic run reports, its
+    noise disturbance included, bit for bit; a vertical mean wind does change z."""
+    noise = [
+        {"channel": "z", "type": "noise", "std": 0.5},
+        {"channel": "phi", "type": "noise", "std": 0.01},
+    ]
+    base = {"duration": 0.05, "plant": "analytic", "disturbances": noise, "seed": 9}
+    flat = {"mean": [4.0, -2.0, 0.0], "turbulence": {"sigma": [2.0, 2.0, 0.0]}}
+    still = simulate(scenario_with(BASE, base))
+    windy = simulate(scenario_with(BASE, {**base, "wind": flat}))
+    assert windy.metrics == still.metrics
+    up = simulate(scenario_with(BASE, {**base, "wind": {"mean": [0.0, 0.0, 2.0]}}))
+    assert up.metrics["rmse"]["z"] != still.metrics["rmse"]["z"]
