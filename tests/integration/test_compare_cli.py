@@ -173,6 +173,8 @@ def test_compare_layout_is_the_single_layout_doubled_and_resolves_on_a_compare_l
     assert three_d["followTf"] == "mujoco/base_link"
 
     path = sine_file(tmp_path, duration=0.15)
+    with path.open("a", encoding="utf-8") as f:  # a windy run: its /quad/wind plots resolve too
+        f.write("wind: {mean: [3.0, 0.0, 0.0]}\n")
     logs = str(tmp_path / "logs")
     proc = run_cli("compare", str(path), "--json", "--controller", "btsmc", "--log-dir", logs)
     assert proc.returncode == 0, proc.stderr
