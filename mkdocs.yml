@@ -66,6 +66,7 @@ nav:
       - From Python: python-api.md
       - Flying within the rotor limits: allocation.md
       - "Sensing: what the controller sees": sensing.md
+      - Wind and turbulence: wind.md
       - Design choices: design.md
   - The model:
       - Vehicle model (Eq. 1-14): model.md

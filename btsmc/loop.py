@@ -39,10 +39,12 @@ from btsmc.recorders.base import Recorder, RunInfo, RunSummary, Sample
 from btsmc.scenario import Scenario
 from btsmc.sensing.pipeline import Sensing, make_sensing
 from btsmc.signals import DisturbanceSet, ReferenceSet
-from btsmc.state import NO_DISTURBANCE, Reference
+from btsmc.state import NO_DISTURBANCE, Disturbance, Reference
 from btsmc.vehicle import Vehicle
+from btsmc.wind.field import WindField
 
 _ZEROS = (0.0, 0.0, 0.0, 0.0)
+_new = tuple.__new__
 
 CHUNK_STEPS = 2000
 """physics steps between checks of the stop flag and progress updates"""
@@ -179,6 +181,8 @@ class Rig:
     sensing: Sensing | None = None
     """the sensors and estimator between the plant and the controller (docs/sensing.md);
     None: the controller reads the true state"""
+    wind: WindField | None = None
+    """the wind on the drag (docs/wind.md); None: still air"""
 
     @property
     def vehicle(self) -> Vehicle:
@@ -244,6 +248,7 @@ def build(
         Envelope(scenario.limits),
         position_loop(scenario, controller_vehicle if controller_vehicle is not None else vehicle),
         make_sensing(scenario, vehicle.gravity_m_s2),
+        scenario.wind(),
     )
 
 
@@ -276,6 +281,7 @@ def run_info(
         vehicle=vehicle,
         position_path=sampled_path(scenario.position_path, scenario.duration_s),
         sensing=scenario.spec.sensors is not None,
+        wind=scenario.spec.wind is not None,
     )
 
 
@@ -352,6 +358,9 @@ def run(
         check = check_state
         dist = NO_DISTURBANCE
         disturbed = not disturbances.empty
+        wind = rig.wind
+        if wind is not None:
+            wind.reset()
         # the realised u goes back to the controller only when the mixer gave something up (a
         # run that never saturates never makes the call); the envelope every control step
         realised = controller.realised if controller is not None else None
@@ -373,6 +382,8 @@ def run(
                 # (noise draws one value per step, logging on or off)
                 if disturbed:
                     dist = disturbances(t)
+                if wind is not None:  # the air's velocity, one value per step (docs/wind.md)
+                    dist = _new(Disturbance, (dist[0], dist[1], wind(t)))
                 if sensing is not None:  # the sensors and estimator, every physics step
                     seen = sensing(n, state)
                 if n % sub == 0:

@@ -9,9 +9,11 @@ RK4 step with the command held, and the health check. A case that fails the chec
 the envelope stops there with its status set (the caller re-runs it per case for the exact
 message). The RK4 step is btsmc/plants/eq12.py's `eq12_step` of `eq12_rates`, the very source
 AnalyticPlant runs, with its default options (the paper's gyroscopic sign and friction, Euler
-rates as body rates), without the x and y rows unless a position loop reads them
-(references.position): they feed no other row, and nothing else the batch reports reads them, so
-x, y and their rates stay 0 then (eq12_rates' `horizontal`).
+rates as body rates), without the x and y rows unless something reads them: a position loop
+(references.position), the sensors' accelerometer or the wind's drag on the airspeed. Otherwise
+they feed no other row and nothing the batch reports reads them, so x, y and their rates stay 0
+(eq12_rates' `horizontal`). With wind, btsmc/wind/field.py's `wind_at` and `wind_advance` run
+once per physics step, as the per-case loop calls them.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ from btsmc.batch.inputs import (
     Outcome,
     Rotors,
     Timing,
+    WindCases,
 )
 from btsmc.batch.laws import healthy
 from btsmc.batch.sensing import SensingCases, seen_channels
@@ -43,6 +46,7 @@ from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
 from btsmc.sensing.step import sense_step
+from btsmc.wind.field import WIND_DRAWS, wind_advance, wind_at
 
 GYRO_PAPER = 1.0
 """Xi-bar's sign: the paper's (Eq. 9), AnalyticPlant's default"""
@@ -70,6 +74,8 @@ def advance(
     record: ControlRecord,
     pushes: np.ndarray,
     draws: np.ndarray,
+    wind: WindCases,
+    wind_draws: np.ndarray,
     outcome: Outcome,
     sensing: SensingCases,
 ) -> None:
@@ -85,6 +91,9 @@ def advance(
     pushes: (cases, pushes, PUSH_COLS) the disturbances (btsmc/signals.py push rows).
     draws: (cases, n1 - n0, noise pushes) float64 this stretch's standard normal draws, row
         n - n0 for step n; (cases, 1, ...) of zeros, never read, when no case has noise.
+    wind: the cases' wind (inputs.WindCases), the filters in place.
+    wind_draws: (cases, n1 - n0, WIND_DRAWS) this stretch's draws of the turbulence, as `draws`;
+        (cases, 1, WIND_DRAWS) of zeros, never read, when no case is turbulent.
     outcome: status and steps done per case (inputs.Outcome), in place.
     sensing: the block's sensors and estimators (btsmc/batch/sensing.py), in place; with
         sensors, the x and y rows are integrated too (the accelerometer senses them) and the
@@ -109,11 +118,20 @@ def advance(
     row = 0
     vb = sensing.v_before[c] if sensed else sensing.v_before[0]
     v_before = (vb[0], vb[1], vb[2])
+    windy = wind.windy[c] != 0
+    horizontal = horizontal or windy  # (the drag acts on the airspeed)
+    turbulent = wind_draws.shape[1] > 1
+    wrow, gusts, wf = wind.rows[c], wind.gusts[c], wind.filters[c]
+    filters = (wf[0], wf[1], wf[2], wf[3], wf[4])
+    air = (0.0, 0.0, 0.0)
     for n in range(n0, n1):
         t = n * dt
         dist = (0.0, 0.0, 0.0, 0.0)
         if on:
             dist = pushed(on, push, draws[c, n - n0 if noisy else 0], t)
+        if windy:
+            air = wind_at(wrow, gusts, filters, t)
+            filters = wind_advance(wrow, filters, wind_draws[c, n - n0 if turbulent else 0])
         pqr = (0.0, 0.0, 0.0)
         if sensed:  # the sensors and estimator, every physics step (btsmc/loop.py)
             velocity = (x[3], x[4], x[5])
@@ -139,7 +157,7 @@ def advance(
         w = acting(k, act, cmd)
         torque = (dist[0], dist[1], dist[2])
         x, sp = eq12_step(
-            eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER, horizontal
+            eq12_rates, x, dt, w, torque, dist[3], air, body, rotor, GYRO_PAPER, horizontal
         )
         steps[c] = n + 1
         if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
@@ -150,3 +168,5 @@ def advance(
     for j in range(12):
         state[j] = x[j]
     spd[0], spd[1], spd[2], spd[3] = sp
+    for j in range(WIND_DRAWS):
+        wf[j] = filters[j]

@@ -27,12 +27,14 @@ from btsmc.batch.inputs import (
     Outcome,
     Rotors,
     Timing,
+    WindCases,
 )
 from btsmc.batch.pack import Packed
 from btsmc.batch.sensing import BlockSensing
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
 from btsmc.sensing.pipeline import BLOCK_ROWS as SENSOR_BLOCK_ROWS
 from btsmc.signals import DisturbanceSet
+from btsmc.wind.field import WIND_DRAWS
 
 BLOCK_STEPS = DisturbanceSet._BLOCK
 """physics steps per compiled stretch: one block of noise draws"""
@@ -83,6 +85,32 @@ class _Noise:
 def _sensing(packed: Packed) -> BlockSensing:
     gravity = np.array([c.vehicle.gravity_m_s2 for c in packed.cases])
     return BlockSensing([c.scenario for c in packed.cases], gravity)
+
+
+class _WindNoise:
+    """The turbulent cases' draws, block by block, from each case's own WindField (the very
+    object and generator the per-case loop would step), and the cases' WindCases."""
+
+    def __init__(self, packed: Packed) -> None:
+        winds = packed.winds
+        for w in winds:
+            if w is not None:
+                w.reset()
+        self.turbulent = [i for i, w in enumerate(winds) if w is not None and w.turbulent]
+        rows = BLOCK_STEPS if self.turbulent else 1  # none turbulent: never read
+        self.block = np.zeros((packed.size, rows, WIND_DRAWS))
+        filters = np.zeros((packed.size, WIND_DRAWS))
+        for i, w in enumerate(winds):
+            if w is not None:
+                filters[i] = w.filters
+        windy = np.array([w is not None for w in winds], dtype=np.int64)
+        self.cases = WindCases(windy, packed.wind_rows, packed.wind_gusts, filters)
+        self.winds = winds
+
+    def next_block(self) -> np.ndarray:
+        for i in self.turbulent:
+            self.block[i] = self.winds[i].next_block()  # type: ignore[union-attr]
+        return self.block
 
 
 def _timing(packed: Packed) -> Timing:
@@ -150,6 +178,7 @@ def run_analytic(
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
     sensing = _sensing(packed)
+    wind = _WindNoise(packed)
     stopped = False
     # each case's compiled stretch runs without the GIL; the cases are handed out one by one,
     # so that no thread waits for another's
@@ -162,11 +191,18 @@ def run_analytic(
             draws = noise.next_block() if noisy else noise.block
             if sensing.on:
                 sensing.next_block()
+            wind_draws = wind.next_block() if wind.turbulent else wind.block
 
-            def stretch(c: int, n0: int = n0, n1: int = n1, draws: np.ndarray = draws) -> None:
+            def stretch(
+                c: int,
+                n0: int = n0,
+                n1: int = n1,
+                draws: np.ndarray = draws,
+                wind_draws: np.ndarray = wind_draws,
+            ) -> None:
                 advance(
-                    c, n0, n1, timing, plant, rotors, law, record, packed.pushes, draws, outcome,
-                    sensing.cases,
+                    c, n0, n1, timing, plant, rotors, law, record, packed.pushes, draws,
+                    wind.cases, wind_draws, outcome, sensing.cases,
                 )  # fmt: skip
 
             running = np.flatnonzero(outcome.status == STATUS_RUNNING).tolist()
@@ -252,15 +288,18 @@ def run_mujoco(
     noisy = bool(packed.noise_counts.any())
     draws = noise.block
     sensing = _sensing(packed)
+    wind = _WindNoise(packed)
+    wind_draws = wind.block
     stopped = False
     ids = None
     alive = n
 
     def call(k: int, check: bool, setup: bool) -> int:
         row = k % BLOCK_STEPS if noisy else 0
+        wrow = k % BLOCK_STEPS if wind.turbulent else 0
         return between(
-            k, check, setup, timing, plant, rotors, law, record, packed.pushes, draws, row, outcome,
-            sensing.cases,
+            k, check, setup, timing, plant, rotors, law, record, packed.pushes, draws, row,
+            wind.cases, wind_draws, wrow, outcome, sensing.cases,
         )  # fmt: skip
 
     for k in range(packed.n_steps):
@@ -274,6 +313,8 @@ def run_mujoco(
                 draws = noise.next_block()
             if sensing.on:
                 sensing.next_block()
+            if wind.turbulent:
+                wind_draws = wind.next_block()
         now = call(k, k > 0, True)
         if now != alive:
             alive = now

@@ -34,6 +34,7 @@ KERNEL_MODULES = (
     "btsmc.batch.analytic",
     "btsmc.batch.mujoco_laws",
     "btsmc.batch.sensing",
+    "btsmc.wind.field",
 )
 """the modules whose compiled functions the batch engine calls"""
 

@@ -33,6 +33,7 @@ from btsmc.scenario import Scenario
 from btsmc.signals import P_KIND, PUSH_NOISE, PUSH_NONE
 from btsmc.trajectories.paths import PATH_COLS, POLY_COEFFS
 from btsmc.vehicle import Vehicle, motor_lag_factor
+from btsmc.wind.field import GUST_COLS, WIND_COLS, WindField
 
 CONTROLLER_CODES = {"pid": 0, "smc": 1, "btsmc": 2}
 """the controllers the batch has compiled laws for (btsmc/batch/analytic.py CTRL_*)"""
@@ -110,6 +111,12 @@ class Packed:
     """(cases,) the rotor speed that holds each vehicle's weight [rad/s]"""
     outer: Outer
     """the position loops (references.position; rows of zeros where there is none)"""
+    winds: list[WindField | None]
+    """each case's wind (Scenario.wind), None without a `wind:` block"""
+    wind_rows: np.ndarray
+    """(cases, WIND_COLS) the winds' rows (btsmc/wind/field.py), zeros without wind"""
+    wind_gusts: np.ndarray
+    """(cases, gusts, GUST_COLS) their gusts, padded with rows of duration 0"""
 
     @property
     def size(self) -> int:
@@ -202,6 +209,14 @@ def pack(cases: Sequence[Case]) -> Packed:
     lag = np.ones(n)
     initial = np.zeros((n, 8))
     hover = np.zeros(n)
+    winds = [c.scenario.wind() for c in cases]
+    wind_rows = np.zeros((n, WIND_COLS))
+    wind_gusts = np.zeros((n, max((len(w.gusts) for w in winds if w), default=0), GUST_COLS))
+    for ci, wind in enumerate(winds):
+        if wind is not None:
+            wind_rows[ci] = wind.row
+            if wind.gusts:
+                wind_gusts[ci, : len(wind.gusts)] = wind.gusts
     for ci, case in enumerate(cases):
         sc = case.scenario
         rows = rows_of[ci]
@@ -260,6 +275,9 @@ def pack(cases: Sequence[Case]) -> Packed:
         initial=initial,
         hover=hover,
         outer=pack_outer(cases),
+        winds=winds,
+        wind_rows=wind_rows,
+        wind_gusts=wind_gusts,
     )
 
 

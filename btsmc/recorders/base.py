@@ -42,6 +42,8 @@ class RunInfo:
     view; empty: the run flies no path"""
     sensing: bool = False
     """whether the controller sees sensors through an estimator (docs/sensing.md)"""
+    wind: bool = False
+    """whether the run has wind (docs/wind.md): the log then has /quad/wind"""
 
 
 @dataclass(slots=True)

@@ -32,6 +32,7 @@ from btsmc.scenario.describe import (
 )
 from btsmc.scenario.position import OUTER_CHANNELS, PositionScenarioSpec, flies_a_path
 from btsmc.scenario.spec import ConstantRef, RampRef, ScenarioSpec, SineRef, StepRef
+from btsmc.wind.spec import check_wind
 from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
 
 MAX_STEPS = 1_000_000_000
@@ -290,6 +291,7 @@ def _check_timing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
             )
         if d.end is not None and d.end <= d.start:
             fail(("disturbances", i, "end"), f"end ({d.end}) must come after start ({d.start})")
+    check_wind(spec.wind, spec.duration, fail)
 
 
 def _check_sensing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:

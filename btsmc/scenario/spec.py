@@ -16,6 +16,7 @@ from btsmc.mixer import MixerSpec
 from btsmc.plants.base import InitialState
 from btsmc.sensing.spec import EstimatorSpec, SensorsSpec
 from btsmc.signals import Constant, Ramp, Signal, Sine, Step
+from btsmc.wind.spec import WindSpec
 
 Positive = Annotated[float, Field(gt=0.0)]
 NonNegative = Annotated[float, Field(ge=0.0)]
@@ -205,3 +206,5 @@ class ScenarioSpec(BaseModel):
     estimator: EstimatorSpec | None = None
     """the filter from the sensors to the controller (docs/sensing.md#estimators); absent:
     `complementary` with sensors, `truth` without"""
+    wind: WindSpec | None = None
+    """mean wind, Dryden turbulence and gusts on the drag (docs/wind.md); none: still air"""

@@ -67,12 +67,14 @@ def test_layout_plots_tracking_diagnostics_and_inputs(layout: dict) -> None:
 
 
 def test_every_plot_path_resolves_against_a_real_log(layout: dict, tmp_path: Path) -> None:
-    """Write a BTSMC log on MuJoCo, decode each topic's first message with the mcap library's
-    ROS 1 decoder, and follow every plot path of the layout down to a number."""
+    """Write a BTSMC log on MuJoCo (with sensors, for /quad/estimate and /quad/imu, and wind,
+    for /quad/wind), decode each topic's first message with the mcap library's ROS 1 decoder,
+    and follow every plot path of the layout down to a number."""
     path = btsmc_scenario(tmp_path, duration=0.15)
     with path.open("a", encoding="utf-8") as f:  # with sensors: /quad/estimate and /quad/imu
         f.write("sensors: {imu: {}, altimeter: {}, heading: {}}\n")
-    result = simulate(load_scenario(path), log=tmp_path)
+    windy = load_scenario(path).derive(wind={"mean": [3.0, 0.0, 0.0]})
+    result = simulate(windy, log=tmp_path)
     first = first_messages(result.log)
     # /quad/position is written only by a run that flies a position path: its own log
     path_run = load_scenario(ROOT / "scenarios" / "rotors_figure8.yaml").derive(
@@ -81,7 +83,7 @@ def test_every_plot_path_resolves_against_a_real_log(layout: dict, tmp_path: Pat
     first.update(first_messages(simulate(path_run, log=tmp_path).log))
     assert "/quad/position" not in first_messages(result.log)  # a default run has none
     paths = plot_paths(layout)
-    assert len(paths) == 57
+    assert len(paths) == 60
     for c in CHANNELS:  # truth against estimate share a plot
         assert {f"/quad/tracking.{c}.state", f"/quad/estimate.{c}.state"} <= set(paths)
     for path in paths:

@@ -52,6 +52,7 @@ SCHEMA_CANNOT_TELL = {
     "estimator_needs_heading.yaml": "the estimator's type against the sensors given",
     "estimator_without_sensors.yaml": "the estimator's type against the sensors given",
     "sensors_with_position_path.yaml": "one block against another",
+    "wind_gust_after_end.yaml": "compared with the duration",
 }
 
 

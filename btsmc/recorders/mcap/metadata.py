@@ -83,7 +83,15 @@ def run_metadata(
         "git_commit": git_commit(),
         "wall_clock_start": wall_start.isoformat(),
         "frame_prefix": frame_prefix,
-        "topics": _json(run_topics(prefix, bool(info.diagnostic_names), info.sensing)),
+        "topics": _json(
+            run_topics(
+                prefix,
+                bool(info.diagnostic_names),
+                info.sensing,
+                info.wind,
+                bool(info.position_path),
+            )
+        ),
     }
 
 

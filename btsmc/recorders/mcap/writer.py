@@ -45,11 +45,13 @@ from btsmc.recorders.mcap.topics import (
     IMU,
     POSITION,
     TRACKING,
+    WIND,
     diagnostics_message,
     position_writer,
     sample_writer,
     sensing_writer,
     topic_name,
+    with_wind,
 )
 
 CHUNK_SIZE = 1 << 20
@@ -305,6 +307,8 @@ class McapRecorder:
         )
         if info.position_path:  # a run that flies a position path: /quad/position too
             self.record = position_writer(numeric("position", POSITION), self.record)  # type: ignore[method-assign]
+        if info.wind:  # /quad/wind only when the run has wind (docs/wind.md)
+            self.record = with_wind(self.record, self, numeric("wind", WIND))  # type: ignore[method-assign]
         log.flush()
 
     def _pace(self, t: float) -> None:
