@@ -49,6 +49,7 @@ def simulate(
     controller_vehicle: Vehicle | None = None,
     plant: Plant | None = None,
     controller: Controller | None = None,
+    engine: str = "auto",
 ) -> RunResult:
     """Run `scenario` to its end (or to a numeric fault, a lost vehicle, a raising controller,
     or until `should_stop()`), and return its RunResult.
@@ -71,7 +72,16 @@ def simulate(
             the plant's own).
         plant: a plant object a caller built, flown instead of the scenario's.
         controller: a controller object a caller built, flown instead of the scenario's.
+        engine: `auto` (the compiled engine when it flies everything the scenario uses and no
+            plant or controller object is given, else the loop), `loop` (btsmc/loop.py) or
+            `compiled` (btsmc/single/, docs/engines.md); `result.extra["engine"]` says which
+            flew.
     """
+    from btsmc.single import choose_engine
+
+    flown = choose_engine(
+        scenario, engine, custom=plant is not None or controller is not None, live=live
+    )
     every: list[Recorder] = list(recorders)
     mcap_log = None
     if (log is not None and log is not False) or live:
@@ -96,7 +106,24 @@ def simulate(
             model=model,
             controller_vehicle=controller_vehicle,
         )
-        result = run(rig, every, progress=progress, should_stop=should_stop)
+        if flown == "compiled":
+            from btsmc.single.fly import fly
+
+            def rerun() -> RunResult:
+                again = build(scenario, model=model, controller_vehicle=controller_vehicle)
+                return run(again, (), should_stop=should_stop)
+
+            result = fly(
+                rig,
+                every,
+                controller_vehicle=controller_vehicle,
+                rerun=rerun,
+                progress=progress,
+                should_stop=should_stop,
+            )
+        else:
+            result = run(rig, every, progress=progress, should_stop=should_stop)
+            result.extra["engine"] = "loop"
     finally:
         if mcap_log is not None:
             mcap_log.close()

@@ -33,6 +33,7 @@ KERNEL_MODULES = (
     "btsmc.batch.control",
     "btsmc.batch.analytic",
     "btsmc.batch.mujoco_laws",
+    "btsmc.batch.single",
 )
 """the modules whose compiled functions the batch engine calls"""
 

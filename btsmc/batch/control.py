@@ -36,6 +36,7 @@ __all__ = [
     "ControlRecord",
     "command",
     "control_step",
+    "controlled",
 ]
 
 
@@ -145,9 +146,26 @@ def control_step(
     law: ControlLaw,
     record: ControlRecord,
 ) -> bool:
-    """One control step of case `c` at time t [s], for both plants' kernels, in the loop's order
+    """`controlled` without the command: False when the vehicle is lost."""
+    return controlled(c, t, xs, dxs, sp, pqr, wsq, law, record)[1]
+
+
+@njit(cache=True)
+def controlled(
+    c: int,
+    t: float,
+    xs: Vec4,
+    dxs: Vec4,
+    sp: Vec4,
+    pqr: Vec3,
+    wsq: np.ndarray,
+    law: ControlLaw,
+    record: ControlRecord,
+) -> tuple[Vec4, bool]:
+    """One control step of case `c` at time t [s], for the kernels, in the loop's order
     (btsmc/loop.py): the references, the command (controller, mixer into `wsq`, anti-windup),
-    the metrics, the kept sample, then the flight envelope. False: the vehicle is lost.
+    the metrics, the kept sample, then the flight envelope. Returns (the commanded u1..u4,
+    inside the envelope): False, the vehicle is lost.
 
     xs: (phi, theta, psi [rad], z [m]); dxs: their rates [rad/s, m/s]; sp: the rotor speeds
     w_i [rad/s]; pqr: the body rates [rad/s]; wsq: (4,) out, the commanded w_i^2
@@ -172,4 +190,4 @@ def control_step(
             record.kept_x[c, j, i] = xs[i]
             record.kept_ref[c, j, i] = xd[i]
             record.kept_u[c, j, i] = u[i]
-    return inside(law.env[c], s, pqr, xd)
+    return u, inside(law.env[c], s, pqr, xd)

@@ -37,6 +37,8 @@ class RunInfo:
     scenario_path: str | None = None
     controller_params: dict[str, Any] = field(default_factory=dict)
     vehicle: dict[str, Any] = field(default_factory=dict)
+    engine: str = "loop"
+    """what flies the run: `loop` (btsmc/loop.py) or `compiled` (btsmc/single/)"""
 
 
 @dataclass(slots=True)

@@ -84,6 +84,7 @@ def run_metadata(
         "wall_clock_start": wall_start.isoformat(),
         "frame_prefix": frame_prefix,
         "topics": _json(run_topics(prefix, bool(info.diagnostic_names))),
+        "engine": info.engine,
     }
 
 

@@ -1,0 +1,309 @@
+"""One run compiled whole, every logged sample kept: the kernels of the `compiled` engine of a
+single run (btsmc/single/, docs/engines.md).
+
+`fly_mujoco` and `fly_analytic` run physics steps [n0, n1) of one case in the order of
+btsmc/loop.py `run`: per step n at t = n dt, the disturbance (btsmc/batch/step.py), the control
+step every control period (btsmc/batch/control.py `controlled`: references, controller, mixer,
+anti-windup, metrics, flight envelope), the rotors' lag, the plant's step and its health check.
+Every log_sub-th control step they write one row of `rows` (the SAMPLE_* columns below): what
+the per-case loop hands its recorders in a `Sample`, less what Python computes from it exactly
+(the reference of t, the mixer's output of u). The laws are the domain modules' own, as in the
+batch kernels (btsmc/batch/laws.py); MuJoCo is stepped by calling libmujoco's `mj_step` on the
+run's own MjModel and MjData (`call_mj_step`), so no Python runs between two steps.
+
+A call returns (the next step, the rows written, a STOP_* code): STOP_END when it reached n1,
+STOP_LOST when the vehicle left the flight envelope at step n (its control step's row is in
+`last`), STOP_FAILED when the state after step n - 1 failed the health check, STOP_WARNED when
+MuJoCo counted a new warning in step n - 1 (the caller reads the counters, and calls again with
+`read_first` to go on).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
+from numba.np.unsafe.ndarray import to_fixed_tuple
+
+from btsmc.batch.analytic import GYRO_PAPER
+from btsmc.batch.control import ControlLaw, ControlRecord, controlled
+from btsmc.batch.inputs import Rotors, Timing
+from btsmc.batch.laws import M_COUNT, healthy
+from btsmc.batch.mujoco_laws import (
+    R_DZ,
+    R_P,
+    R_PHI,
+    R_PSI,
+    R_Q,
+    R_R,
+    R_SPEED,
+    R_VX,
+    R_Z,
+    read_state,
+)
+from btsmc.batch.step import acting, disturbed, pushed
+from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
+from btsmc.plants.mujoco_io import write_inputs
+from btsmc.rotations import body_from_euler_rates, quat_from_euler
+
+STOP_END, STOP_FAILED, STOP_LOST, STOP_WARNED = 0, 1, 2, 3
+
+# a sample row: the control step's t [s], then State's fields in order (t, phi, theta, psi
+# [rad], their rates [rad/s], z [m], z' [m/s], position (3) [m], velocity (3) [m/s],
+# quat_xyzw (4), body_rates (3) [rad/s], rotor_speeds (4) [rad/s]), u1..u4, the disturbance
+# (tau_x, tau_y, tau_z [N m], f_z [N]), then the controller's diagnostics
+SAMPLE_T = 0
+SAMPLE_STATE = 1
+STATE_COLS = 25
+SAMPLE_U = SAMPLE_STATE + STATE_COLS
+SAMPLE_DIST = SAMPLE_U + 4
+SAMPLE_DIAG = SAMPLE_DIST + 4
+
+
+class MujocoRun(NamedTuple):
+    """One MjModel/MjData pair as the kernel steps it (btsmc/single/fly.py builds it from the
+    run's MujocoPlant).
+
+    step_fn, model, data: the addresses of libmujoco's mj_step, the MjModel and the MjData;
+    layout: (LAYOUT_COLS,) btsmc/batch/mujoco_laws.py's layout; drag: (6,) K_fd [N s/m] then
+    K_fa [N m/(rad/s)^2]; qpos, qvel, ctrl, qfrc: the MjData's arrays (ctrl, qfrc in place);
+    time: (1,) MjData.time [s]; warnings: (mjNWARNING,) int32 the warning counters; seen: their
+    values at the last look, in place; read: (READ_COLS,) the state read (mujoco_laws.R_*).
+    """
+
+    step_fn: int
+    model: int
+    data: int
+    layout: np.ndarray
+    drag: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+    ctrl: np.ndarray
+    qfrc: np.ndarray
+    time: np.ndarray
+    warnings: np.ndarray
+    seen: np.ndarray
+    read: np.ndarray
+
+
+class AnalyticRun(NamedTuple):
+    """The analytic plant of one run (btsmc/plants/eq12.py): body (BODY_CONSTANTS,), rotor
+    (ROTOR_CONSTANTS,) its constants; state (12,) the 12-state, speeds (4,) the rotor speeds
+    [rad/s] and time (1,) the plant's clock [s] (AnalyticPlant's t), all three in place."""
+
+    body: np.ndarray
+    rotor: np.ndarray
+    state: np.ndarray
+    speeds: np.ndarray
+    time: np.ndarray
+
+
+@intrinsic
+def call_mj_step(typingctx, fn, model, data):  # type: ignore[no-untyped-def]
+    """mj_step(model, data) through the function's address (no Python, no GIL): addresses as
+    integers, so that the compiled code holds none and numba can cache it."""
+    sig = types.void(types.intp, types.intp, types.intp)
+
+    def codegen(context, builder, signature, args):  # type: ignore[no-untyped-def]
+        fn_addr, m_addr, d_addr = args
+        ptr = ir.IntType(8).as_pointer()
+        fn_type = ir.FunctionType(ir.VoidType(), [ptr, ptr])
+        target = builder.inttoptr(fn_addr, fn_type.as_pointer())
+        builder.call(target, [builder.inttoptr(m_addr, ptr), builder.inttoptr(d_addr, ptr)])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@njit(cache=True)
+def _keep_inputs(row: np.ndarray, t: float, u: tuple, dist: tuple, diag: np.ndarray) -> None:
+    row[SAMPLE_T] = t
+    for i in range(4):
+        row[SAMPLE_U + i] = u[i]
+        row[SAMPLE_DIST + i] = dist[i]
+    for i in range(diag.shape[0]):
+        row[SAMPLE_DIAG + i] = diag[i]
+
+
+@njit(cache=True)
+def _keep_mujoco(row: np.ndarray, mj: MujocoRun) -> None:
+    """The State MujocoPlant._read gives, from the read state and the MjData's arrays."""
+    r = mj.read
+    q0 = int(mj.layout[0])
+    s = SAMPLE_STATE
+    row[s] = mj.time[0]
+    for i in range(6):
+        row[s + 1 + i] = r[R_PHI + i]
+    row[s + 7], row[s + 8] = r[R_Z], r[R_DZ]
+    row[s + 9], row[s + 10], row[s + 11] = mj.qpos[q0], mj.qpos[q0 + 1], mj.qpos[q0 + 2]
+    row[s + 12], row[s + 13], row[s + 14] = r[R_VX], r[R_VX + 1], r[R_VX + 2]
+    qpos = mj.qpos
+    row[s + 15], row[s + 16] = qpos[q0 + 4], qpos[q0 + 5]
+    row[s + 17], row[s + 18] = qpos[q0 + 6], qpos[q0 + 3]
+    row[s + 19], row[s + 20], row[s + 21] = r[R_P], r[R_Q], r[R_R]
+    for i in range(4):
+        row[s + 22 + i] = r[R_SPEED + i]
+
+
+@njit(cache=True)
+def _new_warning(mj: MujocoRun) -> bool:
+    warned = False
+    for w in range(mj.warnings.shape[0]):
+        if mj.warnings[w] != mj.seen[w]:
+            warned = True
+            mj.seen[w] = mj.warnings[w]
+    return warned
+
+
+@njit(cache=True, nogil=True)
+def fly_mujoco(
+    n0: int,
+    n1: int,
+    read_first: bool,
+    timing: Timing,
+    mj: MujocoRun,
+    rotors: Rotors,
+    law: ControlLaw,
+    record: ControlRecord,
+    pushes: np.ndarray,
+    draws: np.ndarray,
+    diag: np.ndarray,
+    rows: np.ndarray,
+    last: np.ndarray,
+) -> tuple[int, int, int]:
+    """Steps [n0, n1) of the run on MuJoCo (the module docstring says what it returns).
+
+    read_first: read (and, after a step, check) the state first: at the start and after
+    STOP_WARNED. timing, rotors, law, record: as the batch kernels take them, one case (row 0);
+    pushes: (1, pushes, PUSH_COLS); draws: (1, rows, noise pushes) this block's draws, row
+    n % rows for step n; diag: the controller's diagnostics (a view of its memory); rows:
+    (samples, cols) out; last: (cols,) out, the row of the control step that lost the vehicle.
+    """
+    r = mj.read
+    lay = mj.layout
+    dof0 = int(lay[1])
+    spin = (lay[6], lay[7], lay[8], lay[9])
+    kd = mj.drag
+    kfd, kfa = (kd[0], kd[1], kd[2]), (kd[3], kd[4], kd[5])
+    push = pushes[0]
+    on = disturbed(push)
+    block = draws.shape[1]
+    k, act, cmd = rotors.lag[0], rotors.acting[0], rotors.command[0]
+    dt, sub, log_sub = timing.dt, timing.sub, record.log_sub
+    kept = 0
+    if read_first:
+        read_state(mj.qpos, mj.qvel, lay, r)
+        if n0 > 0 and not healthy(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]):
+            return n0, kept, STOP_FAILED
+    for n in range(n0, n1):
+        t = n * dt
+        dist = pushed(on, push, draws[0, n % block], t)
+        pqr = (r[R_P], r[R_Q], r[R_R])
+        if n % sub == 0:
+            xs = (r[R_PHI], r[R_PHI + 1], r[R_PSI], r[R_Z])
+            dxs = (r[R_PHI + 3], r[R_PHI + 4], r[R_PHI + 5], r[R_DZ])
+            sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
+            u, ok = controlled(0, t, xs, dxs, sp, pqr, cmd, law, record)
+            if (int(record.acc[0, M_COUNT]) - 1) % log_sub == 0:
+                _keep_inputs(rows[kept], t, u, dist, diag)
+                _keep_mujoco(rows[kept], mj)
+                kept += 1
+            if not ok:
+                _keep_inputs(last, t, u, dist, diag)
+                _keep_mujoco(last, mj)
+                return n, kept, STOP_LOST
+        write_inputs(
+            mj.ctrl, mj.qfrc, dof0, spin, acting(k, act, cmd), kfd, kfa,
+            (r[R_VX], r[R_VX + 1], r[R_VX + 2]), pqr, (dist[0], dist[1], dist[2]), dist[3],
+        )  # fmt: skip
+        call_mj_step(mj.step_fn, mj.model, mj.data)
+        if _new_warning(mj):
+            return n + 1, kept, STOP_WARNED
+        read_state(mj.qpos, mj.qvel, lay, r)
+        if not healthy(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]):
+            return n + 1, kept, STOP_FAILED
+    return n1, kept, STOP_END
+
+
+@njit(cache=True)
+def _keep_analytic(row: np.ndarray, tp: float, x: tuple, sp: tuple) -> None:
+    """The State AnalyticPlant._read gives (its default options: Euler rates as body rates)."""
+    s = SAMPLE_STATE
+    row[s] = tp
+    for i in range(6):
+        row[s + 1 + i] = x[6 + i]
+    row[s + 7], row[s + 8] = x[2], x[5]
+    for i in range(6):
+        row[s + 9 + i] = x[i]
+    q = quat_from_euler(x[6], x[7], x[8])
+    w = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
+    for i in range(4):
+        row[s + 15 + i] = q[i]
+        row[s + 22 + i] = sp[i]
+    for i in range(3):
+        row[s + 19 + i] = w[i]
+
+
+@njit(cache=True, nogil=True)
+def fly_analytic(
+    n0: int,
+    n1: int,
+    timing: Timing,
+    plant: AnalyticRun,
+    rotors: Rotors,
+    law: ControlLaw,
+    record: ControlRecord,
+    pushes: np.ndarray,
+    draws: np.ndarray,
+    diag: np.ndarray,
+    rows: np.ndarray,
+    last: np.ndarray,
+) -> tuple[int, int, int]:
+    """Steps [n0, n1) of the run on the analytic plant (Eq. 12 with RK4, x and y included);
+    the arguments as `fly_mujoco`'s."""
+    dt, sub, log_sub = timing.dt, timing.sub, record.log_sub
+    body = to_fixed_tuple(plant.body, BODY_CONSTANTS)
+    rotor = to_fixed_tuple(plant.rotor, ROTOR_CONSTANTS)
+    x = to_fixed_tuple(plant.state, 12)
+    spd = plant.speeds
+    sp = (spd[0], spd[1], spd[2], spd[3])
+    tp = plant.time[0]
+    push = pushes[0]
+    on = disturbed(push)
+    block = draws.shape[1]
+    k, act, cmd = rotors.lag[0], rotors.acting[0], rotors.command[0]
+    kept = 0
+    code = STOP_END
+    end = n1
+    for n in range(n0, n1):
+        t = n * dt
+        dist = pushed(on, push, draws[0, n % block], t)
+        if n % sub == 0:
+            xs = (x[6], x[7], x[8], x[2])
+            dxs = (x[9], x[10], x[11], x[5])
+            pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
+            u, ok = controlled(0, t, xs, dxs, sp, pqr, cmd, law, record)
+            if (int(record.acc[0, M_COUNT]) - 1) % log_sub == 0:
+                _keep_inputs(rows[kept], t, u, dist, diag)
+                _keep_analytic(rows[kept], tp, x, sp)
+                kept += 1
+            if not ok:
+                _keep_inputs(last, t, u, dist, diag)
+                _keep_analytic(last, tp, x, sp)
+                code, end = STOP_LOST, n
+                break
+        w = acting(k, act, cmd)
+        torque = (dist[0], dist[1], dist[2])
+        x, sp = eq12_step(eq12_rates, x, dt, w, torque, dist[3], body, rotor, GYRO_PAPER, True)
+        tp += dt
+        if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
+            code, end = STOP_FAILED, n + 1
+            break
+    for j in range(12):
+        plant.state[j] = x[j]
+    spd[0], spd[1], spd[2], spd[3] = sp
+    plant.time[0] = tp
+    return end, kept, code
