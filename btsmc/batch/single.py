@@ -57,7 +57,7 @@ STOP_END, STOP_FAILED, STOP_LOST, STOP_WARNED = 0, 1, 2, 3
 # (tau_x, tau_y, tau_z [N m], f_z [N]), then the controller's diagnostics
 SAMPLE_T = 0
 SAMPLE_STATE = 1
-STATE_COLS = 25
+STATE_COLS = 26
 SAMPLE_U = SAMPLE_STATE + STATE_COLS
 SAMPLE_DIST = SAMPLE_U + 4
 SAMPLE_DIAG = SAMPLE_DIST + 4
