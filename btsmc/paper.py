@@ -136,6 +136,7 @@ def run_paper(
     experiments: Sequence[str] = EXPERIMENTS,
     controllers: Sequence[str] = CONTROLLER_ORDER,
     should_stop: Callable[[], bool] | None = None,
+    engine: str = "auto",
 ) -> list[PaperRun]:
     """Run every experiment with every controller; write the figures when `figures_dir` is set.
 
@@ -143,6 +144,7 @@ def run_paper(
     `on_run` is told of each finished run; `progress(scenario)` may return a context manager
     yielding a step-progress callback (the CLI's progress bar), or None. `should_stop` (a
     signal, btsmc/cli/signals.py) ends the current run cleanly and starts no further one.
+    `engine`: what flies each run (btsmc.simulate's `engine`).
     """
     from contextlib import nullcontext
 
@@ -168,6 +170,7 @@ def run_paper(
                     recorders=extra,
                     progress=bar,
                     should_stop=should_stop,
+                    engine=engine,
                 )
             if mcap is not None and mcap.log.finished_path is not None:
                 result.log = str(mcap.log.finished_path)

@@ -211,3 +211,17 @@ def add_run_options(parser: Any, plant: bool = True) -> None:
     parser.add_argument(
         "--json", action="store_true", help="one JSON object per run per line on stdout"
     )
+    add_engine_option(parser)
+
+
+def add_engine_option(parser: Any) -> None:
+    """--engine auto|loop|compiled (btsmc/single/, docs/engines.md)."""
+    from btsmc.single.support import ENGINES
+
+    parser.add_argument(
+        "--engine",
+        choices=ENGINES,
+        default="auto",
+        help="what flies a run: the compiled engine, the per-step loop, or auto (compiled when "
+        "the scenario uses only what it implements; the default)",
+    )

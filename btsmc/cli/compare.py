@@ -112,6 +112,7 @@ def _compare_one(scenario: Any, args: argparse.Namespace, stop: Any) -> int:
             figures=args.figures,
             progress=bar,
             should_stop=stop,
+            engine=args.engine,
         )
     if comp.stopped:
         for p in comp.logs if comp.stopped == "comparison" else ():

@@ -54,6 +54,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="also fly a user controller (an entry point or package.module:ClassName) in every "
         "experiment and add it to the tables; repeatable",
     )
+    common.add_engine_option(p)
     p.set_defaults(handler=main)
 
 
@@ -108,6 +109,7 @@ def main(args: argparse.Namespace) -> int:
                 progress=progress,
                 should_stop=stop,
                 controllers=(*CONTROLLER_ORDER, *args.controller_extra),
+                engine=args.engine,
             )
     except ScenarioError as exc:
         raise common.BadInput([str(exc)]) from None

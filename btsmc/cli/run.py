@@ -111,6 +111,7 @@ def main(args: argparse.Namespace) -> int:
                         should_stop=stop,
                         live=getattr(args, "live", False),
                         live_port=getattr(args, "live_port", None),
+                        engine=args.engine,
                     )
             except InputError as exc:  # found only once the run starts: bad input all the same
                 common.error(str(exc))

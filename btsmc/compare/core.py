@@ -195,6 +195,7 @@ def compare(
     threshold: float = DEFAULT_THRESHOLD,
     progress: Callable[[int], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    engine: str = "auto",
 ) -> Comparison:
     """Run `scenario` in closed loop on both plants (with its own controller and actuation; apply
     `Scenario.with_overrides` first to change them), then replay each run's commands open loop on
@@ -204,6 +205,7 @@ def compare(
     `progress(n)` hears of the physics steps of both closed-loop runs, counted together (up to
     2 n_steps).
     `should_stop()` ends the comparison early (status 'interrupted', parts missing).
+    `engine`: what flies the closed-loop runs (btsmc.simulate's `engine`).
     """
     wall0 = time.perf_counter()
     base = every_control_step(scenario)
@@ -215,7 +217,7 @@ def compare(
         extra = list(log_recorders(name)) if log_recorders is not None else []
         counted = _offset(progress, i * base.n_steps) if progress is not None else None
         closed[name] = simulate(
-            s, recorders=[rec, *extra], progress=counted, should_stop=should_stop
+            s, recorders=[rec, *extra], progress=counted, should_stop=should_stop, engine=engine
         )
         recordings[name] = rec
         if closed[name].status == "interrupted":

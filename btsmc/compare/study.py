@@ -30,6 +30,7 @@ def study(
     figures: Path | None = None,
     progress: Callable[[int], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    engine: str = "auto",
 ) -> Comparison:
     """`btsmc compare FILE`: compare `scenario` on both plants with both closed-loop runs in one
     MCAP log (btsmc/compare/log.py; under `log_dir`, default the scenario's; none if not `log`),
@@ -39,6 +40,7 @@ def study(
 
     `progress(n)`: as for `compare`. The study stops early, with what it has, when the comparison is interrupted or
     `should_stop()` holds after it (no effects then), or after the effects (no figures then).
+    `engine`: what flies the two closed-loop runs (btsmc.simulate's `engine`).
     """
     from btsmc.compare.log import CompareLog
 
@@ -50,6 +52,7 @@ def study(
             threshold=threshold,
             progress=progress,
             should_stop=should_stop,
+            engine=engine,
         )
     finally:
         if compare_log is not None:
