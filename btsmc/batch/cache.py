@@ -49,11 +49,22 @@ def _names(code: CodeType) -> Iterator[str]:
             yield from _names(const)
 
 
+def _statements(body: list[ast.stmt]) -> Iterator[ast.stmt]:
+    """Every statement of `body`, nested ones included (an import is a statement: this finds
+    all of them without visiting the expressions, the bulk of a module's nodes)."""
+    for node in body:
+        yield node
+        for name in ("body", "orelse", "finalbody", "handlers", "cases"):
+            inner = getattr(node, name, None)
+            if isinstance(inner, list):
+                yield from _statements(inner)  # type: ignore[arg-type]
+
+
 @cache
 def _imports_of(path: Path) -> dict[str, str]:
     """{name: module} for the `from module import name` statements of a btsmc source file."""
     out = {}
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in _statements(ast.parse(path.read_text(encoding="utf-8")).body):
         if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             for alias in node.names:
                 out[alias.asname or alias.name] = node.module
