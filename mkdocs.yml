@@ -62,6 +62,7 @@ nav:
   - Guides:
       - Sweeps, Dask and TLS: sweeps.md
       - Batched sweeps: batch.md
+      - Engines of a single run: engines.md
       - From Python: python-api.md
       - Flying within the rotor limits: allocation.md
       - Design choices: design.md

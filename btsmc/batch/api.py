@@ -125,10 +125,11 @@ def make_cases(
 def _simulate(case: Case) -> RunResult:
     """The case on the per-case loop (on a copy of its model: the MuJoCo plant edits the model
     it flies, and cases may share one)."""
-    from btsmc.simulation import simulate
+    from btsmc.loop import build, run
 
     model = copy.copy(case.model) if case.model is not None else None
-    return simulate(case.scenario, model=model, controller_vehicle=case.controller_vehicle)
+    rig = build(case.scenario, model=model, controller_vehicle=case.controller_vehicle)
+    return run(rig)
 
 
 def _run_block(
