@@ -49,6 +49,23 @@ class RunStopped(BtsmcError):
     """Raised inside the loop when the caller asks the run to stop (a signal)."""
 
 
+def stopped_outcome(should_stop: Callable[[], bool] | None) -> tuple[str, str, int]:
+    """(status, message, exit status) of a run that `should_stop` stopped (RunStopped): its
+    `exit_code` and `reason` when it has them (btsmc/cli/signals.py), else 130."""
+    message = getattr(should_stop, "reason", "") or "stopped by a signal"
+    return "interrupted", message, getattr(should_stop, "exit_code", 130)
+
+
+def raised_outcome(exc: BaseException) -> tuple[str, str, int]:
+    """(status, message, exit status) of a run that raised `exc` and passes it on: Ctrl-C or
+    SIGTERM's exception (cli/signals.py) is `interrupted` (the log's summary says the run did
+    not finish), anything else (a bug) `failed`."""
+    status = "failed" if isinstance(exc, Exception) else "interrupted"
+    exit_code = getattr(exc, "exit_code", 130 if isinstance(exc, KeyboardInterrupt) else 1)
+    message = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+    return status, message, exit_code
+
+
 class VehicleLost(RunError):
     """Raised inside the loop when the vehicle leaves the flight envelope; its text is the one
     line that says when and why (btsmc/envelope.py)."""
@@ -404,13 +421,9 @@ def run(
     except ControllerFailed as exc:  # status `failed`, exit 3, the log closed up to here
         status, message, exit_code = "failed", str(exc), 3
     except RunStopped:
-        status, exit_code = "interrupted", getattr(should_stop, "exit_code", 130)  # cli/signals
-        message = getattr(should_stop, "reason", "") or "stopped by a signal"
+        status, message, exit_code = stopped_outcome(should_stop)
     except BaseException as exc:  # Ctrl-C, SIGTERM's exception (cli/signals.py) or a bug:
-        interrupted = not isinstance(exc, Exception)  # the log's summary says it did not finish
-        status = "interrupted" if interrupted else "failed"
-        exit_code = getattr(exc, "exit_code", 130 if isinstance(exc, KeyboardInterrupt) else 1)
-        message = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+        status, message, exit_code = raised_outcome(exc)
         raise
     finally:
         wall = time.perf_counter() - wall0

@@ -10,11 +10,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import mujoco
 import numpy as np
 
 from btsmc.data import data_root
+
+if TYPE_CHECKING:  # imported where it is used: `btsmc --help` and `validate` need no MuJoCo
+    import mujoco
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_MODEL = data_root() / "models" / "quadrotor.xml"
@@ -129,6 +132,8 @@ def _composite_inertia(model: mujoco.MjModel, data: mujoco.MjData, root: int) ->
 
 def vehicle_from_model(model: mujoco.MjModel, model_path: Path) -> Vehicle:
     """Read every vehicle parameter from a compiled MJCF model."""
+    import mujoco
+
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     base = model.body(BASE_BODY).id
@@ -173,6 +178,8 @@ def _motor_time_constant(model: mujoco.MjModel) -> float:
 
 def load_model(path: Path | str = DEFAULT_MODEL) -> mujoco.MjModel:
     """Compile an MJCF file; MuJoCo's own error passes through as ValueError."""
+    import mujoco
+
     return mujoco.MjModel.from_xml_path(str(path))
 
 

@@ -119,21 +119,50 @@ def call_mj_step(typingctx, fn, model, data):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _keep_inputs(row: np.ndarray, t: float, u: tuple, dist: tuple, diag: np.ndarray) -> None:
-    row[SAMPLE_T] = t
-    for i in range(4):
-        row[SAMPLE_U + i] = u[i]
-        row[SAMPLE_DIST + i] = dist[i]
-    for i in range(diag.shape[0]):
-        row[SAMPLE_DIAG + i] = diag[i]
+def _wanted(record: ControlRecord, ok: bool) -> bool:
+    """Whether the control step just taken gives a row: a logged one, or the one that lost the
+    vehicle (the caller then writes the State's columns into its `state` row first)."""
+    return not ok or (int(record.acc[0, M_COUNT]) - 1) % record.log_sub == 0
 
 
 @njit(cache=True)
-def _keep_mujoco(row: np.ndarray, mj: MujocoRun) -> None:
-    """The State MujocoPlant._read gives, from the read state and the MjData's arrays."""
+def _keep(
+    rows: np.ndarray,
+    kept: int,
+    last: np.ndarray,
+    record: ControlRecord,
+    ok: bool,
+    t: float,
+    state: np.ndarray,
+    u: tuple,
+    dist: tuple,
+    diag: np.ndarray,
+) -> int:
+    """The control step's row at t [s] into rows[kept] when it is logged, and into `last` when
+    it lost the vehicle (not ok); returns the rows kept. state: (STATE_COLS,) its State."""
+    logged = (int(record.acc[0, M_COUNT]) - 1) % record.log_sub == 0
+    for target in range(2):
+        if (target == 0 and not logged) or (target == 1 and ok):
+            continue
+        row = rows[kept] if target == 0 else last
+        row[SAMPLE_T] = t
+        for i in range(STATE_COLS):
+            row[SAMPLE_STATE + i] = state[i]
+        for i in range(4):
+            row[SAMPLE_U + i] = u[i]
+            row[SAMPLE_DIST + i] = dist[i]
+        for i in range(diag.shape[0]):
+            row[SAMPLE_DIAG + i] = diag[i]
+    return kept + 1 if logged else kept
+
+
+@njit(cache=True)
+def _state_mujoco(row: np.ndarray, mj: MujocoRun) -> None:
+    """The State MujocoPlant._read gives, from the read state and the MjData's arrays, into
+    the (STATE_COLS,) `row`."""
     r = mj.read
     q0 = int(mj.layout[0])
-    s = SAMPLE_STATE
+    s = 0
     row[s] = mj.time[0]
     for i in range(6):
         row[s + 1 + i] = r[R_PHI + i]
@@ -192,7 +221,8 @@ def fly_mujoco(
     on = disturbed(push)
     block = draws.shape[1]
     k, act, cmd = rotors.lag[0], rotors.acting[0], rotors.command[0]
-    dt, sub, log_sub = timing.dt, timing.sub, record.log_sub
+    dt, sub = timing.dt, timing.sub
+    state = np.empty(STATE_COLS)
     kept = 0
     if read_first:
         read_state(mj.qpos, mj.qvel, lay, r)
@@ -207,13 +237,10 @@ def fly_mujoco(
             dxs = (r[R_PHI + 3], r[R_PHI + 4], r[R_PHI + 5], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
             u, ok = controlled(0, t, xs, dxs, sp, pqr, cmd, law, record)
-            if (int(record.acc[0, M_COUNT]) - 1) % log_sub == 0:
-                _keep_inputs(rows[kept], t, u, dist, diag)
-                _keep_mujoco(rows[kept], mj)
-                kept += 1
+            if _wanted(record, ok):
+                _state_mujoco(state, mj)
+                kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
             if not ok:
-                _keep_inputs(last, t, u, dist, diag)
-                _keep_mujoco(last, mj)
                 return n, kept, STOP_LOST
         write_inputs(
             mj.ctrl, mj.qfrc, dof0, spin, acting(k, act, cmd), kfd, kfa,
@@ -229,9 +256,10 @@ def fly_mujoco(
 
 
 @njit(cache=True)
-def _keep_analytic(row: np.ndarray, tp: float, x: tuple, sp: tuple) -> None:
-    """The State AnalyticPlant._read gives (its default options: Euler rates as body rates)."""
-    s = SAMPLE_STATE
+def _state_analytic(row: np.ndarray, tp: float, x: tuple, sp: tuple) -> None:
+    """The State AnalyticPlant._read gives (its default options: Euler rates as body rates),
+    into the (STATE_COLS,) `row`."""
+    s = 0
     row[s] = tp
     for i in range(6):
         row[s + 1 + i] = x[6 + i]
@@ -264,7 +292,8 @@ def fly_analytic(
 ) -> tuple[int, int, int]:
     """Steps [n0, n1) of the run on the analytic plant (Eq. 12 with RK4, x and y included);
     the arguments as `fly_mujoco`'s."""
-    dt, sub, log_sub = timing.dt, timing.sub, record.log_sub
+    dt, sub = timing.dt, timing.sub
+    state = np.empty(STATE_COLS)
     body = to_fixed_tuple(plant.body, BODY_CONSTANTS)
     rotor = to_fixed_tuple(plant.rotor, ROTOR_CONSTANTS)
     x = to_fixed_tuple(plant.state, 12)
@@ -286,13 +315,10 @@ def fly_analytic(
             dxs = (x[9], x[10], x[11], x[5])
             pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
             u, ok = controlled(0, t, xs, dxs, sp, pqr, cmd, law, record)
-            if (int(record.acc[0, M_COUNT]) - 1) % log_sub == 0:
-                _keep_inputs(rows[kept], t, u, dist, diag)
-                _keep_analytic(rows[kept], tp, x, sp)
-                kept += 1
+            if _wanted(record, ok):
+                _state_analytic(state, tp, x, sp)
+                kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
             if not ok:
-                _keep_inputs(last, t, u, dist, diag)
-                _keep_analytic(last, tp, x, sp)
                 code, end = STOP_LOST, n
                 break
         w = acting(k, act, cmd)

@@ -10,11 +10,20 @@ from typing import TYPE_CHECKING, Any
 
 from btsmc.plants.analytic import AnalyticPlant
 from btsmc.plants.base import InitialState, Plant
-from btsmc.plants.mujoco_plant import MujocoPlant
 from btsmc.registry import PLANTS
 
 if TYPE_CHECKING:
+    from btsmc.plants.mujoco_plant import MujocoPlant
     from btsmc.scenario import Scenario
+
+
+def __getattr__(name: str) -> Any:
+    """`MujocoPlant`, imported on first use (MuJoCo is not needed to parse a command line)."""
+    if name == "MujocoPlant":
+        from btsmc.plants.mujoco_plant import MujocoPlant
+
+        return MujocoPlant
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @PLANTS.add("mujoco")
@@ -22,6 +31,8 @@ def mujoco_plant(
     model: Any, model_path: Path, timestep_s: float, actuation: str, **options: Any
 ) -> Plant:
     """MuJoCo rigid-body physics of the MJCF (options: MujocoPlant's, e.g. spin_rotors)."""
+    from btsmc.plants.mujoco_plant import MujocoPlant
+
     return MujocoPlant(model, timestep_s, ideal=actuation == "ideal", **options)
 
 

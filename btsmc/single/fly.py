@@ -33,7 +33,15 @@ from btsmc.batch.single import (
     fly_mujoco,
 )
 from btsmc.health import HealthError
-from btsmc.loop import Rig, RunResult, RunStopped, VehicleLost, run_info
+from btsmc.loop import (
+    Rig,
+    RunResult,
+    RunStopped,
+    VehicleLost,
+    raised_outcome,
+    run_info,
+    stopped_outcome,
+)
 from btsmc.recorders.base import Recorder, RunSummary
 from btsmc.single.samples import ChunkWriter, SampleFeed, _state
 from btsmc.vehicle import Vehicle
@@ -203,13 +211,9 @@ def fly(
     except VehicleLost as exc:
         status, message, exit_code = "lost", str(exc), 3
     except RunStopped:
-        status, exit_code = "interrupted", getattr(should_stop, "exit_code", 130)
-        message = getattr(should_stop, "reason", "") or "stopped by a signal"
+        status, message, exit_code = stopped_outcome(should_stop)
     except BaseException as exc:  # Ctrl-C, SIGTERM's exception (cli/signals.py) or a bug
-        interrupted = not isinstance(exc, Exception)
-        status = "interrupted" if interrupted else "failed"
-        exit_code = getattr(exc, "exit_code", 130 if isinstance(exc, KeyboardInterrupt) else 1)
-        message = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+        status, message, exit_code = raised_outcome(exc)
         raise
     finally:
         try:

@@ -117,6 +117,8 @@ def case_row(task: CaseTask, scenario: Scenario, v: Vehicle, result: RunResult) 
     for metric, values in result.metrics.items():
         for key, value in values.items():
             row[f"{metric}.{key}"] = value
-    row["_json"] = {**result.as_json(), "case": task.case, "params": task.values}
+    # the engine that flew a case is not part of its row: every sweep engine gives the same table
+    flown = {k: v for k, v in result.as_json().items() if k != "engine"}
+    row["_json"] = {**flown, "case": task.case, "params": task.values}
     row["_wall_s"] = result.wall_s
     return row

@@ -16,21 +16,8 @@ from btsmc.simulation import simulate
 from btsmc.single import choose_engine, compiled_supports
 from btsmc.sweep import scenario_with
 from btsmc.variants import make_variant
-from btsmc.vehicle import DEFAULT_MODEL, PROJECT_ROOT
-
-BASE = PROJECT_ROOT / "scenarios" / "paper_step.yaml"
-DISTURBANCES = [
-    {"channel": "phi", "type": "noise", "std": 0.02},
-    {"channel": "z", "type": "step", "start": 0.05, "magnitude": 2.8},
-    {"channel": "theta", "type": "sine", "amplitude": 0.05, "omega": 20.0, "start": 0.02},
-    {"channel": "psi", "type": "pulse", "start": 0.05, "end": 0.1, "magnitude": 0.05},
-    {"channel": "z", "type": "noise", "std": 0.5, "start": 0.1},
-]
-HARD = {
-    "references.z": {"type": "step", "value": 2.0},
-    "references.phi": {"type": "step", "value": 0.6},
-}
-"""a 2 m climb and a 0.6 rad roll step: every controller saturates the rotors"""
+from btsmc.vehicle import DEFAULT_MODEL
+from tests.unit.test_batch import BASE, DISTURBANCES, HARD
 
 
 def _both(scenario, **kwargs):  # type: ignore[no-untyped-def]
