@@ -1,7 +1,8 @@
 """One run on the compiled engine: the rig's scenario packed as a batch of one case
-(btsmc/batch/pack.py, the batch's own packing), flown by btsmc/batch/single.py's kernels one
-block of steps per call, the logged samples written by the recorders on a writer thread
-(btsmc/single/samples.py), in the order and with the results of btsmc/loop.py `run`.
+(btsmc/batch/pack.py, the batch's own packing), flown by btsmc/batch/single.py's kernels in the
+loop's chunks of CHUNK_STEPS steps (the stop flag and the progress at the same steps), the
+logged samples written by the recorders on a writer thread (btsmc/single/samples.py), in the
+order and with the results of btsmc/loop.py `run`.
 
 How a run ends is the loop's: `ok`; `lost` with the flight envelope's own line (the rig's
 `Envelope.check` on the kernel's last state); `failed` (a health check or a fatal MuJoCo
@@ -34,6 +35,7 @@ from btsmc.batch.single import (
 )
 from btsmc.health import HealthError
 from btsmc.loop import (
+    CHUNK_STEPS,
     Rig,
     RunResult,
     RunStopped,
@@ -170,14 +172,19 @@ def fly(
         draws = noise.block
         n_steps = scenario.n_steps
         read_first = True
-        for n0 in range(0, n_steps, BLOCK_STEPS):
+        drawn = -1  # the noise block drawn last
+        # the loop's chunks: the stop flag and the progress at the same steps; each kernel call
+        # within one block of noise draws
+        for chunk0 in range(0, n_steps, CHUNK_STEPS):
             if should_stop is not None and should_stop():
                 raise RunStopped
-            if noisy:
-                draws = noise.next_block()
-            n1 = min(n0 + BLOCK_STEPS, n_steps)
-            n = n0
-            while n < n1:
+            chunk1 = min(chunk0 + CHUNK_STEPS, n_steps)
+            n = chunk0
+            while n < chunk1:
+                if noisy and n // BLOCK_STEPS != drawn:
+                    draws = noise.next_block()
+                    drawn = n // BLOCK_STEPS
+                n1 = min(chunk1, (n // BLOCK_STEPS + 1) * BLOCK_STEPS)
                 if mj is not None:
                     n, kept, code = fly_mujoco(
                         n, n1, read_first, timing, mj, rotors, law, record, packed.pushes,
