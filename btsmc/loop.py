@@ -119,6 +119,21 @@ class RunResult:
             **outcome,
         )
 
+    @classmethod
+    def summarised(cls, scenario: Scenario, summary: RunSummary, **extra: Any) -> RunResult:
+        """The result of a run of `scenario` that ended as `summary` (what its recorders were
+        told), with `extra` (more `--json` keys)."""
+        return cls.of(
+            scenario,
+            status=summary.status,
+            steps=summary.steps,
+            wall_s=summary.wall_s,
+            metrics=summary.metrics,
+            message=summary.message,
+            exit_code=summary.exit_code,
+            extra=extra,
+        )
+
     def as_json(self) -> dict[str, Any]:
         """The run as `btsmc run --json` prints it (docs/commands.md)."""
         return {
@@ -430,12 +445,4 @@ def run(
         summary = RunSummary(status, steps, wall, metrics.result(), message, exit_code)
         for rec in started:
             rec.close(summary)
-    return RunResult.of(
-        scenario,
-        status=status,
-        steps=steps,
-        wall_s=wall,
-        metrics=summary.metrics,
-        message=message,
-        exit_code=exit_code,
-    )
+    return RunResult.summarised(scenario, summary)

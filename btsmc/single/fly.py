@@ -236,13 +236,4 @@ def fly(
             summary = RunSummary(status, steps, wall, metrics, message, exit_code)
             for rec in started:
                 rec.close(summary)
-    return RunResult.of(
-        scenario,
-        status=status,
-        steps=steps,
-        wall_s=wall,
-        metrics=summary.metrics,
-        message=message,
-        exit_code=exit_code,
-        extra={"engine": ENGINE},
-    )
+    return RunResult.summarised(scenario, summary, engine=ENGINE)
