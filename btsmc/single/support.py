@@ -13,18 +13,47 @@ if TYPE_CHECKING:
 ENGINES = ("auto", "loop", "compiled")
 """`--engine`: auto (compiled when `compiled_supports` says so, else the loop), loop, compiled"""
 
+SCENARIO_FIELDS = frozenset(
+    [
+        "actuation",
+        "control_period",
+        "controller",
+        "description",
+        "disturbances",
+        "duration",
+        "initial_state",
+        "limits",
+        "log",
+        "mixer",
+        "model",
+        "name",
+        "plant",
+        "references",
+        "seed",
+        "timestep",
+        "version",
+    ]
+)
+"""the scenario fields btsmc/batch/single.py's kernels implement: a field added to the format
+(and perhaps to the batch's kernels) flies on the loop until these kernels implement it too"""
+
 
 def compiled_supports(scenario: Scenario) -> str | None:
     """Why the compiled engine cannot fly `scenario`, or None when it can.
 
     The one test of the dispatch: a scenario feature the compiled kernels do not implement
     (a scenario field, controller parameter, vehicle parameter or controller hook the batch
-    does not know: btsmc/batch/features.py) sends the run to the loop."""
+    does not know: btsmc/batch/features.py), or a scenario field the single-run kernels do not
+    (SCENARIO_FIELDS), sends the run to the loop."""
     from btsmc.batch.api import unbatched_reason
+    from btsmc.scenario import ScenarioSpec
 
     reason = unbatched_reason(scenario.plant, scenario.controller)
     if reason is not None:
         return reason.replace("the batch", "the compiled engine")
+    extra = sorted(set(ScenarioSpec.model_fields) - SCENARIO_FIELDS)
+    if extra:
+        return f"the compiled engine does not implement scenario field {', '.join(extra)} yet"
     for signal in scenario.references().signals:
         if signal.row() is None:
             return f"the reference {type(signal).__name__} has no compiled form"

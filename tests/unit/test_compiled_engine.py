@@ -177,3 +177,9 @@ def test_the_engine_is_chosen_from_what_the_scenario_uses(monkeypatch) -> None: 
         assert simulate(sc).extra["engine"] == "loop"
     finally:
         features.unknown_features.cache_clear()
+    # so does a scenario field the batch has learnt but the single-run kernels have not
+    from btsmc.single import support
+
+    monkeypatch.setattr(support, "SCENARIO_FIELDS", support.SCENARIO_FIELDS - {"seed"})
+    assert "seed" in (compiled_supports(sc) or "")
+    assert choose_engine(sc) == "loop"
