@@ -45,9 +45,13 @@ def compiled_supports(scenario: Scenario) -> str | None:
     (a scenario field, controller parameter, vehicle parameter or controller hook the batch
     does not know: btsmc/batch/features.py), or a scenario field the single-run kernels do not
     (SCENARIO_FIELDS), sends the run to the loop."""
+    import numba
+
     from btsmc.batch.api import unbatched_reason
     from btsmc.scenario import ScenarioSpec
 
+    if numba.config.DISABLE_JIT:  # the kernels call MuJoCo's C step: compiled code only
+        return "numba's JIT is off (NUMBA_DISABLE_JIT)"
     reason = unbatched_reason(scenario.plant, scenario.controller)
     if reason is not None:
         return reason.replace("the batch", "the compiled engine")
