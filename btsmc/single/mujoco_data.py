@@ -37,6 +37,19 @@ def mj_step_address() -> int:
     return int(address)
 
 
+def mujoco_reachable() -> str | None:
+    """Why compiled code cannot step MuJoCo here (no libmujoco with mj_step found, MjData.time
+    not found), or None when it can."""
+    import mujoco
+
+    try:
+        mj_step_address()
+        _time_offset_for(mujoco.__version__)
+    except OSError as exc:
+        return f"MuJoCo cannot be stepped from compiled code here ({exc})"
+    return None
+
+
 def _offset_of(data: Any, value: float) -> int:
     """Where in the mjData struct the double `value`, written to data.time here, lies."""
     data.time = value

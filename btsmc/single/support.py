@@ -61,6 +61,10 @@ def compiled_supports(scenario: Scenario) -> str | None:
     for signal in scenario.references().signals:
         if signal.row() is None:
             return f"the reference {type(signal).__name__} has no compiled form"
+    if scenario.plant == "mujoco":
+        from btsmc.single.mujoco_data import mujoco_reachable
+
+        return mujoco_reachable()
     return None
 
 
