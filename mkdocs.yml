@@ -63,6 +63,7 @@ nav:
       - Sweeps, Dask and TLS: sweeps.md
       - Batched sweeps: batch.md
       - Flying a path: trajectories.md
+      - Engines of a single run: engines.md
       - From Python: python-api.md
       - Flying within the rotor limits: allocation.md
       - "Sensing: what the controller sees": sensing.md

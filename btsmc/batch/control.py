@@ -39,6 +39,7 @@ __all__ = [
     "ControlRecord",
     "command",
     "control_step",
+    "controlled",
 ]
 
 
@@ -173,9 +174,30 @@ def control_step(
     pos: Vec3,
     vel: Vec3,
 ) -> bool:
-    """One control step of case `c` at time t [s], for both plants' kernels, in the loop's order
+    """`controlled` without the command: False when the vehicle is lost."""
+    return controlled(c, t, xs, dxs, seen_xs, seen_dxs, sp, pqr, wsq, law, record, pos, vel)[1]
+
+
+@njit(cache=True)
+def controlled(
+    c: int,
+    t: float,
+    xs: Vec4,
+    dxs: Vec4,
+    seen_xs: Vec4,
+    seen_dxs: Vec4,
+    sp: Vec4,
+    pqr: Vec3,
+    wsq: np.ndarray,
+    law: ControlLaw,
+    record: ControlRecord,
+    pos: Vec3,
+    vel: Vec3,
+) -> tuple[Vec4, bool]:
+    """One control step of case `c` at time t [s], for the kernels, in the loop's order
     (btsmc/loop.py): the references, the command (controller, mixer into `wsq`, anti-windup),
-    the metrics, the kept sample, then the flight envelope. False: the vehicle is lost.
+    the metrics, the kept sample, then the flight envelope. Returns (the commanded u1..u4,
+    inside the envelope): False, the vehicle is lost.
 
     xs: (phi, theta, psi [rad], z [m]); dxs: their rates [rad/s, m/s]; seen_xs, seen_dxs:
     the same as the controller sees them (the estimate with sensors, docs/sensing.md; else xs
@@ -222,4 +244,4 @@ def control_step(
             record.kept_x[c, j, i] = xs[i]
             record.kept_ref[c, j, i] = xd[i]
             record.kept_u[c, j, i] = u[i]
-    return inside(law.env[c], s, pqr, xd)
+    return u, inside(law.env[c], s, pqr, xd)

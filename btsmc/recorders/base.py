@@ -44,6 +44,8 @@ class RunInfo:
     """whether the controller sees sensors through an estimator (docs/sensing.md)"""
     wind: bool = False
     """whether the run has wind (docs/wind.md): the log then has /quad/wind"""
+    engine: str = "loop"
+    """what flies the run: `loop` (btsmc/loop.py) or `compiled` (btsmc/single/)"""
 
 
 @dataclass(slots=True)

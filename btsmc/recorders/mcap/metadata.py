@@ -92,6 +92,7 @@ def run_metadata(
                 bool(info.position_path),
             )
         ),
+        "engine": info.engine,
     }
 
 
