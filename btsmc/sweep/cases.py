@@ -142,11 +142,20 @@ def case_scenario(data: dict[str, Any], label: str, base_path: Path) -> Scenario
 
 def load_sweep(path: Path | str) -> Sweep:
     """Read and validate a sweep file and every one of its cases; ScenarioError on bad input."""
+    path = Path(path)
+    spec, doc = read_spec(path)
+    return sweep_of(spec, doc, path)
+
+
+def sweep_of(spec: SweepSpec, doc: YamlDocument, path: Path) -> Sweep:
+    """The sweep of a validated `spec` and every one of its cases; ScenarioError on bad input.
+
+    `doc` is the file's document (for the lines of messages) and `path` the file its messages
+    name and its `base` is relative to; a spec built in memory (btsmc/fair/draws.py) passes a
+    document of its own mapping and an absolute `base`."""
     from btsmc.scenario import load_scenario
 
-    path = Path(path)
     file = str(path)
-    spec, doc = read_spec(path)
     base_path = (path.parent / spec.base).resolve()
     if not base_path.is_file():
         raise ScenarioError(
