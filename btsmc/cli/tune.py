@@ -1,0 +1,162 @@
+"""`btsmc tune TUNE.yaml`: tune each listed controller with the same budget of trials on Optuna.
+
+Each controller has its own study `<name>/<controller>` in one storage (an SQLite file
+logs/tune/NAME.db by default, `--storage URL` for any database Optuna takes; optuna-dashboard
+opens it), and gets exactly `budget.trials` COMPLETE trials, one at a time. Every trial flies the
+same Monte Carlo draws of the training scenarios (on the batch engine, on Dask with
+`--cluster`). Run the same command again after a kill to resume: trials left running by a dead
+process are marked FAIL and run again. Outputs go to `--out DIR` (default: TUNE.yaml's
+directory/tuned/): `<controller>.yaml`, the best parameters as a scenario's `controller.params`
+takes them, and NAME_convergence.png (docs/tuning.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from btsmc.cli import common, signals
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "tune", help="tune controllers with an equal budget (Optuna)", description=__doc__
+    )
+    p.add_argument("file", metavar="TUNE", help="tune YAML file (docs/tuning.md)")
+    p.add_argument(
+        "--storage",
+        metavar="URL",
+        help="the Optuna storage (default: sqlite:///logs/tune/NAME.db of the project)",
+    )
+    p.add_argument("--out", type=Path, help="output directory (default: TUNE's directory/tuned/)")
+    p.add_argument(
+        "--engine",
+        default="batch",
+        metavar="ENGINE",
+        help="how each trial's draws fly: batch (the default), pool or dask (docs/sweeps.md)",
+    )
+    p.add_argument(
+        "--cluster", metavar="ADDRESS", help="fly each trial's draws on this Dask scheduler"
+    )
+    p.add_argument(
+        "--jobs", "-j", type=int, default=None, help="threads or workers (default: all cores)"
+    )
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="one JSON object per completed trial per line, then one summary object",
+    )
+    p.set_defaults(handler=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    from btsmc.fair.tune import default_out_dir, load_tuning, run_tuning, write_outputs
+    from btsmc.sweep import engine_names
+
+    if args.jobs is not None and args.jobs < 1:
+        raise common.BadInput([f"--jobs: must be >= 1, not {args.jobs}"])
+    if args.engine not in engine_names():
+        raise common.BadInput(
+            [
+                f"--engine: unknown engine {args.engine!r} (expected one of: {', '.join(engine_names())})"
+            ]
+        )
+    tuning = load_tuning(Path(args.file))  # bad input: one line, exit 2
+    out = args.out if args.out is not None else default_out_dir(tuning.file.path)
+    n = len(tuning.file.spec.controllers)
+    bar = None
+
+    def notice(line: str) -> None:
+        if bar is not None:
+            bar.write(line, file=sys.stderr)
+        else:
+            common.error(line)
+
+    def on_trial(record: Any) -> None:
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix_str(f"{record.controller} best {record.best:.4g}")
+        if args.json:
+            common.emit_json(
+                {
+                    "tune": tuning.name,
+                    "controller": record.controller,
+                    "trial": record.k,
+                    "number": record.number,
+                    "value": record.value,
+                    "best": record.best,
+                    "lost": record.lost,
+                    "draws": record.draws,
+                    "refused": record.refused,
+                    "params": record.params,
+                }
+            )
+
+    with signals.handled() as stop:
+        if common.show_progress(args.json):
+            from tqdm import tqdm
+
+            bar = tqdm(total=tuning.budget * n, desc=tuning.name, unit="trial", file=sys.stderr)
+        try:
+            result = run_tuning(
+                tuning,
+                storage=args.storage,
+                engine=args.engine,
+                cluster=args.cluster,
+                jobs=args.jobs,
+                on_trial=on_trial,
+                should_stop=stop,
+                notice=notice,
+            )
+        finally:
+            if bar is not None:
+                bar.close()
+    result = write_outputs(tuning, result, out)
+    summary = {
+        "tune": result.name,
+        "storage": result.storage,
+        "budget": result.budget,
+        "draws_per_trial": result.draws,
+        "ran": result.ran,
+        "complete": result.complete,
+        "wall_s": result.wall_s,
+        "figure": str(result.figure) if result.figure else None,
+        "failed_stale": result.failed_stale,
+        "controllers": {
+            c.controller: {
+                "study": c.study,
+                "trials": c.trials,
+                "best_value": c.best_value,
+                "best_trial": c.best_trial,
+                "best_number": c.best_number,
+                "lost": c.lost,
+                "refused": c.refused,
+                "params": c.params,
+                "fragment": str(c.fragment) if c.fragment else None,
+            }
+            for c in result.controllers
+        },
+    }
+    if args.json:
+        common.emit_json(summary)
+    else:
+        print(
+            f"{result.name}: {result.ran} trials run in {result.wall_s:.1f} s; "
+            f"storage {result.storage}"
+        )
+        for c in result.controllers:
+            lost = f", {c.lost} of {result.draws} draws lost" if c.lost else ""
+            best = f"{c.best_value:.6g} (trial {c.best_trial})" if c.best_value is not None else "-"
+            print(f"  {c.controller}: {c.trials}/{result.budget} trials, best {best}{lost}")
+            if c.fragment:
+                print(f"    params: {c.fragment}")
+        print(f"figure: {result.figure}")
+    for c in result.controllers:
+        if c.refused:
+            common.error(f"{args.file}: {c.controller}: its best trial was refused: {c.refused}")
+    if stop.requested():
+        signals.report(stop, f"run the same command again to resume ({result.storage})")
+        return stop.exit_code
+    return common.EXIT_OK
