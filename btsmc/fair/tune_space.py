@@ -44,7 +44,7 @@ ENTRY_KEYS = frozenset({"low", "high", "log", "choices"})
 class SpaceError(ValueError):
     """A space entry that cannot be tuned: `where` is its key path under `space.<controller>`."""
 
-    def __init__(self, where: tuple[str, ...], message: str) -> None:
+    def __init__(self, where: tuple[str | int, ...], message: str) -> None:
         super().__init__(message)
         self.where = where
         self.message = message
@@ -191,7 +191,7 @@ def default_range(info: FieldInfo, defaults: Sequence[float]) -> tuple[float, fl
 
 
 def _distribution(
-    info: FieldInfo, low: float, high: float, log: bool, where: tuple[str, ...]
+    info: FieldInfo, low: float, high: float, log: bool, where: tuple[str | int, ...]
 ) -> BaseDistribution:
     if info.number is int:
         if low != int(low) or high != int(high):
@@ -287,8 +287,8 @@ def _dimension(
             raise SpaceError((name, "choices"), "must be a non-empty list")
         for i, c in enumerate(choices):
             if c is not None and not isinstance(c, bool | int | float | str):
-                raise SpaceError((name, "choices", str(i)), "must be a number, a string or a bool")
-            _check_value(params_cls, info, channel, c, (name, "choices", str(i)), "the choice")
+                raise SpaceError((name, "choices", i), "must be a number, a string or a bool")
+            _check_value(params_cls, info, channel, c, (name, "choices", i), "the choice")
         return Dimension(name, info.key, channel, CategoricalDistribution(choices))
     if info.number is None:
         raise SpaceError(where, f"{info.key!r} is not a number: tune it with choices")
@@ -325,7 +325,7 @@ def _check_value(
     info: FieldInfo,
     channel: str | None,
     value: Any,
-    where: tuple[str, ...],
+    where: tuple[str | int, ...],
     what: str,
 ) -> None:
     """`value` on its own, through the controller's Params model: SpaceError when the field
