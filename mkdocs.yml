@@ -62,6 +62,7 @@ nav:
   - Guides:
       - Sweeps, Dask and TLS: sweeps.md
       - Batched sweeps: batch.md
+      - Tuning with an equal budget: tuning.md
       - From Python: python-api.md
       - Flying within the rotor limits: allocation.md
       - Design choices: design.md
