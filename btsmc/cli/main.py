@@ -15,7 +15,7 @@ import sys
 from btsmc import __version__
 from btsmc.cli import signals  # light: installed before the heavy imports of the commands
 
-COMMANDS = ("run", "validate", "paper", "compare", "report", "recover", "sweep", "schema")
+COMMANDS = ("run", "validate", "paper", "compare", "report", "recover", "sweep", "bench", "schema")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -187,8 +187,9 @@ def plan_draws(plan: DrawPlan, entrants: Sequence[Entrant]) -> PlannedDraws:
 
     Cases are numbered scenario by scenario, entrant by entrant, draws inside; each case's
     scenario seed is moved into the plan's seed stream (`stream_seed`)."""
+    from btsmc.scenario import dotted
     from btsmc.sweep.cases import CaseTask, Sweep, sweep_of
-    from btsmc.sweep.spec import SweepSpec
+    from btsmc.sweep.spec import SweepSpec, model_error
 
     source = plan.source or (str(plan.scenarios[0]) if plan.scenarios else "")
     if plan.purpose not in PURPOSES:
@@ -211,9 +212,8 @@ def plan_draws(plan: DrawPlan, entrants: Sequence[Entrant]) -> PlannedDraws:
             try:
                 spec = SweepSpec.model_validate(mapping)
             except ValidationError as exc:
-                err = exc.errors(include_url=False)[0]
-                where = ".".join(str(p) for p in err["loc"] if not isinstance(p, int))
-                raise InputError(source, err["msg"], field=where) from None
+                where, message = model_error(exc, mapping)
+                raise InputError(source, message, field=dotted(where)) from None
             try:
                 sub = sweep_of(spec, YamlDocument(mapping), Path(source))
             except InputError as exc:

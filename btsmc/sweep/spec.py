@@ -10,7 +10,7 @@ from __future__ import annotations
 import copy
 import math
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, Field, ValidationError, model_validator
@@ -136,28 +136,45 @@ class SweepSpec(BaseModel):
 
 def read_spec(path: Path) -> tuple[SweepSpec, YamlDocument]:
     """Read and validate the sweep file itself (not yet its cases); ScenarioError on bad input."""
+    return read_model(path, SweepSpec, "a sweep file")
+
+
+FileModel = TypeVar("FileModel", bound=BaseModel)
+
+
+def read_model(path: Path, model: type[FileModel], kind: str) -> tuple[FileModel, YamlDocument]:
+    """Read a YAML file and validate it as `model` (a file format with a `random:` section of
+    `Distribution`s: a sweep file, a bench file); ScenarioError, one line with the file, the
+    line and the field, on bad input. `kind` names the format in messages ("a sweep file")."""
     file = str(path)
     try:
         doc = read_yaml(path)
     except SourceError as exc:
         raise ScenarioError(file, exc.message, exc.line, dotted(list(exc.path))) from None
     if not isinstance(doc.data, dict):
-        raise ScenarioError(file, "a sweep file must be a mapping of keys", 1)
+        raise ScenarioError(file, f"{kind} must be a mapping of keys", 1)
     try:
-        spec = SweepSpec.model_validate(doc.data)
+        spec = model.model_validate(doc.data)
     except ValidationError as exc:
-        err = exc.errors(include_url=False)[0]
-        where, message = describe_error(err, doc.data)
-        if err["type"] == "union_tag_invalid":
-            message = (
-                f"unknown distribution {err.get('ctx', {}).get('tag')!r} "
-                f"(expected one of: {', '.join(DISTRIBUTIONS)})"
-            )
-            where = [*where[:-1], "distribution"]
-        elif err["type"] == "union_tag_not_found":
-            where, message = [*where[:-1], "distribution"], "missing required key 'distribution'"
+        where, message = model_error(exc, doc.data)
         raise ScenarioError(file, message, doc.line_of(tuple(where)), dotted(where)) from None
     return spec, doc
+
+
+def model_error(exc: ValidationError, data: Any) -> tuple[list[str | int], str]:
+    """The first problem of a file format's validation as (field path, message); a
+    distribution's tag (`random:`) is named as such."""
+    err = exc.errors(include_url=False)[0]
+    where, message = describe_error(err, data)
+    if err["type"] == "union_tag_invalid":
+        message = (
+            f"unknown distribution {err.get('ctx', {}).get('tag')!r} "
+            f"(expected one of: {', '.join(DISTRIBUTIONS)})"
+        )
+        where = [*where[:-1], "distribution"]
+    elif err["type"] == "union_tag_not_found":
+        where, message = [*where[:-1], "distribution"], "missing required key 'distribution'"
+    return where, message
 
 
 def varied_keys(spec: SweepSpec, doc: YamlDocument, file: str, base_controller: str) -> list[str]:
