@@ -15,7 +15,18 @@ import sys
 from btsmc import __version__
 from btsmc.cli import signals  # light: installed before the heavy imports of the commands
 
-COMMANDS = ("run", "validate", "paper", "compare", "report", "recover", "sweep", "schema", "tune")
+COMMANDS = (
+    "run",
+    "validate",
+    "paper",
+    "compare",
+    "report",
+    "recover",
+    "sweep",
+    "bench",
+    "tune",
+    "schema",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -12,24 +12,24 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, Field, ValidationError, model_validator
+from pydantic import BaseModel, Field, model_validator
 
 from btsmc import CHANNELS
 from btsmc.errors import STRICT
 from btsmc.metrics import METRIC_NAMES
-from btsmc.scenario import ScenarioError, describe_error, dotted
-from btsmc.sweep.spec import DISTRIBUTIONS, MAX_CASES, Distribution
-from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
+from btsmc.scenario import ScenarioError, dotted
+from btsmc.sweep.spec import MAX_CASES, Distribution, read_model
+from btsmc.yaml_source import YamlDocument
 
-SAMPLERS = ("tpe", "cmaes", "random")
-AGGREGATES = ("mean", "cvar", "max")
+PER_CHANNEL_METRICS = tuple(m for m in METRIC_NAMES if m != "saturation_share")
+"""the metrics an objective can weigh per channel (docs/metrics.md)"""
 
 
 class Objective(BaseModel):
     """What Optuna minimises (docs/tuning.md#the-objective)."""
 
     model_config = STRICT
-    metric: Literal[METRIC_NAMES] = "rmse"  # type: ignore[valid-type]
+    metric: Literal[PER_CHANNEL_METRICS] = "rmse"  # type: ignore[valid-type]
     """a per-channel metric of `btsmc run --json` (docs/metrics.md)"""
     weights: dict[Literal["phi", "theta", "psi", "z"], Annotated[float, Field(ge=0.0)]] = Field(
         default_factory=lambda: dict.fromkeys(CHANNELS, 1.0)
@@ -106,17 +106,7 @@ def read_tune_file(path: Path | str) -> TuneFile:
     """Read and validate a tune file (not yet its space, tune_space.py); ScenarioError on bad
     input, naming the file, the line and the field."""
     path = Path(path)
-    file = str(path)
-    try:
-        doc = read_yaml(path)
-    except SourceError as exc:
-        raise ScenarioError(file, exc.message, exc.line, dotted(list(exc.path))) from None
-    if not isinstance(doc.data, dict):
-        raise ScenarioError(file, "a tune file must be a mapping of keys", 1)
-    try:
-        spec = TuneSpec.model_validate(doc.data)
-    except ValidationError as exc:
-        raise _spec_error(file, doc, exc) from None
+    spec, doc = read_model(path, TuneSpec, "a tune file")
     tune = TuneFile(spec, path, doc, ())
     scenarios = []
     for i, name in enumerate(spec.scenarios):
@@ -128,19 +118,3 @@ def read_tune_file(path: Path | str) -> TuneFile:
         if name not in spec.controllers:
             raise tune.error(("space", name), f"{name!r} is not one of this file's controllers")
     return TuneFile(spec, path, doc, tuple(scenarios))
-
-
-def _spec_error(file: str, doc: YamlDocument, exc: ValidationError) -> ScenarioError:
-    err = exc.errors(include_url=False)[0]
-    where, message = describe_error(err, doc.data)
-    if err["type"] == "union_tag_invalid":
-        message = (
-            f"unknown distribution {err.get('ctx', {}).get('tag')!r} "
-            f"(expected one of: {', '.join(DISTRIBUTIONS)})"
-        )
-        where = [*where[:-1], "distribution"]
-    elif err["type"] == "union_tag_not_found":
-        where, message = [*where[:-1], "distribution"], "missing required key 'distribution'"
-    elif where == ["sampler"]:
-        message = f"unknown sampler {err.get('input')!r} (expected one of: {', '.join(SAMPLERS)})"
-    return ScenarioError(file, message, doc.line_of(tuple(where)), dotted(where))

@@ -96,7 +96,9 @@ def test_bad_tune_input_is_one_line_and_exit_2(tmp_path: Path):
     out = run_cli("tune", str(tune), "--storage", f"sqlite:///{tmp_path / 'x.db'}")
     assert out.returncode == 2
     assert out.stderr.strip().count("\n") == 0
-    assert out.stderr.startswith(f"{tune}:10: sampler: unknown sampler 'anneal'")
+    assert out.stderr.startswith(
+        f"{tune}:10: sampler: 'anneal' is not one of: 'tpe', 'cmaes' or 'random'"
+    )
     assert not (tmp_path / "x.db").exists()  # nothing ran, no study was made
     tune.write_text(TUNE + "space: {pid: {kp: {low: -5.0, high: 10.0}}}\n")
     out = run_cli("tune", str(tune), "--storage", f"sqlite:///{tmp_path / 'x.db'}")

@@ -133,7 +133,7 @@ def test_an_unknown_sampler_and_a_controller_with_nothing_to_tune_are_bad_input(
     path = write_tune(tmp_path, sampler="anneal")
     with pytest.raises(
         InputError,
-        match=r":11: sampler: unknown sampler 'anneal' \(expected one of: tpe, cmaes, random\)",
+        match=r":11: sampler: 'anneal' is not one of: 'tpe', 'cmaes' or 'random'",
     ):
         load_tuning(path)
     (tmp_path / "untunable.py").write_text(
