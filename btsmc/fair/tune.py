@@ -73,12 +73,17 @@ class Tuning:
     def study_name(self, controller: str) -> str:
         return f"{self.name}/{controller}"
 
-    def fingerprint(self) -> str:
-        """A hash of everything that decides the trials but the budget: the file's keys and
-        the scenario files' text (a study resumed from another file would mix two tunings)."""
-        spec = self.file.spec.model_dump(mode="json", exclude={"budget", "description"})
+    def fingerprint(self, controller: str) -> str:
+        """A hash of everything that decides `controller`'s trials but the budget: the file's
+        keys (its own space only, not the other controllers'), and the scenario files' text. A
+        study resumed from another file would mix two tunings; adding a controller to the file
+        keeps the others' studies."""
+        spec = self.file.spec.model_dump(
+            mode="json", exclude={"budget", "description", "controllers", "space"}
+        )
+        own = self.file.spec.space.get(controller)
         texts = [p.read_text() for p in self.plan.scenarios]
-        blob = json.dumps([spec, texts], sort_keys=True).encode()
+        blob = json.dumps([controller, spec, own, texts], sort_keys=True, default=str).encode()
         return hashlib.sha256(blob).hexdigest()
 
 
@@ -244,11 +249,10 @@ def run_tuning(
     resuming what the storage holds; the per-controller results."""
     url = storage or default_storage(tuning.name)
     rdb = open_storage(url)
-    fingerprint = tuning.fingerprint()
     result = TuneResult(tuning.name, shown_url(url), tuning.budget, tuning.draws)
     studies = {}
     for c in tuning.file.spec.controllers:
-        study = open_study(rdb, tuning.study_name(c), fingerprint, str(tuning.file.path))
+        study = open_study(rdb, tuning.study_name(c), tuning.fingerprint(c), str(tuning.file.path))
         failed, elsewhere = fail_abandoned(study)
         if failed:
             result.failed_stale[c] = failed

@@ -275,3 +275,12 @@ def test_a_dead_process_running_trial_is_marked_fail_and_a_changed_file_is_refus
     )
     with pytest.raises(InputError, match="a different tune file"):
         run_tuning(load_tuning(changed), storage=url)
+    # a controller added to the file: the others' studies are kept, only the new one runs
+    added = write_tune(
+        tmp_path,
+        "space: {btsmc: {lambda: {low: 60.0, high: 80.0}}, pid: {kp: {low: 100.0, high: 300.0}}}\n",
+        controllers="[btsmc, pid]",
+        trials=2,
+    )
+    again = run_tuning(load_tuning(added), storage=url)
+    assert again.ran == 2 and [c.trials for c in again.controllers] == [2, 2]
