@@ -72,6 +72,7 @@ def test_kill_9_mid_study_then_the_same_command_completes_exactly_the_budget(tmp
     assert again.returncode == 0, again.stderr
     if left_running:
         assert "marked FAIL" in again.stderr
+    assert "trial/s" not in again.stderr  # no progress bar into a pipe
     for c in ("pid", "smc"):
         trials = trials_of(url, c)
         done = complete(trials)

@@ -284,3 +284,16 @@ def test_a_dead_process_running_trial_is_marked_fail_and_a_changed_file_is_refus
     )
     again = run_tuning(load_tuning(added), storage=url)
     assert again.ran == 2 and [c.trials for c in again.controllers] == [2, 2]
+
+
+@pytest.mark.slow
+def test_cmaes_and_random_give_the_same_study_twice(tmp_path):
+    for sampler in ("cmaes", "random"):
+        path = write_tune(tmp_path, controllers="[pid]", sampler=sampler, name=sampler)
+        tuning = load_tuning(path)
+        found = []
+        for run in ("a", "b"):
+            url = f"sqlite:///{tmp_path / sampler}-{run}.db"
+            run_tuning(tuning, storage=url, engine="batch", jobs=1)
+            found.append(studies(url, sampler, ("pid",)))
+        assert found[0] == found[1] and len(found[0]["pid"]) == 3
