@@ -75,7 +75,7 @@ def main(args: argparse.Namespace) -> int:
             common.error(line)
 
     def on_trial(record: Any) -> None:
-        if bar is not None:
+        if bar is not None and record.value is not None:
             bar.update(1)
             bar.set_postfix_str(f"{record.controller} best {record.best:.4g}")
         if args.json:
@@ -149,13 +149,13 @@ def main(args: argparse.Namespace) -> int:
         for c in result.controllers:
             lost = f", {c.lost} of {result.draws} draws lost" if c.lost else ""
             best = f"{c.best_value:.6g} (trial {c.best_trial})" if c.best_value is not None else "-"
-            print(f"  {c.controller}: {c.trials}/{result.budget} trials, best {best}{lost}")
+            refused = f", {c.refused} proposals refused (not counted)" if c.refused else ""
+            print(
+                f"  {c.controller}: {c.trials}/{result.budget} trials, best {best}{lost}{refused}"
+            )
             if c.fragment:
                 print(f"    params: {c.fragment}")
         print(f"figure: {result.figure}")
-    for c in result.controllers:
-        if c.refused:
-            common.error(f"{args.file}: {c.controller}: its best trial was refused: {c.refused}")
     if stop.requested():
         signals.report(stop, f"run the same command again to resume ({result.storage})")
         return stop.exit_code

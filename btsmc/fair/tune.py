@@ -25,15 +25,19 @@ from typing import Any
 
 import optuna
 import yaml
+from optuna.trial import TrialState
 from pydantic import ValidationError
 
 from btsmc.errors import InputError
 from btsmc.fair.draws import DrawPlan, Entrant, evaluate, plan_draws
-from btsmc.fair.tune_objective import Scored, refused_score, score_rows
+from btsmc.fair.tune_objective import Scored, score_rows
 from btsmc.fair.tune_space import Space, SpaceError, build_space
 from btsmc.fair.tune_spec import TuneFile, read_tune_file
 from btsmc.fair.tune_study import (
+    MAX_REFUSED_PER_TRIAL,
     PARAMS,
+    Refused,
+    TooManyRefused,
     TrialRecord,
     TrialStopped,
     complete_trials,
@@ -150,8 +154,8 @@ def trial_scorer(
     should_stop: Callable[[], bool] | None = None,
 ) -> Callable[[dict[str, Any]], Scored]:
     """score(params) of `controller`'s trials: the tuning's draws flown with `params`, scored
-    by the objective (btsmc/fair/tune_objective.py); parameters the controller refuses score as
-    every draw lost, without flying."""
+    by the objective (btsmc/fair/tune_objective.py); Refused, without flying, for parameters
+    the controller or a scenario refuses."""
     objective = tuning.file.spec.objective
 
     def score(params: dict[str, Any]) -> Scored:
@@ -163,7 +167,7 @@ def trial_scorer(
             except InputError as exc:  # a scenario refuses them (the defaults passed)
                 why = exc.message
         if why is not None:
-            return refused_score(tuning.draws, objective, why)
+            raise Refused(why)
         rows = evaluate(
             tuning.plan,
             entrants,
@@ -199,9 +203,12 @@ class ControllerResult:
     params: Mapping[str, Any]
     lost: int
     """draws the best trial lost (of `draws`)"""
-    refused: str | None
+    refused: int
+    """proposals the controller refused (PRUNED, not counted in the budget)"""
     curve: tuple[float, ...]
     """the best value after each COMPLETE trial"""
+    values: tuple[float, ...] = ()
+    """each COMPLETE trial's value"""
     fragment: Path | None = None
 
 
@@ -276,16 +283,20 @@ def run_tuning(
         for c in spec.controllers:
             if should_stop is not None and should_stop():
                 break
-            result.ran += run_trials(
-                studies[c],
-                tuning.spaces[c],
-                spec.sampler,
-                spec.seed,
-                target,
-                scorers[c],
-                on_trial,
-                should_stop,
-            )
+            try:
+                result.ran += run_trials(
+                    studies[c],
+                    tuning.spaces[c],
+                    spec.sampler,
+                    spec.seed,
+                    target,
+                    scorers[c],
+                    on_trial,
+                    should_stop,
+                    max_refused=MAX_REFUSED_PER_TRIAL * tuning.budget,
+                )
+            except TooManyRefused as exc:
+                raise tuning.file.error(("space", c), str(exc)) from None
     result.wall_s = time.perf_counter() - wall0
     result.controllers = [controller_result(studies[c], c, tuning.budget) for c in spec.controllers]
     return result
@@ -294,13 +305,16 @@ def run_tuning(
 def controller_result(study: optuna.Study, controller: str, budget: int) -> ControllerResult:
     """The study's best trial among its first `budget` COMPLETE ones, and its curve."""
     trials = complete_trials(study, budget)
+    refused = len(study.get_trials(deepcopy=False, states=(TrialState.PRUNED,)))
     curve, best = [], None
     for k, t in enumerate(trials):
         if best is None or t.value < trials[best].value:  # type: ignore[operator]
             best = k
         curve.append(float(trials[best].value))  # type: ignore[arg-type]
     if best is None:
-        return ControllerResult(controller, study.study_name, 0, None, None, None, {}, 0, None, ())
+        return ControllerResult(
+            controller, study.study_name, 0, None, None, None, {}, 0, refused, ()
+        )
     b = trials[best]
     return ControllerResult(
         controller,
@@ -311,8 +325,9 @@ def controller_result(study: optuna.Study, controller: str, budget: int) -> Cont
         b.number,
         dict(b.user_attrs.get(PARAMS) or {}),
         int(b.user_attrs.get("lost", 0)),
-        b.user_attrs.get("refused"),
+        refused,
         tuple(curve),
+        tuple(float(t.value) for t in trials),  # type: ignore[arg-type]
     )
 
 
@@ -338,10 +353,9 @@ def write_fragment(tuning: Tuning, result: TuneResult, c: ControllerResult, out:
         f"# objective {c.best_value!r}: {o.aggregate} over {result.draws} draws of "
         f"{o.metric} weighted {weights}; {c.lost} of {result.draws} draws lost or failed",
         f"# study {c.study} in {result.storage}; sampler {spec.sampler}, seed {spec.seed}",
+        f"# {c.refused} proposals the controller refused were not flown and not counted",
         "# a scenario's controller.params takes this mapping as it is (docs/tuning.md)",
     ]
-    if c.refused:
-        lines.append(f"# NOTE: the controller refused these parameters: {c.refused}")
     path = out / fragment_name(c.controller)
     out.mkdir(parents=True, exist_ok=True)
     body = yaml.safe_dump(dict(c.params), sort_keys=False, default_flow_style=False)
@@ -350,20 +364,26 @@ def write_fragment(tuning: Tuning, result: TuneResult, c: ControllerResult, out:
 
 
 def convergence_figure(result: TuneResult, objective_label: str, path: Path) -> Path:
-    """The best objective against the COMPLETE trial, one line per controller (PNG)."""
+    """The best objective against the COMPLETE trial, one line per controller, with each
+    trial's own value as a faint dot (PNG)."""
+    from matplotlib.ticker import MaxNLocator
+
     from btsmc.figures import plt, save
 
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
-    positive = True
+    values = [v for c in result.controllers for v in (*c.curve, *c.values)]
     for c in result.controllers:
-        if c.curve:
-            ax.step(range(1, len(c.curve) + 1), c.curve, where="post", label=c.controller)
-            positive = positive and min(c.curve) > 0.0
-    if positive and any(c.curve for c in result.controllers):
+        if not c.curve:
+            continue
+        x = range(1, len(c.curve) + 1)
+        (line,) = ax.plot(x, c.curve, drawstyle="steps-post", marker=".", label=c.controller)
+        ax.plot(x, c.values, linestyle="none", marker="o", alpha=0.25, color=line.get_color())
+    if values and min(values) > 0.0:
         ax.set_yscale("log")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("COMPLETE trial")
     ax.set_ylabel(f"best objective ({objective_label})")
-    ax.set_title(f"{result.name}: best objective against trial, budget {result.budget}")
+    ax.set_title(f"{result.name}: best objective against trial (dots: each trial)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     fig.tight_layout()

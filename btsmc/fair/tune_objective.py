@@ -31,8 +31,6 @@ class Scored:
     """score_d of every draw, in the evaluator's order"""
     lost: int
     """draws lost or failed (each scored with lost_penalty on every channel)"""
-    refused: str | None = None
-    """why the controller refused the parameters (then no draw was flown), or None"""
 
 
 def draw_score(
@@ -69,10 +67,3 @@ def score_rows(rows: Iterable[Any], objective: Objective) -> Scored:
         lost += row.status != "ok"
         scores.append(draw_score(row.status, row.metrics, objective))
     return Scored(aggregate(scores, objective), tuple(scores), lost)
-
-
-def refused_score(draws: int, objective: Objective, why: str) -> Scored:
-    """The objective of parameters the controller refuses (none of its `draws` flown): every
-    draw scored as lost."""
-    scores = tuple(draw_score("lost", {}, objective) for _ in range(draws))
-    return Scored(aggregate(scores, objective), scores, draws, why)

@@ -7,12 +7,14 @@ resumes after a kill (docs/tuning.md#equal-budget-and-resuming).
   time (n_jobs = 1).
 - Resume: a trial left RUNNING by a process that is gone (kill -9, a crash, a power cut) is
   marked FAIL when the study opens; it is not re-enqueued: its parameters come again from the
-  sampler, which is reseeded per trial (below), so nothing is duplicated or lost and the
+  sampler, which is reseeded per proposal (below), so nothing is duplicated or lost and the
   COMPLETE count reaches the budget exactly.
-- Determinism: the sampler of the k-th COMPLETE trial is built afresh with the seed
-  SeedSequence([seed, SAMPLER_STREAM, k]); what it proposes depends only on that seed and the
-  COMPLETE trials before it (the TPE and random samplers; CMA-ES also adds Optuna's trial number),
-  so the same file gives the same study, bit for bit.
+- Refused proposals (parameters the controller refuses) are PRUNED: they fly nothing and do
+  not count in the budget.
+- Determinism: the sampler of each proposal is built afresh with the seed
+  SeedSequence([seed, SAMPLER_STREAM, k]), k the COMPLETE and PRUNED trials before it; what it
+  proposes depends only on that seed and those trials (the TPE and random samplers; CMA-ES also
+  adds Optuna's trial number), so the same file gives the same study, bit for bit.
 """
 
 from __future__ import annotations
@@ -132,6 +134,26 @@ def fail_abandoned(study: optuna.Study) -> tuple[list[int], list[int]]:
     return failed, elsewhere
 
 
+MAX_REFUSED_PER_TRIAL = 10
+"""a study may hold at most this many refused proposals per trial of its budget"""
+
+
+class Refused(Exception):
+    """Parameters the controller (or a scenario) refuses: the proposal is PRUNED, flies
+    nothing and does not count in the budget."""
+
+
+class TooManyRefused(Exception):
+    """The controller refused more proposals than `run_trials` may make (its space lies
+    mostly outside the controller's conditions)."""
+
+    def __init__(self, controller: str, refused: int, last: str) -> None:
+        super().__init__(
+            f"{controller} refused {refused} of the proposals (the last: {last}): keep the "
+            "space inside the controller's conditions"
+        )
+
+
 class TrialStopped(Exception):
     """A trial stopped before all its draws flew (a signal): it is marked FAIL, not scored."""
 
@@ -171,21 +193,28 @@ def complete_trials(study: optuna.Study, budget: int | None = None) -> list[Froz
 
 @dataclass(frozen=True)
 class TrialRecord:
-    """What the loop reports of each trial it completes."""
+    """What the loop reports of each trial it finishes: a COMPLETE one, or a proposal the
+    controller refused (PRUNED, `refused` says why; value None)."""
 
     controller: str
     k: int
-    """its place among the study's COMPLETE trials, from 0"""
+    """its place among the study's COMPLETE trials, from 0 (a refused proposal: the place
+    of the trial it was proposed for)"""
     number: int
     """Optuna's trial number"""
-    value: float
-    best: float
+    value: float | None
+    best: float | None
     """the best value among COMPLETE trials 0..k"""
     params: Mapping[str, Any]
     """as a scenario's `controller.params` writes them"""
     lost: int
     draws: int
-    refused: str | None
+    refused: str | None = None
+
+
+def finished_trials(study: optuna.Study) -> int:
+    """COMPLETE and PRUNED (refused) trials: what seeds the next trial's sampler."""
+    return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE, TrialState.PRUNED)))
 
 
 def run_trials(
@@ -197,19 +226,26 @@ def run_trials(
     score: Callable[[dict[str, Any]], Scored],
     on_trial: Callable[[TrialRecord], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    max_refused: int | None = None,
 ) -> int:
     """Run trials one at a time until `study` holds `budget` COMPLETE trials (or
     `should_stop()`); return how many this call completed. `score(params)` scores a trial's
-    `controller.params` mapping (btsmc/fair/tune_objective.py). A trial that raises is
-    marked FAIL and the exception goes on (a second Ctrl-C, a bug)."""
+    `controller.params` mapping (btsmc/fair/tune_objective.py), or raises Refused: the trial
+    is then PRUNED and does not count, and the next proposal is tried, until the study holds
+    more than `max_refused` refused ones (default MAX_REFUSED_PER_TRIAL times `budget`; then
+    TooManyRefused). A trial that raises
+    anything else is marked FAIL and the exception goes on (a second Ctrl-C, a bug).
+
+    The sampler of each proposal is seeded by the number of COMPLETE and PRUNED trials before
+    it (`sampler_seed`), which a FAIL trial (killed, stopped) does not change."""
     ran = 0
     done = complete_trials(study)
-    best = min((t.value for t in done if t.value is not None), default=float("inf"))
+    best = min((t.value for t in done if t.value is not None), default=None)
     k = len(done)
     while k < budget:
         if should_stop is not None and should_stop():
             break
-        study.sampler = make_sampler(sampler, seed, k)
+        study.sampler = make_sampler(sampler, seed, finished_trials(study))
         trial = study.ask({d.name: d.distribution for d in space.dimensions})
         try:
             trial.set_user_attr(OWNER, this_process())
@@ -218,16 +254,28 @@ def run_trials(
             scored = score(params)
             trial.set_user_attr("lost", scored.lost)
             trial.set_user_attr("draws", len(scored.scores))
-            if scored.refused:
-                trial.set_user_attr("refused", scored.refused)
             study.tell(trial, scored.value)
+        except Refused as why:
+            trial.set_user_attr("refused", str(why))
+            study.tell(trial, state=TrialState.PRUNED)
+            if on_trial is not None:
+                on_trial(
+                    TrialRecord(
+                        space.controller, k, trial.number, None, best, params, 0, 0, str(why)
+                    )
+                )
+            refused = len(study.get_trials(deepcopy=False, states=(TrialState.PRUNED,)))
+            limit = MAX_REFUSED_PER_TRIAL * budget if max_refused is None else max_refused
+            if refused > limit:
+                raise TooManyRefused(space.controller, refused, str(why)) from None
+            continue
         except TrialStopped:
             study.tell(trial, state=TrialState.FAIL, skip_if_finished=True)
             break
         except BaseException:
             study.tell(trial, state=TrialState.FAIL, skip_if_finished=True)
             raise
-        best = min(best, scored.value)
+        best = scored.value if best is None else min(best, scored.value)
         ran += 1
         if on_trial is not None:
             on_trial(
@@ -240,7 +288,6 @@ def run_trials(
                     params,
                     scored.lost,
                     len(scored.scores),
-                    scored.refused,
                 )
             )
         k += 1

@@ -229,33 +229,44 @@ def test_the_same_seeds_give_the_same_study_bit_for_bit_and_a_fragment_a_scenari
     assert scenario.controller_params.kd.phi == fragment["kd"]
 
 
-def test_parameters_the_controller_refuses_count_as_lost_without_flying(tmp_path):
-    # 2 beta a - lambda > 0 (Eq. 19) fails for every lambda in [60, 80] with a = 50, beta = 1/2
+def test_proposals_the_controller_refuses_fly_nothing_and_do_not_count(tmp_path):
+    # 2 beta a - lambda > 0 (Eq. 19) with a = 50, beta = 1/2: lambda < 50 flies, lambda >= 50 is refused
     path = write_tune(
         tmp_path,
-        "space: {btsmc: {lambda: {low: 60.0, high: 80.0}}}\n",
+        "space: {btsmc: {lambda: {low: 1.0, high: 250.0}}}\n",
         controllers="[btsmc]",
         trials=2,
     )
     url = f"sqlite:///{tmp_path / 'r.db'}"
     result = run_tuning(load_tuning(path), storage=url)
     (c,) = result.controllers
-    assert c.trials == 2 and c.lost == 2 and c.best_value == 4 * 10.0  # 4 channels x penalty
-    assert "2*beta*a - lambda must be > 0" in c.refused
     study = optuna.load_study(study_name="t/btsmc", storage=url)
-    assert all(t.user_attrs["refused"] for t in study.trials)
-
-
-def test_a_dead_process_running_trial_is_marked_fail_and_a_changed_file_is_refused(tmp_path):
+    done = [t for t in study.trials if t.state == TrialState.COMPLETE]
+    pruned = [t for t in study.trials if t.state == TrialState.PRUNED]
+    assert c.trials == len(done) == 2 and c.refused == len(pruned) >= 1
+    assert all(t.params["lambda"] < 50.0 and "draws" in t.user_attrs for t in done)
+    for t in pruned:
+        assert t.params["lambda"] >= 50.0 and "draws" not in t.user_attrs  # nothing flew
+        assert "2*beta*a - lambda must be > 0" in t.user_attrs["refused"]
+    # a space refused everywhere ends as bad input once it has used up its proposals
     path = write_tune(
         tmp_path,
         "space: {btsmc: {lambda: {low: 60.0, high: 80.0}}}\n",
         controllers="[btsmc]",
         trials=2,
+        name="u",
+    )
+    with pytest.raises(InputError, match=r"space\.btsmc: btsmc refused 21 of the proposals"):
+        run_tuning(load_tuning(path), storage=url)
+
+
+def test_a_dead_process_running_trial_is_marked_fail_and_a_changed_file_is_refused(tmp_path):
+    path = write_tune(
+        tmp_path, "space: {pid: {kp: {low: 100.0, high: 300.0}}}\n", controllers="[pid]", trials=2
     )
     url = f"sqlite:///{tmp_path / 'r.db'}"
     tuning = load_tuning(path)
-    study = optuna.create_study(storage=url, study_name="t/btsmc")
+    study = optuna.create_study(storage=url, study_name="t/pid")
     me = study.ask()
     me.set_user_attr("btsmc.owner", this_process())
     gone = study.ask()
@@ -268,18 +279,15 @@ def test_a_dead_process_running_trial_is_marked_fail_and_a_changed_file_is_refus
     result = run_tuning(tuning, storage=url)
     assert result.controllers[0].trials == 2 and len(complete_trials(study)) == 2
     changed = write_tune(
-        tmp_path,
-        "space: {btsmc: {lambda: {low: 61.0, high: 80.0}}}\n",
-        controllers="[btsmc]",
-        trials=2,
+        tmp_path, "space: {pid: {kp: {low: 101.0, high: 300.0}}}\n", controllers="[pid]", trials=2
     )
     with pytest.raises(InputError, match="a different tune file"):
         run_tuning(load_tuning(changed), storage=url)
     # a controller added to the file: the others' studies are kept, only the new one runs
     added = write_tune(
         tmp_path,
-        "space: {btsmc: {lambda: {low: 60.0, high: 80.0}}, pid: {kp: {low: 100.0, high: 300.0}}}\n",
-        controllers="[btsmc, pid]",
+        "space: {pid: {kp: {low: 100.0, high: 300.0}}, smc: {c: {low: 10.0, high: 100.0}}}\n",
+        controllers="[pid, smc]",
         trials=2,
     )
     again = run_tuning(load_tuning(added), storage=url)
