@@ -59,6 +59,7 @@ nav:
       - Metrics: metrics.md
       - Analytic model against MuJoCo: analytic-vs-mujoco.md
       - Benchmarks: benchmarks.md
+      - Fair comparisons (bench): fair.md
   - Guides:
       - Sweeps, Dask and TLS: sweeps.md
       - Batched sweeps: batch.md

@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 from btsmc.cli import common, signals
+from btsmc.cli.sweep import add_engine_options, chosen_engine
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -24,20 +25,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "bench", help="judge controllers over held-out Monte Carlo draws", description=__doc__
     )
     p.add_argument("file", metavar="BENCH", help="bench YAML file (docs/fair.md)")
-    p.add_argument(
-        "--jobs", "-j", type=int, default=None, help="threads or workers (default: all cores)"
-    )
-    p.add_argument(
-        "--engine",
-        default=None,
-        metavar="ENGINE",
-        help="batch (the default, docs/batch.md), pool or dask, as for btsmc sweep",
-    )
-    p.add_argument(
-        "--cluster",
-        metavar="ADDRESS",
-        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 (one task per batch)",
-    )
+    add_engine_options(p)
     p.add_argument("--out", type=Path, help="output directory (default: logs/bench/NAME/)")
     p.add_argument("--no-plot", action="store_true", help="write the tables only")
     p.add_argument(
@@ -54,17 +42,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def main(args: argparse.Namespace) -> int:
     from btsmc.fair.bench import default_out_dir, run_bench, write_outputs
     from btsmc.fair.bench_file import load_bench
-    from btsmc.sweep import engine_names
 
-    if args.jobs is not None and args.jobs < 1:
-        raise common.BadInput([f"--jobs: must be >= 1, not {args.jobs}"])
-    engine = args.engine or "batch"
-    if engine not in engine_names():
-        raise common.BadInput(
-            [f"--engine: unknown engine {engine!r} (expected one of: {', '.join(engine_names())})"]
-        )
-    if engine == "pool" and args.cluster:
-        raise common.BadInput(["--cluster: runs on Dask, not with --engine pool"])
+    engine = chosen_engine(args)
     bench = load_bench(Path(args.file))  # bad input: InputError, one line, exit 2
     total = bench.planned.total
     if args.dry_run:

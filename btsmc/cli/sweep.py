@@ -24,23 +24,7 @@ from btsmc.cli import common, signals
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("sweep", help="run a Monte Carlo sweep in parallel", description=__doc__)
     p.add_argument("file", metavar="SWEEP", help="sweep YAML file (README: Sweep files)")
-    p.add_argument(
-        "--jobs", "-j", type=int, default=None, help="worker processes (default: all cores)"
-    )
-    p.add_argument(
-        "--engine",
-        default=None,
-        metavar="ENGINE",
-        help="batch (the default): cases stepped together in batches on --jobs threads, the "
-        "others on the pool (docs/batch.md); pool: local process pool; dask: Dask distributed "
-        "(a LocalCluster of --jobs workers on 127.0.0.1, or --cluster)",
-    )
-    p.add_argument(
-        "--cluster",
-        metavar="ADDRESS",
-        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786: the batch engine "
-        "sends it one task per batch; --engine dask sends one task per case",
-    )
+    add_engine_options(p)
     p.add_argument("--out", type=Path, help="output directory (default: logs/sweeps/NAME/)")
     p.add_argument(
         "--resume",
@@ -66,17 +50,31 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=main)
 
 
-def main(args: argparse.Namespace) -> int:
-    from btsmc.sweep import (
-        Results,
-        default_out_dir,
-        engine_names,
-        load_sweep,
-        plot_rmse,
-        plot_rmse_against,
-        run_sweep,
-        write_table,
+def add_engine_options(p: argparse.ArgumentParser) -> None:
+    """--jobs, --engine and --cluster: where a command's cases fly (sweep, bench)."""
+    p.add_argument(
+        "--jobs", "-j", type=int, default=None, help="worker processes (default: all cores)"
     )
+    p.add_argument(
+        "--engine",
+        default=None,
+        metavar="ENGINE",
+        help="batch (the default): cases stepped together in batches on --jobs threads, the "
+        "others on the pool (docs/batch.md); pool: local process pool; dask: Dask distributed "
+        "(a LocalCluster of --jobs workers on 127.0.0.1, or --cluster)",
+    )
+    p.add_argument(
+        "--cluster",
+        metavar="ADDRESS",
+        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786: the batch engine "
+        "sends it one task per batch; --engine dask sends one task per case",
+    )
+
+
+def chosen_engine(args: argparse.Namespace) -> str:
+    """The engine `add_engine_options`' flags ask for (default batch); BadInput when they do
+    not make sense."""
+    from btsmc.sweep import engine_names
 
     if args.jobs is not None and args.jobs < 1:
         raise common.BadInput([f"--jobs: must be >= 1, not {args.jobs}"])
@@ -87,6 +85,21 @@ def main(args: argparse.Namespace) -> int:
         )
     if engine == "pool" and args.cluster:
         raise common.BadInput(["--cluster: runs on Dask, not with --engine pool"])
+    return engine
+
+
+def main(args: argparse.Namespace) -> int:
+    from btsmc.sweep import (
+        Results,
+        default_out_dir,
+        load_sweep,
+        plot_rmse,
+        plot_rmse_against,
+        run_sweep,
+        write_table,
+    )
+
+    engine = chosen_engine(args)
     sweep = load_sweep(Path(args.file))  # bad input: InputError, one line, exit 2
     if args.dry_run:
         return _dry_run(sweep, args.json)

@@ -16,6 +16,7 @@ from pydantic import BaseModel, Field, StringConstraints
 
 from btsmc.errors import STRICT, InputError
 from btsmc.fair.draws import DrawPlan, Entrant, PlannedDraws, plan_draws
+from btsmc.metrics import METRIC_NAMES
 from btsmc.sweep.spec import MAX_CASES, Distribution, read_model
 from btsmc.yaml_source import SourceError, YamlDocument, read_yaml
 
@@ -23,15 +24,8 @@ SUMMARY_METRICS = ("rmse", "max_abs_error", "chattering", "control_effort")
 """the metrics a bench summarises by default (docs/metrics.md): tracking error (RMSE, max
 |e|), chattering (the total variation of the channel's own input per second) and control
 effort (the integral of its square)"""
-METRIC_CHOICES = (
-    "rmse",
-    "max_abs_error",
-    "final_abs_error",
-    "overshoot",
-    "settling_time",
-    "control_effort",
-    "chattering",
-)
+METRIC_CHOICES = tuple(m for m in METRIC_NAMES if m != "saturation_share")
+"""the per-channel metrics of a run (docs/metrics.md)"""
 EntrantName = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9_-]{1,40}$")]
 
 

@@ -59,6 +59,20 @@ def read_csv(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
+def bca(values: np.ndarray) -> tuple[float, float]:
+    """scipy's BCa interval as the bench file asks for it (confidence 0.9, 2000 resamples,
+    the generator seeded with the bench's seed, 4)."""
+    res = scipy.stats.bootstrap(
+        (values,),
+        np.mean,
+        n_resamples=2000,
+        confidence_level=0.9,
+        method="BCa",
+        rng=np.random.default_rng(4),
+    )
+    return float(res.confidence_interval.low), float(res.confidence_interval.high)
+
+
 def test_the_summary_intervals_are_scipy_bootstrap_of_the_written_draws(bench_run):
     tmp, code = bench_run
     assert code == 0
@@ -74,17 +88,9 @@ def test_the_summary_intervals_are_scipy_bootstrap_of_the_written_draws(bench_ru
             d for d in draws if d["scenario"] == row["scenario"] and d["entrant"] == row["entrant"]
         ]
         x = np.array([float(d[f"{row['metric']}.{row['channel']}"]) for d in mine])
-        res = scipy.stats.bootstrap(
-            (x,),
-            np.mean,
-            n_resamples=2000,
-            confidence_level=0.9,
-            method="BCa",
-            rng=np.random.default_rng(4),
-        )
+        low, high = bca(x)
         assert float(row["mean"]) == float(np.mean(x))
-        assert float(row["mean_low"]) == float(res.confidence_interval.low)
-        assert float(row["mean_high"]) == float(res.confidence_interval.high)
+        assert (float(row["mean_low"]), float(row["mean_high"])) == (low, high)
         assert float(row["mean_low"]) < float(row["mean"]) < float(row["mean_high"])
         if row["entrant"] != "pid":
             base = [
@@ -93,16 +99,7 @@ def test_the_summary_intervals_are_scipy_bootstrap_of_the_written_draws(bench_ru
                 if d["scenario"] == row["scenario"] and d["entrant"] == "pid"
             ]
             diff = x - np.array(base)
-            res = scipy.stats.bootstrap(
-                (diff,),
-                np.mean,
-                n_resamples=2000,
-                confidence_level=0.9,
-                method="BCa",
-                rng=np.random.default_rng(4),
-            )
-            assert float(row["diff_low"]) == float(res.confidence_interval.low)
-            assert float(row["diff_high"]) == float(res.confidence_interval.high)
+            assert (float(row["diff_low"]), float(row["diff_high"])) == bca(diff)
             assert float(row["wilcoxon_p"]) == float(scipy.stats.wilcoxon(diff).pvalue)
         checked += 1
     assert checked == 2 * 3 * 2 * 2
@@ -262,3 +259,31 @@ def test_bad_bench_files_get_one_line_and_exit_2(tmp_path, capsys, old, new, exp
     assert len(err) == 1 and err[0].startswith(str(path)), err
     assert expected.replace("bench.yaml", str(path)) in err[0], err[0]
     assert not (tmp_path / "out").exists()
+
+
+def test_the_bundled_pair_flies_the_same_experiments_on_held_out_draws(tmp_path):
+    import yaml
+
+    from btsmc.fair.bench_file import load_bench
+    from tests.helpers import ROOT
+
+    fair = ROOT / "benchmarks" / "fair"
+    tune = yaml.safe_load((fair / "tune.yaml").read_text())
+    bench = yaml.safe_load((fair / "bench.yaml").read_text())
+    for key in ("scenarios", "overrides", "random"):
+        assert tune[key] == bench[key], key
+    names = [Path(s).stem for s in bench["scenarios"]]
+    assert names == ["paper_step", "paper_sine", "paper_step_disturbed", "paper_sine_disturbed"]
+    assert bench["overrides"]["plant"] == "mujoco" and bench["overrides"]["actuation"] == "rotors"
+    assert bench["samples"] >= 200 and sorted(tune["controllers"]) == sorted(bench["controllers"])
+    # the params come from the tune run's fragments; with hand tunings instead, every draw plans
+    for c, entry in bench["controllers"].items():
+        assert entry["params"] == f"tuned/{c}.yaml"
+        (tmp_path / "tuned").mkdir(exist_ok=True)
+        (tmp_path / "tuned" / f"{c}.yaml").write_text("{}\n")
+    bench["scenarios"] = [str((fair / s).resolve()) for s in bench["scenarios"]]
+    bench["samples"] = 2
+    (tmp_path / "bench.yaml").write_text(yaml.safe_dump(bench))
+    loaded = load_bench(tmp_path / "bench.yaml")
+    assert loaded.planned.total == 4 * 3 * 2
+    assert all(t.scenario_data["seed"] % 2 == 1 for t in loaded.planned.sweep.tasks)

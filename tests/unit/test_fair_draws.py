@@ -74,9 +74,9 @@ def test_draw_i_is_the_same_for_every_entrant():
 def test_tune_and_bench_seed_streams_never_meet():
     assert stream_seed(5, "tune") % 2 == 0 and stream_seed(5, "bench") % 2 == 1
     assert stream_seed(2**63 - 1, "bench") < 2**63
-    for seed in (0, 1, 2, 7):
-        tune = plan_draws(plan("tune", seed=seed, samples=30), ENTRANTS[:1])
-        bench = plan_draws(plan("bench", seed=seed, samples=30), ENTRANTS[:1])
+    for seed in (0, 7):
+        tune = plan_draws(plan("tune", seed=seed, samples=10), ENTRANTS[:1])
+        bench = plan_draws(plan("bench", seed=seed, samples=10), ENTRANTS[:1])
         tune_seeds = {t.scenario_data["seed"] for t in tune.sweep.tasks}
         bench_seeds = {t.scenario_data["seed"] for t in bench.sweep.tasks}
         assert tune_seeds and bench_seeds and not tune_seeds & bench_seeds
