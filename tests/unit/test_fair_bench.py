@@ -287,3 +287,15 @@ def test_the_bundled_pair_flies_the_same_experiments_on_held_out_draws(tmp_path)
     loaded = load_bench(tmp_path / "bench.yaml")
     assert loaded.planned.total == 4 * 3 * 2
     assert all(t.scenario_data["seed"] % 2 == 1 for t in loaded.planned.sweep.tasks)
+
+
+def test_dry_run_counts_the_draws_and_flies_nothing(tmp_path, capsys):
+    path = write_bench(tmp_path)
+    assert btsmc_main(["bench", str(path), "--dry-run", "--out", str(tmp_path / "o")]) == 0
+    assert capsys.readouterr().out.strip() == (
+        "quick: 72 draws (2 scenarios x 3 controllers x 12 samples)"
+    )
+    assert btsmc_main(["bench", str(path), "--dry-run", "--json"]) == 0
+    line = json.loads(capsys.readouterr().out)
+    assert line == {"bench": "quick", "draws": 72, "entrants": ["pid", "smc", "btsmc-k"]}
+    assert not (tmp_path / "o").exists()
