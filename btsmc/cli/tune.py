@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from btsmc.cli import common, signals
+from btsmc.cli.sweep import add_engine_options, chosen_engine
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -31,18 +32,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="the Optuna storage (default: sqlite:///logs/tune/NAME.db of the project)",
     )
     p.add_argument("--out", type=Path, help="output directory (default: TUNE's directory/tuned/)")
-    p.add_argument(
-        "--engine",
-        default="batch",
-        metavar="ENGINE",
-        help="how each trial's draws fly: batch (the default), pool or dask (docs/sweeps.md)",
-    )
-    p.add_argument(
-        "--cluster", metavar="ADDRESS", help="fly each trial's draws on this Dask scheduler"
-    )
-    p.add_argument(
-        "--jobs", "-j", type=int, default=None, help="threads or workers (default: all cores)"
-    )
+    add_engine_options(p)
     p.add_argument(
         "--json",
         action="store_true",
@@ -53,16 +43,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def main(args: argparse.Namespace) -> int:
     from btsmc.fair.tune import default_out_dir, load_tuning, run_tuning, write_outputs
-    from btsmc.sweep import engine_names
 
-    if args.jobs is not None and args.jobs < 1:
-        raise common.BadInput([f"--jobs: must be >= 1, not {args.jobs}"])
-    if args.engine not in engine_names():
-        raise common.BadInput(
-            [
-                f"--engine: unknown engine {args.engine!r} (expected one of: {', '.join(engine_names())})"
-            ]
-        )
+    engine = chosen_engine(args)
     tuning = load_tuning(Path(args.file))  # bad input: one line, exit 2
     out = args.out if args.out is not None else default_out_dir(tuning.file.path)
     n = len(tuning.file.spec.controllers)
@@ -103,7 +85,7 @@ def main(args: argparse.Namespace) -> int:
             result = run_tuning(
                 tuning,
                 storage=args.storage,
-                engine=args.engine,
+                engine=engine,
                 cluster=args.cluster,
                 jobs=args.jobs,
                 on_trial=on_trial,
