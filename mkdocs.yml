@@ -59,11 +59,13 @@ nav:
       - Metrics: metrics.md
       - Analytic model against MuJoCo: analytic-vs-mujoco.md
       - Benchmarks: benchmarks.md
+      - Fair comparisons (bench): fair.md
   - Guides:
       - Sweeps, Dask and TLS: sweeps.md
       - Batched sweeps: batch.md
       - Flying a path: trajectories.md
       - Engines of a single run: engines.md
+      - Tuning with an equal budget: tuning.md
       - From Python: python-api.md
       - Flying within the rotor limits: allocation.md
       - "Sensing: what the controller sees": sensing.md
