@@ -9,8 +9,9 @@
 # The choices, measured on this project's shared 2-core machine (docs/fair.md#the-bundled-pair):
 # - the same overrides as tune.yaml: timestep and control_period 1e-3 s (the scenarios' own are
 #   1e-4 s), which every controller flies on the four experiments within the rotor limits;
-# - 200 draws per scenario: 4 x 3 x 200 = 2,400 draws of 20,000 steps, about 0.42 CPU-seconds
-#   each on the batch engine, about 1,000 CPU-seconds (about 8 minutes on two free cores).
+# - 200 draws per scenario: 4 x 3 x 200 = 2,400 draws of 20,000 steps, about 0.5 CPU-seconds
+#   each on the batch engine (600 of them took 303 CPU-s), about 1,200 CPU-seconds: about 10
+#   minutes on two free cores; with tune.yaml's 60 trials about 17 minutes in all.
 version: 1
 name: fair-rotors
 description: Tuned PID, SMC and BTSMC over 200 held-out draws of the paper's four experiments, MuJoCo with rotor limits

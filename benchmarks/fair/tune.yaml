@@ -9,7 +9,7 @@
 #   all twelve controller x experiment runs fly at 1e-3 s with the rotors' limits and lag.
 # - a trial (one controller, `samples` draws on each of the 4 scenarios, 20 s each) costs about
 #   4.8 CPU-seconds at samples 2; 60 trials x 3 controllers is about 860 CPU-seconds (about
-#   7 minutes on two free cores), leaving the bench (about 8 minutes) within the 30 minutes.
+#   7 minutes on two free cores); with the bench (about 10 minutes) about 17 of the 30 minutes.
 # - the training draws are the bench's distributions (mass and inertia within +-10 %, the
 #   Section 4 disturbances scaled by 0.5 to 1.5); the same draws for every trial and controller.
 version: 1
