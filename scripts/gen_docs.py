@@ -266,7 +266,7 @@ def quickstart_logs() -> str:
         sizes = [p.stat().st_size for p in Path(tmp).glob("*.mcap")]
     return (
         f"The quick start's `btsmc run scenarios/*.yaml` writes {len(sizes)} MCAP logs under "
-        f"`logs/`, {_mb(sum(sizes))} in all (each 20 s run {_mb(min(sizes))} to "
+        f"`logs/`, {_mb(sum(sizes))} in all (each run {_mb(min(sizes))} to "
         f"{_mb(max(sizes))}; measured {_today()} with `python scripts/gen_docs.py --write "
         "quickstart-logs`).\n"
     )
