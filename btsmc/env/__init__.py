@@ -93,7 +93,7 @@ def from_scenario(
         raise ValueError(f"action must be one of {ACTIONS}, not {action!r}")
     # the run's own parts, without a controller: the agent is the command source
     rig = build(scenario, command=RecordedCommand(np.empty((0, 4))))
-    physics = QuadrotorPhysics.over(rig.plant, scenario.n_steps, rig.sensing)  # type: ignore[arg-type]
+    physics = QuadrotorPhysics.over(rig.plant, scenario.n_steps, rig.sensing, rig.wind)  # type: ignore[arg-type]
     task = QuadrotorTask(
         scenario,
         rig.mixer,

@@ -7,7 +7,8 @@ the held w_i^2 on the rotor actuators and the spin servos, the translational dra
 rotational friction (Eq. 8) as generalised forces, the scenario's disturbance of that step, then
 btsmc's health check (a non-finite or runaway state ends the episode: the vehicle is lost).
 With `sensors:` in the scenario, the sensors and the estimator run at every physics step as in
-`btsmc run` (`sensed_state`, docs/sensing.md).
+`btsmc run` (`sensed_state`, docs/sensing.md); with `wind:`, the wind of each step goes into the
+drag as in `btsmc run` (docs/wind.md).
 
 dm_control's own `step` would call `mj_step` n times with nothing in between; here `step(n)` is
 n plant steps, each with its own disturbance value (noise draws one value per physics step, so
@@ -26,6 +27,7 @@ from btsmc.plants.mujoco_plant import MujocoPlant
 from btsmc.sensing.pipeline import Sensing
 from btsmc.signals import DisturbanceSet
 from btsmc.state import NO_DISTURBANCE, Disturbance, State, Vec4
+from btsmc.wind.field import WindField
 
 
 class QuadrotorPhysics(dm_mujoco.Physics):
@@ -48,15 +50,23 @@ class QuadrotorPhysics(dm_mujoco.Physics):
 
     sensing: Sensing | None
     """the scenario's sensors and estimator, or None (the truth is what a controller sees)"""
+    wind: WindField | None
+    """the scenario's wind on the drag (docs/wind.md), or None: still air"""
 
     @classmethod
     def over(
-        cls, plant: MujocoPlant, n_steps: int, sensing: Sensing | None = None
+        cls,
+        plant: MujocoPlant,
+        n_steps: int,
+        sensing: Sensing | None = None,
+        wind: WindField | None = None,
     ) -> QuadrotorPhysics:
         """The Physics of `plant`'s MjModel and MjData (shared, not copied); `sensing`: the
-        scenario's sensors and estimator (btsmc.loop.build's `rig.sensing`)."""
+        scenario's sensors and estimator, `wind`: its wind (btsmc.loop.build's `rig.sensing`
+        and `rig.wind`)."""
         physics = cls(wrapper.MjData(plant.data))
         physics.sensing = sensing
+        physics.wind = wind
         physics._sensed_step = -1
         physics._seen = None
         physics.plant = plant
@@ -79,6 +89,8 @@ class QuadrotorPhysics(dm_mujoco.Physics):
         self.command = (0.0, 0.0, 0.0, 0.0)
         if self.sensing is not None:
             self.sensing.reset()
+        if self.wind is not None:
+            self.wind.reset()
         self._sensed_step = -1
         return self.plant.reset(initial, rotor_speeds)
 
@@ -106,12 +118,15 @@ class QuadrotorPhysics(dm_mujoco.Physics):
         disturbances = self._disturbances
         dist: Disturbance = NO_DISTURBANCE
         command = self.command
+        wind = self.wind
         for _ in range(nstep):
             n = self.steps
             if n >= self.n_steps or self.lost is not None:
                 return
             if disturbances is not None:
                 dist = disturbances(n * dt)
+            if wind is not None:  # the air's velocity of this step, as btsmc/loop.py adds it
+                dist = Disturbance(dist[0], dist[1], wind(n * dt))
             if self.sensing is not None:
                 self._sense()
             self.steps = n + 1

@@ -192,3 +192,16 @@ class IdealConformanceTest(test_utils.EnvironmentTestMixin, absltest.TestCase):
             duration=0.005,
             actuation="ideal",
         )
+
+
+def test_wind_reaches_the_drag_as_in_btsmc_run() -> None:
+    """A +x mean wind drags the hovering vehicle towards +x through -K_fd (p' - w)
+    (docs/wind.md): the environment steps the same WindField the loop does."""
+    still = load_scenario(ROOT / "scenarios" / "pid_step.yaml").derive(duration=0.2)
+    windy = still.derive(wind={"mean": [5.0, 0.0, 0.0]})
+    drift = []
+    for scenario in (still, windy):
+        env = btsmc.env.from_scenario(scenario)
+        _fly(env, scenario)
+        drift.append(env.physics.plant.state.velocity[0])
+    assert drift[1] - drift[0] > 1e-5  # m/s: about K_fd w t / m, 1e-3 m/s after 0.2 s
