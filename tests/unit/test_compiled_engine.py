@@ -167,7 +167,8 @@ def test_the_engine_is_chosen_from_what_the_scenario_uses(monkeypatch) -> None: 
     # a feature the compiled kernels do not know sends the run to the loop
     from btsmc.batch import features
 
-    monkeypatch.setattr(features, "SCENARIO_FIELDS", features.SCENARIO_FIELDS - {"seed"})
+    known = features.SCENARIO_FIELDS
+    monkeypatch.setattr(features, "SCENARIO_FIELDS", known - {"seed"})
     features.unknown_features.cache_clear()
     try:
         assert "seed" in (compiled_supports(sc) or "")
@@ -175,7 +176,8 @@ def test_the_engine_is_chosen_from_what_the_scenario_uses(monkeypatch) -> None: 
         with pytest.raises(InputError, match="--engine compiled"):
             choose_engine(sc, "compiled")
         assert simulate(sc).extra["engine"] == "loop"
-    finally:
+    finally:  # the batch's own list back before the cache fills again (later tests read it)
+        monkeypatch.setattr(features, "SCENARIO_FIELDS", known)
         features.unknown_features.cache_clear()
     # so does a scenario field the batch has learnt but the single-run kernels have not
     from btsmc.single import support
