@@ -1,7 +1,9 @@
 """The table of docs/sensing.md#what-sensing-costs: each controller on
-scenarios/rotors_sensors.yaml, once on the true state (the file's `sensors:` and `estimator:`
-removed) and once through the sensors and the estimator, with RMSE, chattering and control
-effort per channel, and the estimate's own RMSE.
+scenarios/rotors_sensors_wind.yaml, on the true state in still air (the file's `sensors:`,
+`estimator:` and `wind:` removed), through the sensors and the estimator in still air (its
+`wind:` removed: scenarios/rotors_sensors.yaml), and through the sensors and the estimator in
+the wind (the file as it is), with RMSE, chattering and control effort per channel, and the
+estimate's own RMSE.
 
     .venv/bin/python scripts/sensing_table.py [--plant mujoco|analytic]
 """
@@ -15,7 +17,7 @@ from btsmc.scenario import load_scenario
 from btsmc.simulation import simulate
 from btsmc.vehicle import PROJECT_ROOT
 
-SCENARIO = PROJECT_ROOT / "scenarios" / "rotors_sensors.yaml"
+SCENARIO = PROJECT_ROOT / "scenarios" / "rotors_sensors_wind.yaml"
 
 
 def main() -> None:
@@ -28,9 +30,15 @@ def main() -> None:
     ) + " | estimate rmse phi, theta, psi, z |")  # fmt: skip
     print("|" + "---|" * (4 + 3 * len(CHANNELS)))
     for controller in ("pid", "smc", "btsmc"):
-        sensed = base.with_overrides(plant=args.plant, controller=controller)
+        windy = base.with_overrides(plant=args.plant, controller=controller)
+        sensed = windy.derive(wind=None)
         truth = sensed.derive(sensors=None, estimator=None)
-        for label, scenario in (("truth", truth), ("sensors + complementary", sensed)):
+        rows = (
+            ("truth", truth),
+            ("sensors + complementary", sensed),
+            ("sensors + complementary + wind", windy),
+        )
+        for label, scenario in rows:
             result = simulate(scenario)
             m = result.metrics
             cells = [

@@ -26,7 +26,8 @@ def test_defaults_fly_the_paper_experiments_on_rotors():
 
 @pytest.mark.parametrize("controller", ["pid", "smc", "btsmc"])
 @pytest.mark.parametrize(
-    "name", ["pid_step", "btsmc_rotors_step", "rotors_manoeuvre", "rotors_wind"]
+    "name",
+    ["pid_step", "btsmc_rotors_step", "rotors_manoeuvre", "rotors_wind", "rotors_sensors_wind"],
 )
 def test_defaults_fly_the_other_bundled_scenarios_on_rotors(name, controller):
     scenario = load_scenario(ROOT / "scenarios" / f"{name}.yaml").with_overrides(
