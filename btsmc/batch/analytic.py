@@ -4,7 +4,7 @@ into one function (`advance`), no Python per step.
 `advance` runs physics steps [n0, n1) of one case, without the GIL (btsmc/batch/blocks.py runs
 the cases on a thread pool), through the order of btsmc/loop.py `run`: per step n at t = n dt,
 the disturbance (btsmc/batch/step.py), the control step every control period
-(btsmc/batch/control.py `control_step`) and the rotor lag; then one
+(btsmc/batch/control.py `controlled`) and the rotor lag; then one
 RK4 step with the command held, and the health check. A case that fails the check or leaves
 the envelope stops there with its status set (the caller re-runs it per case for the exact
 message). The RK4 step is btsmc/plants/eq12.py's `eq12_step` of `eq12_rates`, the very source
@@ -28,7 +28,7 @@ from btsmc.batch.control import (
     CTRL_SMC,
     ControlLaw,
     ControlRecord,
-    control_step,
+    controlled,
 )
 from btsmc.batch.inputs import (
     STATUS_FAILED,
@@ -151,7 +151,7 @@ def advance(
             if sensed:
                 sx, sdx = seen_channels(sensing, c, row, xs, dxs)
             pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
-            if not control_step(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel):
+            if not controlled(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)[1]:
                 status[c] = STATUS_LOST
                 break
         w = acting(k, act, cmd)

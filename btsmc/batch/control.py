@@ -4,7 +4,7 @@ metrics, the kept sample and the flight envelope, in the loop's order (btsmc/loo
 lag is btsmc/plants/rotors.py's, called by btsmc/batch/step.py.
 
 Every law here is the domain module's own function, compiled in (btsmc/batch/laws.py lists
-them): `command` and `control_step` only route a case's array rows to them.
+them): `command` and `controlled` only route a case's array rows to them.
 """
 
 from __future__ import annotations
@@ -38,7 +38,6 @@ __all__ = [
     "ControlLaw",
     "ControlRecord",
     "command",
-    "control_step",
     "controlled",
 ]
 
@@ -156,26 +155,6 @@ def command(
         else:
             pid_unwind(gains, memory, u, got)
     return u, sat
-
-
-@njit(cache=True)
-def control_step(
-    c: int,
-    t: float,
-    xs: Vec4,
-    dxs: Vec4,
-    seen_xs: Vec4,
-    seen_dxs: Vec4,
-    sp: Vec4,
-    pqr: Vec3,
-    wsq: np.ndarray,
-    law: ControlLaw,
-    record: ControlRecord,
-    pos: Vec3,
-    vel: Vec3,
-) -> bool:
-    """`controlled` without the command: False when the vehicle is lost."""
-    return controlled(c, t, xs, dxs, seen_xs, seen_dxs, sp, pqr, wsq, law, record, pos, vel)[1]
 
 
 @njit(cache=True)

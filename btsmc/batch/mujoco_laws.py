@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from btsmc.batch.control import ControlLaw, ControlRecord, control_step
+from btsmc.batch.control import ControlLaw, ControlRecord, controlled
 from btsmc.batch.inputs import (
     STATUS_FAILED,
     STATUS_LOST,
@@ -154,7 +154,7 @@ def between(
             sx, sdx = xs, dxs
             if sensing.on:
                 sx, sdx = seen_channels(sensing, c, row, xs, dxs)
-            if not control_step(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel):
+            if not controlled(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)[1]:
                 status[c] = STATUS_LOST
                 running -= 1
                 continue

@@ -1,6 +1,6 @@
 """What both plants' kernels do for one case before its physics step n, in the loop's order
 (btsmc/loop.py `run`): the disturbance at t = n dt and, after the kernel's control step
-(btsmc/batch/control.py `control_step`), the rotors' lag (btsmc/plants/rotors.py). The kernels
+(btsmc/batch/control.py `controlled`), the rotors' lag (btsmc/plants/rotors.py). The kernels
 (btsmc/batch/analytic.py, mujoco_laws.py) then step their plant and check its health.
 
 The functions are registered with numba
