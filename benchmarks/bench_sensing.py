@@ -6,10 +6,13 @@ altimeter, heading, 2 ms latency, the complementary estimator) and once with `se
 `estimator:` removed (the true state). The two are run alternately --repeat times (the machine's
 speed drifts: adjacent runs see the same machine) after one untimed run each (numba's cached
 machine code loads); the ratio is the median of the adjacent pairs' ratios of physics steps per
-second, sensing on / off. Target >= 0.6 (docs/sensing.md#the-batch-engine).
+second, sensing on / off. Target >= 0.6 (docs/sensing.md#the-batch-engine). With --wind, the
+"on" cases are scenarios/rotors_sensors_wind.yaml (the same sensors, plus a 3 m/s mean wind,
+moderate Dryden turbulence and a gust: everything on) and the "off" ones have `sensors:`,
+`estimator:` and `wind:` removed.
 
 Usage: .venv/bin/python benchmarks/bench_sensing.py [--plant analytic|mujoco] [--cases 32]
-       [--seconds 2.0] [--repeat 3] [--threads 2] [--json]
+       [--seconds 2.0] [--repeat 3] [--threads 2] [--wind] [--json]
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from btsmc.scenario import load_scenario
 from btsmc.vehicle import PROJECT_ROOT
 
 SCENARIO = PROJECT_ROOT / "scenarios" / "rotors_sensors.yaml"
+WINDY = PROJECT_ROOT / "scenarios" / "rotors_sensors_wind.yaml"
 TARGET = 0.6
 
 
@@ -42,11 +46,17 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--wind", action="store_true", help="wind on too (everything on)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
-    base = load_scenario(SCENARIO).derive(duration=args.seconds, plant=args.plant)
+    changes: dict = {"duration": args.seconds, "plant": args.plant}
+    if args.wind:  # the file's gust starts at 5 s: move it into the run
+        gust = [{"start": 0.5 * args.seconds, "duration": 0.2, "amplitude": [4.0, 0.0, 0.0]}]
+        changes["wind.gusts"] = gust
+    base = load_scenario(WINDY if args.wind else SCENARIO).derive(**changes)
     on = [base.derive(seed=i) for i in range(args.cases)]
-    off = [sc.derive(sensors=None, estimator=None) for sc in on]
+    stripped = {"sensors": None, "estimator": None, **({"wind": None} if args.wind else {})}
+    off = [sc.derive(**stripped) for sc in on]
     _steps_per_s(on[:2], args.threads)  # untimed: the compiled code loads
     _steps_per_s(off[:2], args.threads)
     rates_on, rates_off = [], []
@@ -56,6 +66,7 @@ def main() -> None:
     ratio = statistics.median(a / b for a, b in zip(rates_on, rates_off, strict=True))
     out = {
         "plant": args.plant,
+        "wind": args.wind,
         "cases": args.cases,
         "seconds": args.seconds,
         "threads": args.threads,
