@@ -6,14 +6,13 @@ default (docs/batch.md), the pool, or Dask (`--cluster`). Writes, in `--out DIR`
 logs/bench/NAME/): NAME_draws.csv (one row per draw), NAME_summary.csv (per scenario x controller
 x metric x channel: the mean with its bootstrap BCa interval, the CVaR of the worst 10 %, the
 lost rate with its Wilson interval, the paired difference against the baseline with its interval
-and a Wilcoxon p-value), NAME.md (the Markdown tables) and NAME_METRIC.png (box plots per
-channel). docs/fair.md describes the file and the numbers.
+and a Wilcoxon p-value), the Markdown tables (NAME with the suffix `.md`) and NAME_METRIC.png
+(box plots per channel). docs/fair.md describes the file and the numbers.
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from btsmc.cli import common, signals
@@ -57,21 +56,13 @@ def main(args: argparse.Namespace) -> int:
             )
         return common.EXIT_OK
     out = args.out if args.out is not None else default_out_dir(bench)
-    bar = None
-    if common.show_progress(args.json):
-        from tqdm import tqdm
-
-        bar = tqdm(total=total, desc=bench.name, unit="draw", file=sys.stderr)
+    bar = common.count_bar(total, bench.name, "draw", args.json)
 
     def progress(done: int, _total: int) -> None:
         if bar is not None:
             bar.update(done - bar.n)
 
-    def notice(line: str) -> None:
-        if bar is not None:
-            bar.write(f"{bench.name}: {line}", file=sys.stderr)
-        else:
-            common.error(f"{bench.name}: {line}")
+    notice = common.notice_printer(bar, f"{bench.name}: ")
 
     try:
         with signals.handled() as stop:

@@ -102,6 +102,29 @@ def show_progress(json_mode: bool) -> bool:
     return not json_mode and sys.stderr.isatty()
 
 
+def count_bar(total: int, label: str, unit: str, json_mode: bool, initial: int = 0) -> Any:
+    """A tqdm bar on stderr counting whole items (`unit`: case, draw, trial) for a person at a
+    terminal (show_progress), or None; the caller updates and closes it."""
+    if not show_progress(json_mode):
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, desc=label, unit=unit, file=sys.stderr)
+
+
+def notice_printer(bar: Any, prefix: str = "") -> Callable[[str], None]:
+    """A one-line notice on stderr (`prefix` before it) that does not tear `bar`: written
+    through the bar when there is one, else as an error line."""
+
+    def notice(line: str) -> None:
+        if bar is not None:
+            bar.write(f"{prefix}{line}", file=sys.stderr)
+        else:
+            error(f"{prefix}{line}")
+
+    return notice
+
+
 @contextmanager
 def progress_bar(total: int, label: str, enabled: bool) -> Iterator[Callable[[int], None] | None]:
     """A tqdm bar on stderr counting physics steps; yields an update(done) callback or None."""

@@ -14,7 +14,6 @@ to DIR/results.jsonl; `--resume` runs only the cases missing there.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -112,23 +111,8 @@ def main(args: argparse.Namespace) -> int:
             f"{sweep.name}: resuming: {len(done)} of {len(sweep.tasks)} cases already in "
             f"{results.path}, running {len(sweep.tasks) - len(done)}"
         )
-    bar = None
-    if common.show_progress(args.json):
-        from tqdm import tqdm
-
-        bar = tqdm(
-            total=len(sweep.tasks),
-            initial=len(done),
-            desc=sweep.name,
-            unit="case",
-            file=sys.stderr,
-        )
-
-    def notice(line: str) -> None:
-        if bar is not None:
-            bar.write(f"{sweep.name}: {line}", file=sys.stderr)
-        else:
-            common.error(f"{sweep.name}: {line}")
+    bar = common.count_bar(len(sweep.tasks), sweep.name, "case", args.json, initial=len(done))
+    notice = common.notice_printer(bar, f"{sweep.name}: ")
 
     def on_row(row: dict[str, Any]) -> None:
         if bar is not None:

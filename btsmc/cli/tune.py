@@ -13,7 +13,6 @@ takes them, and NAME_convergence.png (docs/tuning.md).
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -48,13 +47,8 @@ def main(args: argparse.Namespace) -> int:
     tuning = load_tuning(Path(args.file))  # bad input: one line, exit 2
     out = args.out if args.out is not None else default_out_dir(tuning.file.path)
     n = len(tuning.file.spec.controllers)
-    bar = None
-
-    def notice(line: str) -> None:
-        if bar is not None:
-            bar.write(line, file=sys.stderr)
-        else:
-            common.error(line)
+    bar = common.count_bar(tuning.budget * n, tuning.name, "trial", args.json)
+    notice = common.notice_printer(bar)
 
     def on_trial(record: Any) -> None:
         if bar is not None and record.value is not None:
@@ -77,10 +71,6 @@ def main(args: argparse.Namespace) -> int:
             )
 
     with signals.handled() as stop:
-        if common.show_progress(args.json):
-            from tqdm import tqdm
-
-            bar = tqdm(total=tuning.budget * n, desc=tuning.name, unit="trial", file=sys.stderr)
         try:
             result = run_tuning(
                 tuning,

@@ -3,8 +3,8 @@ summarise them (btsmc/fair/summary.py) and write its files (btsmc/fair/tables.py
 
 Outputs, in the output directory (default logs/bench/NAME/ of the project):
 NAME_draws.csv (one row per scenario x entrant x draw), NAME_summary.csv (one row per scenario x
-entrant x metric x channel), NAME.md (the Markdown tables) and NAME_METRIC.png (box plots per
-channel). Nothing written depends on the machine (no wall times): the same bench file gives
+entrant x metric x channel), the Markdown tables (NAME with the suffix `.md`) and
+NAME_METRIC.png (box plots per channel). Nothing written depends on the machine (no wall times): the same bench file gives
 the same files, bit for bit.
 """
 

@@ -16,8 +16,6 @@ functions, the same source the batch's kernel compiles.
 
 from __future__ import annotations
 
-import math
-
 from btsmc.health import overflow_fault
 from btsmc.plants.base import InitialState
 from btsmc.plants.eq12 import (
@@ -28,6 +26,7 @@ from btsmc.plants.eq12 import (
     eq12_step,
     rotor_constants,
     rotor_drive,
+    translational_rates,
 )
 from btsmc.plants.rotors import lagged
 from btsmc.rotations import body_from_euler_rates, euler_rates_from_body, quat_from_euler
@@ -129,7 +128,7 @@ class AnalyticPlant:
         (docs/model.md#newton-euler-equations-eq-1-9), the angles moving by the inverse of Eq. 3.
         The per-case plant only: `horizontal` is always True here."""
         _, _, _, dx, dy, dz, phi, theta, psi, w1, w2, w3 = x
-        m, jx, jy, jz, jr, kfd0, kfd1, kfd2, kfa0, kfa1, kfa2, g = body
+        _, jx, jy, jz, jr, _, _, _, kfa0, kfa1, kfa2, _ = body
         if self.euler_as_body_rates:
             dphi, dtheta, dpsi = w1, w2, w3
         else:
@@ -138,13 +137,10 @@ class AnalyticPlant:
             fr = (kfa0 * w1 * abs(w1), kfa1 * w2 * abs(w2), kfa2 * w3 * abs(w3))
         else:
             fr = (kfa0 * w1 * w1, kfa1 * w2 * w2, kfa2 * w3 * w3)
-        cphi, sphi = math.cos(phi), math.sin(phi)
-        cth, sth = math.cos(theta), math.sin(theta)
-        cpsi, spsi = math.cos(psi), math.sin(psi)
+        ddx, ddy, ddz = translational_rates(
+            dx, dy, dz, phi, theta, psi, u1, force_z, wind, body, True
+        )
         tdx, tdy, tdz = torque
-        ddx = (-kfd0 * (dx - wind[0]) + (cphi * sth * cpsi + sphi * spsi) * u1) / m
-        ddy = (-kfd1 * (dy - wind[1]) + (cphi * sth * spsi - sphi * cpsi) * u1) / m
-        ddz = (-kfd2 * (dz - wind[2]) + cphi * cth * u1 + force_z) / m - g
         dw1 = ((jy - jz) * w3 * w2 - fr[0] - jr * xi * w2 + tau[0] + tdx) / jx
         dw2 = ((jz - jx) * w3 * w1 - fr[1] + jr * xi * w1 + tau[1] + tdy) / jy
         dw3 = ((jx - jy) * w1 * w2 - fr[2] + tau[2] + tdz) / jz

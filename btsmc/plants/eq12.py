@@ -54,6 +54,38 @@ def rotor_constants(v: Vehicle) -> tuple[float, ...]:
 
 
 @register_jitable
+def translational_rates(
+    dx: float,
+    dy: float,
+    dz: float,
+    phi: float,
+    theta: float,
+    psi: float,
+    u1: float,
+    force_z: float,
+    wind: Vec3,
+    body: tuple[float, ...],
+    horizontal: bool,
+) -> Vec3:
+    """Eq. 12's translational rows: (x'', y'', z'') [m/s^2] at the velocity (dx, dy, dz) [m/s],
+    the attitude (phi, theta, psi) [rad], thrust u1 [N] and a world z force force_z [N], the
+    translational drag -K_fd (p' - wind) on the airspeed (docs/model.md#wind). horizontal False:
+    x'' = y'' = 0 (eq12_rates says why). The one source of these rows for eq12_rates and the
+    analytic plant's variants (btsmc/plants/analytic.py)."""
+    m, kfd0, kfd1, kfd2, g = body[0], body[5], body[6], body[7], body[11]
+    cphi = math.cos(phi)
+    cth = math.cos(theta)
+    ddx = ddy = 0.0
+    if horizontal:
+        sphi, sth = math.sin(phi), math.sin(theta)
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        ddx = (-kfd0 * (dx - wind[0]) + (cphi * sth * cpsi + sphi * spsi) * u1) / m
+        ddy = (-kfd1 * (dy - wind[1]) + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+    ddz = (-kfd2 * (dz - wind[2]) + cphi * cth * u1 + force_z) / m - g
+    return ddx, ddy, ddz
+
+
+@register_jitable
 def eq12_rates(
     x: State12,
     u1: float,
@@ -75,17 +107,11 @@ def eq12_rates(
     rates stay as they are (they feed no other row; the batch, which reports none of them,
     spares their arithmetic)."""
     _, _, _, dx, dy, dz, phi, theta, psi, dphi, dtheta, dpsi = x
-    m, jx, jy, jz, jr, kfd0, kfd1, kfd2, kfa0, kfa1, kfa2, g = body
-    cphi = math.cos(phi)
-    cth = math.cos(theta)
-    ddx = ddy = 0.0
-    if horizontal:
-        sphi, sth = math.sin(phi), math.sin(theta)
-        cpsi, spsi = math.cos(psi), math.sin(psi)
-        ddx = (-kfd0 * (dx - wind[0]) + (cphi * sth * cpsi + sphi * spsi) * u1) / m
-        ddy = (-kfd1 * (dy - wind[1]) + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+    _, jx, jy, jz, jr, _, _, _, kfa0, kfa1, kfa2, _ = body
+    ddx, ddy, ddz = translational_rates(
+        dx, dy, dz, phi, theta, psi, u1, force_z, wind, body, horizontal
+    )
     tdx, tdy, tdz = torque
-    ddz = (-kfd2 * (dz - wind[2]) + cphi * cth * u1 + force_z) / m - g
     ddphi = ((jy - jz) * dpsi * dtheta - kfa0 * dphi * dphi - jr * xi * dtheta + tau[0] + tdx) / jx
     ddtheta = (
         (jz - jx) * dpsi * dphi - kfa1 * dtheta * dtheta + jr * xi * dphi + tau[1] + tdy
