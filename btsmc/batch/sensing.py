@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 from numba.extending import register_jitable
 
-from btsmc.sensing.filters import FILTER_COLS
+from btsmc.sensing.ekf import ESTIMATOR_COLS
 from btsmc.sensing.measure import BIAS_COLS, MEASUREMENT_COLS, SENSOR_DRAWS
 from btsmc.sensing.pipeline import (
     BLOCK_ROWS,
@@ -41,7 +41,7 @@ class SensingCases(NamedTuple):
     on: whether the block's cases have sensors (none of it is read when False); plan:
     (cases, PLAN_COLS); bias: (cases, BIAS_COLS) the IMU's true biases; held: (cases,
     MEASUREMENT_COLS) the sensors' held readings; ring: (cases, latency + 1,
-    MEASUREMENT_COLS); filt: (cases, FILTER_COLS) the estimator; v_before: (cases, 3) the
+    MEASUREMENT_COLS); filt: (cases, ESTIMATOR_COLS) the estimator; v_before: (cases, 3) the
     velocity of the step before [m/s]; errors: (cases, ERROR_COLS) the estimation errors'
     sums; draws: (cases, BLOCK_ROWS, SENSOR_DRAWS) this block's standard normal draws.
     """
@@ -104,7 +104,7 @@ class BlockSensing:
             np.zeros((rows, BIAS_COLS)),
             np.zeros((rows, MEASUREMENT_COLS)),
             np.zeros((rows, size, MEASUREMENT_COLS)),
-            np.zeros((rows, FILTER_COLS)),
+            np.zeros((rows, ESTIMATOR_COLS)),
             np.zeros((rows, 3)),
             np.zeros((rows, ERROR_COLS)),
             np.zeros((rows, BLOCK_ROWS if self.on else 1, SENSOR_DRAWS)),

@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from btsmc.sensing.ekf_plan import ekf_noise_problem
+from btsmc.sensing.pipeline import period_steps
+
 TIME_TOLERANCE = 1e-9
 
 Problem = tuple[tuple[Any, ...], str]
@@ -51,7 +54,7 @@ def sensing_problem(spec: Any) -> Problem | None:
             f"{sensors.latency} s ({steps:.6g} steps)",
         )
     kind = estimator.type if estimator is not None else "complementary"
-    if kind == "complementary":
+    if kind in ("complementary", "ekf"):
         needs = (
             ("imu", sensors.imu is not None, "the gyro and accelerometer"),
             (
@@ -67,4 +70,7 @@ def sensing_problem(spec: Any) -> Problem | None:
                     ("sensors", name),
                     f"the {kind} estimator needs {what}; add `sensors.{name}`",
                 )
+    if kind == "ekf":
+        imu_period_s = period_steps(sensors.imu.rate, spec.timestep) * spec.timestep
+        return ekf_noise_problem(sensors, estimator, imu_period_s)
     return None

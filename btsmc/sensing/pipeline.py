@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 
 from btsmc.rotations import quat_from_euler
-from btsmc.sensing.filters import FILTER_COLS
+from btsmc.sensing.ekf import ESTIMATOR_COLS
+from btsmc.sensing.ekf_plan import fill_ekf_plan
 from btsmc.sensing.measure import (
     BIAS_COLS,
     M_ACCEL,
@@ -97,6 +98,8 @@ def sensing_plan(
             white_sigma(imu.accel_noise_density, dt),
             walk_sigma(imu.accel_bias_random_walk, dt),
         )
+        if estimator.type == "ekf":
+            fill_ekf_plan(plan, sensors, estimator, dt, gravity_m_s2)
     for spec, k_col, std_col in (
         (sensors.altimeter, P_K_ALT, P_ALT_STD),
         (sensors.heading, P_K_HEADING, P_HEADING_STD),
@@ -143,7 +146,7 @@ class Sensing:
         self.bias = np.zeros(BIAS_COLS)
         self.held = np.zeros(MEASUREMENT_COLS)
         self.ring = np.zeros((int(self.plan[P_LATENCY]) + 1, MEASUREMENT_COLS))
-        self.filt = np.zeros(FILTER_COLS)
+        self.filt = np.zeros(ESTIMATOR_COLS)
         self._v_before = (0.0, 0.0, 0.0)
         self.errors = np.zeros(ERROR_COLS)
         self.seen: np.ndarray = self.held

@@ -16,6 +16,7 @@ from btsmc.errors import STRICT
 
 Rate = Annotated[float, Field(gt=0.0)]
 NonNegative = Annotated[float, Field(ge=0.0)]
+Positive = Annotated[float, Field(gt=0.0)]
 
 
 class ImuSpec(BaseModel):
@@ -65,9 +66,10 @@ class EstimatorSpec(BaseModel):
     """The filter between the sensors and the controller (docs/sensing.md#estimators)."""
 
     model_config = STRICT
-    type: Literal["truth", "complementary"] = "truth"
-    """`complementary` (Mahony's attitude filter and a z observer) or `truth` (the controller
-    reads the true state, the sensors are only logged)"""
+    type: Literal["truth", "complementary", "ekf"] = "truth"
+    """`complementary` (Mahony's attitude filter and a z observer), `ekf` (an extended Kalman
+    filter on the quaternion and a Kalman filter on z) or `truth` (the controller reads the
+    true state, the sensors are only logged)"""
     attitude_gain: NonNegative = 0.02
     """Mahony's proportional gain k_P [rad/s per unit of error]"""
     bias_gain: NonNegative = 0.002
@@ -76,3 +78,24 @@ class EstimatorSpec(BaseModel):
     """weight of the heading error against the tilt error in the correction"""
     altitude_bandwidth: Rate = 2.0
     """crossover of the z filter between altimeter and accelerometer [rad/s]"""
+    gyro_noise: Positive | None = None
+    """ekf: std of one gyro sample's noise, the attitude's process noise [rad/s]; default:
+    sensors.imu.gyro_noise_density / sqrt(IMU period)"""
+    accel_noise: Positive | None = None
+    """ekf: std of one accelerometer sample's error about gravity [m/s^2]; default:
+    sensors.imu.accel_noise_density / sqrt(IMU period)"""
+    accel_motion_noise: NonNegative = 25.0
+    """ekf: the vehicle's own acceleration, which the accelerometer reads beside gravity, taken
+    as more white noise on each sample [m/s^2] (added in quadrature to accel_noise); 0: the
+    accelerometer's noise figure alone"""
+    heading_noise: Positive | None = None
+    """ekf: std of one heading reading [rad]; default: sensors.heading.noise_std"""
+    altitude_noise: Positive | None = None
+    """ekf: std of one altimeter reading [m]; default: sensors.altimeter.noise_std (without
+    an altimeter: sensors.position.noise_std)"""
+    vertical_accel_noise: Positive | None = None
+    """ekf: std of the vertical specific force per IMU sample, the z filter's process noise
+    [m/s^2]; default: sensors.imu.accel_noise_density / sqrt(IMU period)"""
+    vertical_bias_walk: NonNegative | None = None
+    """ekf: the random walk of the vertical accelerometer bias the z filter estimates
+    [m/s^3/sqrt(Hz)]; default: sensors.imu.accel_bias_random_walk"""

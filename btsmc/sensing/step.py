@@ -12,6 +12,13 @@ from __future__ import annotations
 import numpy as np
 from numba.extending import register_jitable
 
+from btsmc.sensing.ekf import (
+    INITIAL_BIAS_VAR,
+    INITIAL_QUAT_VAR,
+    INITIAL_Z_RATE_VAR,
+    ekf_start,
+    ekf_update,
+)
 from btsmc.sensing.filters import complementary_update, filter_output, filter_start
 from btsmc.sensing.measure import (
     M_ALT,
@@ -22,7 +29,7 @@ from btsmc.sensing.measure import (
 )
 
 # the sensing plan as one row: the sensors' periods in physics steps (0: absent), the latency
-# in physics steps, the estimator (0 truth, 1 complementary), its gains, gravity [m/s^2], the
+# in physics steps, the estimator (0 truth, 1 complementary, 2 ekf), its gains, gravity [m/s^2], the
 # physics step [s], the IMU's sample period [s], the scalar sensors' noise std, and the discrete
 # IMU sigmas (gyro white, gyro walk, accel white, accel walk)
 (
@@ -30,9 +37,20 @@ from btsmc.sensing.measure import (
     P_KP, P_KI, P_BANDWIDTH, P_GRAVITY, P_DT, P_DT_IMU, P_ALT_STD, P_HEADING_STD,
     P_POSITION_STD, P_SIGMAS,
 ) = range(17)  # fmt: skip
-PLAN_COLS = P_SIGMAS + 4
-ESTIMATOR_TRUTH, ESTIMATOR_COMPLEMENTARY = 0, 1
-ESTIMATORS = {"truth": ESTIMATOR_TRUTH, "complementary": ESTIMATOR_COMPLEMENTARY}
+# then the ekf's noise variances: gyro [(rad/s)^2], accelerometer direction (per axis of
+# a/|a|), heading [rad^2], altimeter [m^2], vertical specific force [(m/s^2)^2], the vertical
+# accelerometer bias's step per IMU sample [(m/s^2)^2]
+(
+    P_EKF_GYRO_VAR, P_EKF_ACCEL_VAR, P_EKF_HEADING_VAR, P_EKF_ALT_VAR, P_EKF_VERTICAL_VAR,
+    P_EKF_BIAS_VAR,
+) = range(P_SIGMAS + 4, P_SIGMAS + 10)  # fmt: skip
+PLAN_COLS = P_SIGMAS + 10
+ESTIMATOR_TRUTH, ESTIMATOR_COMPLEMENTARY, ESTIMATOR_EKF = 0, 1, 2
+ESTIMATORS = {
+    "truth": ESTIMATOR_TRUTH,
+    "complementary": ESTIMATOR_COMPLEMENTARY,
+    "ekf": ESTIMATOR_EKF,
+}
 ERROR_COLS = 9
 """the estimation errors' running sums: the squared error per State field 1..8 (phi, theta,
 psi, their rates, z, z_rate), then the number of control steps"""
@@ -62,7 +80,7 @@ def sense_step(
     """Physics step n of the sensing; returns the ring row the controller reads at step n.
 
     `held`: the sensors' current readings (MEASUREMENT_COLS), `ring`: the last latency + 1 of
-    them, one row per physics step, `filt`: the estimator's state (FILTER_COLS), `bias`: the
+    them, one row per physics step, `filt`: the estimator's state (ESTIMATOR_COLS), `bias`: the
     IMU's true biases, `draws`: this step's SENSOR_DRAWS standard normals."""
     dt = plan[P_DT]
     acc = (0.0, 0.0, 0.0)
@@ -85,8 +103,16 @@ def sense_step(
     if n == 0:
         for i in range(size):
             ring[i, :] = held
-        if plan[P_ESTIMATOR] == ESTIMATOR_COMPLEMENTARY:
+        if plan[P_ESTIMATOR] != ESTIMATOR_TRUTH:
             filter_start(filt, held, plan[P_K_HEADING] > 0.0)
+        if plan[P_ESTIMATOR] == ESTIMATOR_EKF:
+            ekf_start(
+                filt,
+                INITIAL_QUAT_VAR,
+                plan[P_EKF_ALT_VAR],
+                INITIAL_Z_RATE_VAR,
+                INITIAL_BIAS_VAR,
+            )
     else:
         ring[n % size, :] = held
     out = (n - int(plan[P_LATENCY])) % size
@@ -100,6 +126,23 @@ def sense_step(
             plan[P_KI],
             plan[P_GRAVITY],
             plan[P_BANDWIDTH],
+            plan[P_DT_IMU],
+        )
+    elif plan[P_ESTIMATOR] == ESTIMATOR_EKF and d > 0 and d % int(plan[P_K_IMU]) == 0:
+        ekf_update(
+            filt,
+            ring[out],
+            d,
+            int(plan[P_K_IMU]),
+            plan[P_K_ALT] if plan[P_K_ALT] > 0.0 else plan[P_K_POSITION],
+            plan[P_K_HEADING],
+            plan[P_EKF_GYRO_VAR],
+            plan[P_EKF_ACCEL_VAR],
+            plan[P_EKF_HEADING_VAR],
+            plan[P_EKF_ALT_VAR],
+            plan[P_EKF_VERTICAL_VAR],
+            plan[P_EKF_BIAS_VAR],
+            plan[P_GRAVITY],
             plan[P_DT_IMU],
         )
     return out

@@ -1,7 +1,7 @@
 """The batch flies sensors and estimators bit for bit as the per-case loop does (the same
 `sense_step` compiled, the same per-case sensor draws), across a block of draws, with a slower
-control rate, a latency, a position sensor standing in for the altimeter and the truth
-estimator; and a sweep over `sensors.*` keys gives the pool's table."""
+control rate, a latency, a position sensor standing in for the altimeter, the truth
+estimator and the ekf; and a sweep over `sensors.*` keys gives the pool's table."""
 
 from __future__ import annotations
 
@@ -26,6 +26,15 @@ VARIANTS = [
         "sensors.imu.rate": 500,
     },
     {"estimator.type": "truth"},
+    {"estimator.type": "ekf"},
+    {
+        "estimator.type": "ekf",
+        "control_period": 0.002,
+        "sensors.latency": 0.003,
+        "sensors.altimeter": None,
+        "sensors.position": {"rate": 100, "noise_std": 0.005},
+        "sensors.imu.rate": 500,
+    },
 ]
 
 
@@ -52,7 +61,7 @@ def test_batch_equals_the_per_case_loop_with_sensors(plant: str, duration: float
         assert got.status == ref.status == "ok"
         assert got.metrics == ref.metrics, (sc.controller, sc.spec.estimator)
     estimated = [r for r in result.results if "estimation_rmse" in r.metrics]
-    assert len(estimated) == 6  # the truth estimator adds none
+    assert len(estimated) == 12  # the truth estimator adds none
 
 
 def test_a_sweep_over_noise_gives_the_pools_table_on_the_batch(tmp_path: Path) -> None:
