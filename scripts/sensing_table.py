@@ -1,8 +1,9 @@
 """The table of docs/sensing.md#what-sensing-costs: each controller on
 scenarios/rotors_sensors_wind.yaml, on the true state in still air (the file's `sensors:`,
 `estimator:` and `wind:` removed), through the sensors and the estimator in still air (its
-`wind:` removed: scenarios/rotors_sensors.yaml), and through the sensors and the estimator in
-the wind (the file as it is), with RMSE, chattering and control effort per channel, and the
+`wind:` removed: scenarios/rotors_sensors.yaml), through the sensors and the estimator in
+the wind (the file as it is), and through the sensors and the `ekf` estimator in still air,
+with RMSE, chattering and control effort per channel, and the
 estimate's own RMSE.
 
     .venv/bin/python scripts/sensing_table.py [--plant mujoco|analytic]
@@ -37,6 +38,7 @@ def main() -> None:
             ("truth", truth),
             ("sensors + complementary", sensed),
             ("sensors + complementary + wind", windy),
+            ("sensors + ekf", sensed.derive(**{"estimator.type": "ekf"})),
         )
         for label, scenario in rows:
             result = simulate(scenario)

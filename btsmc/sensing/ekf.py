@@ -1,16 +1,18 @@
 """The `ekf` estimator: an extended Kalman filter on the attitude quaternion and a linear Kalman
-filter on [z, z-rate] (docs/sensing.md#the-ekf).
+filter on [z, z-rate, vertical accelerometer bias] (docs/sensing.md#the-ekf).
 
 Attitude, the state the unit quaternion q = (w, x, y, z) (body to world, Hamilton), no gyro-bias
 states. The discrete EKF of the textbook form (Simon, "Optimal State Estimation", Wiley 2006,
-ch. 13.2), on the quaternion kinematics of Sola, "Quaternion kinematics for the error-state
-Kalman filter", arXiv:1711.02508, Eq. 199 (zeroth-order integration), the same equations as the
-`ahrs` package's `ahrs.filters.EKF` (accelerometer only), with a heading update added:
+ch. 13.2) on the quaternion kinematics q' = 1/2 q (x) (0, w) (Sola, "Quaternion kinematics for
+the error-state Kalman filter", arXiv:1711.02508, 2017), integrated over one IMU period to first
+order; the same equations as the `ahrs` package's `ahrs.filters.EKF` (accelerometer only), with
+a heading update added:
 
     predict (gyro w):    F = I + dt/2 Omega(w),   q- = F q,
                          W = dt/2 [-q_v^T; w I + [q_v]x],   P- = F P F^T + s_g^2 W W^T
     accelerometer:       h(q) = R(q-/|q-|)^T e_z,   H = dh/dq at q- (docs/sensing.md),
-                         z = a/|a|,   r_a = (s_a / g)^2 per axis
+                         z = a/|a|,   r_a = (s_a^2 + s_m^2) / g^2 per axis
+                         (s_m: the vehicle's own acceleration, taken as noise)
     heading:             h(q) = atan2(2 (w z + x y), 1 - 2 (y^2 + z^2)),   r_psi = s_psi^2,
                          the innovation wrapped into [-pi, pi)
 
@@ -19,11 +21,11 @@ measurement at a time (the three accelerometer axes have independent noise, so t
 joint update: Simon, ch. 6.1), the quaternion normalised after each update.
 
 z, the state [z_hat, v_hat, b] with b the vertical accelerometer bias and
-a = (R a_meas)_z - g - b the vertical acceleration (Simon, ch. 5, a constant-acceleration
-model driven by the measured acceleration):
+a = (R a_meas)_z - g - b the vertical acceleration (the discrete Kalman filter of Simon,
+ch. 5, on the kinematics driven by the measured acceleration):
 
     predict:   z <- z + dt v + dt^2/2 a,   v <- v + dt a,   b <- b,
-               P <- F P F^T + s_v^2 G G^T + diag(0, 0, s_b^2),
+               P <- F P F^T + s_v^2 G G^T + diag(0, 0, s_b^2),   s_b = K_b sqrt(dt)
                F = [[1, dt, -dt^2/2], [0, 1, -dt], [0, 0, 1]],   G = [dt^2/2, dt, 0]
     altimeter (when a new reading arrived):   K = P e_1 / (P_11 + s_z^2), x <- x + K (y - z)
 
@@ -48,6 +50,13 @@ from btsmc.sensing.measure import M_ACCEL, M_ALT, M_GYRO, M_HEADING, wrap_angle
 E_P, E_FP, E_PZ, E_BZ = FILTER_COLS, FILTER_COLS + 16, FILTER_COLS + 32, FILTER_COLS + 38
 ESTIMATOR_COLS = FILTER_COLS + 39
 """the estimator row's columns: room for either filter"""
+
+# the ekf's noise variances, one row (a slice of the sensing plan): gyro [(rad/s)^2], the
+# accelerometer's direction (per axis of a/|a|, dimensionless), heading [rad^2], altimeter
+# [m^2], vertical specific force [(m/s^2)^2], the vertical accelerometer bias's step per IMU
+# sample [(m/s^2)^2]
+V_GYRO, V_ACCEL, V_HEADING, V_ALT, V_VERTICAL, V_BIAS = range(6)
+EKF_PLAN_COLS = 6
 
 INITIAL_QUAT_VAR = 2.5e-5
 """the attitude covariance at the start, per quaternion component (about 0.01 rad per axis)"""
@@ -207,14 +216,14 @@ def altitude_kf(
     az: float,
     fresh: bool,
     z_meas: float,
-    alt_var: float,
-    vertical_var: float,
-    bias_var: float,
+    noise: np.ndarray,
     gravity_m_s2: float,
     dt_s: float,
 ) -> None:
     """One IMU period of the z filter (the module's equations) with f's current attitude; the
-    altimeter update only when `fresh` (a reading arrived since the last period)."""
+    altimeter update only when `fresh` (a reading arrived since the last period). `noise`:
+    the variances (V_* columns)."""
+    vertical_var, bias_var = noise[V_VERTICAL], noise[V_BIAS]
     w, x, y, z = f[F_QW], f[F_QW + 1], f[F_QW + 2], f[F_QW + 3]
     a_up = 2.0 * (x * z - w * y) * ax + 2.0 * (y * z + w * x) * ay
     a_up += (1.0 - 2.0 * (x * x + y * y)) * az
@@ -235,7 +244,7 @@ def altitude_kf(
     p12 = r12
     p22 = p22 + bias_var
     if fresh:
-        s = p00 + alt_var
+        s = p00 + noise[V_ALT]
         k0, k1, k2 = p00 / s, p01 / s, p02 / s
         e = z_meas - f[F_Z]
         f[F_Z] += k0 * e
@@ -263,23 +272,18 @@ def ekf_update(
     k_imu: int,
     k_alt: float,
     k_heading: float,
-    gyro_var: float,
-    accel_var: float,
-    heading_var: float,
-    alt_var: float,
-    vertical_var: float,
-    bias_var: float,
+    noise: np.ndarray,
     gravity_m_s2: float,
     dt_s: float,
 ) -> None:
     """One IMU period of the EKF on the readings `m` that sensing step d (delayed) holds: the
     gyro prediction, the accelerometer update, the heading update and the z filter, the heading
     and altimeter only when a reading of theirs arrived in this period (k_*: their periods in
-    physics steps, 0 absent; k_alt: the z source's)."""
+    physics steps, 0 absent; k_alt: the z source's). `noise`: the variances (V_* columns)."""
     ax, ay, az = m[M_ACCEL], m[M_ACCEL + 1], m[M_ACCEL + 2]
-    ekf_predict(f, m[M_GYRO], m[M_GYRO + 1], m[M_GYRO + 2], gyro_var, dt_s)
-    ekf_accel_update(f, ax, ay, az, accel_var)
+    ekf_predict(f, m[M_GYRO], m[M_GYRO + 1], m[M_GYRO + 2], noise[V_GYRO], dt_s)
+    ekf_accel_update(f, ax, ay, az, noise[V_ACCEL])
     if _arrived(d, k_heading, k_imu):
-        ekf_heading_update(f, m[M_HEADING], heading_var)
+        ekf_heading_update(f, m[M_HEADING], noise[V_HEADING])
     fresh = _arrived(d, k_alt, k_imu)
-    altitude_kf(f, ax, ay, az, fresh, m[M_ALT], alt_var, vertical_var, bias_var, gravity_m_s2, dt_s)
+    altitude_kf(f, ax, ay, az, fresh, m[M_ALT], noise, gravity_m_s2, dt_s)

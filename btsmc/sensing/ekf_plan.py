@@ -8,16 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from btsmc.sensing.ekf import V_ACCEL, V_ALT, V_BIAS, V_GYRO, V_HEADING, V_VERTICAL
 from btsmc.sensing.noise import walk_sigma, white_sigma
 from btsmc.sensing.spec import EstimatorSpec, SensorsSpec
-from btsmc.sensing.step import (
-    P_EKF_ACCEL_VAR,
-    P_EKF_ALT_VAR,
-    P_EKF_BIAS_VAR,
-    P_EKF_GYRO_VAR,
-    P_EKF_HEADING_VAR,
-    P_EKF_VERTICAL_VAR,
-)
+from btsmc.sensing.step import P_EKF
 
 EKF_NOISES = (
     "gyro_noise",
@@ -68,23 +62,24 @@ def fill_ekf_plan(
     """The ekf's variances into `plan` (the accelerometer's as the variance of one axis of the
     unit vector a/|a|: (accel_noise^2 + accel_motion_noise^2) / g^2)."""
     noises = ekf_noises(sensors, estimator, imu_period_s)
+    var = plan[P_EKF:]  # a view: the ekf's V_* columns
     for key, col, scale in (
-        ("gyro_noise", P_EKF_GYRO_VAR, 1.0),
-        ("accel_noise", P_EKF_ACCEL_VAR, 1.0 / gravity_m_s2),
-        ("heading_noise", P_EKF_HEADING_VAR, 1.0),
-        ("altitude_noise", P_EKF_ALT_VAR, 1.0),
-        ("vertical_accel_noise", P_EKF_VERTICAL_VAR, 1.0),
+        ("gyro_noise", V_GYRO, 1.0),
+        ("accel_noise", V_ACCEL, 1.0 / gravity_m_s2),
+        ("heading_noise", V_HEADING, 1.0),
+        ("altitude_noise", V_ALT, 1.0),
+        ("vertical_accel_noise", V_VERTICAL, 1.0),
     ):
         if key in noises:
             std = noises[key][0] * scale
-            plan[col] = std * std
+            var[col] = std * std
     motion = estimator.accel_motion_noise / gravity_m_s2
-    plan[P_EKF_ACCEL_VAR] += motion * motion
+    var[V_ACCEL] += motion * motion
     walk = estimator.vertical_bias_walk
     if walk is None:
         walk = sensors.imu.accel_bias_random_walk if sensors.imu is not None else 0.0
     step = walk_sigma(walk, imu_period_s)
-    plan[P_EKF_BIAS_VAR] = step * step
+    var[V_BIAS] = step * step
 
 
 def ekf_noise_problem(

@@ -13,9 +13,11 @@ import numpy as np
 from numba.extending import register_jitable
 
 from btsmc.sensing.ekf import (
+    EKF_PLAN_COLS,
     INITIAL_BIAS_VAR,
     INITIAL_QUAT_VAR,
     INITIAL_Z_RATE_VAR,
+    V_ALT,
     ekf_start,
     ekf_update,
 )
@@ -37,14 +39,9 @@ from btsmc.sensing.measure import (
     P_KP, P_KI, P_BANDWIDTH, P_GRAVITY, P_DT, P_DT_IMU, P_ALT_STD, P_HEADING_STD,
     P_POSITION_STD, P_SIGMAS,
 ) = range(17)  # fmt: skip
-# then the ekf's noise variances: gyro [(rad/s)^2], accelerometer direction (per axis of
-# a/|a|), heading [rad^2], altimeter [m^2], vertical specific force [(m/s^2)^2], the vertical
-# accelerometer bias's step per IMU sample [(m/s^2)^2]
-(
-    P_EKF_GYRO_VAR, P_EKF_ACCEL_VAR, P_EKF_HEADING_VAR, P_EKF_ALT_VAR, P_EKF_VERTICAL_VAR,
-    P_EKF_BIAS_VAR,
-) = range(P_SIGMAS + 4, P_SIGMAS + 10)  # fmt: skip
-PLAN_COLS = P_SIGMAS + 10
+P_EKF = P_SIGMAS + 4
+"""then the ekf's noise variances (btsmc/sensing/ekf.py's V_* columns)"""
+PLAN_COLS = P_EKF + EKF_PLAN_COLS
 ESTIMATOR_TRUTH, ESTIMATOR_COMPLEMENTARY, ESTIMATOR_EKF = 0, 1, 2
 ESTIMATORS = {
     "truth": ESTIMATOR_TRUTH,
@@ -109,7 +106,7 @@ def sense_step(
             ekf_start(
                 filt,
                 INITIAL_QUAT_VAR,
-                plan[P_EKF_ALT_VAR],
+                plan[P_EKF + V_ALT],
                 INITIAL_Z_RATE_VAR,
                 INITIAL_BIAS_VAR,
             )
@@ -136,12 +133,7 @@ def sense_step(
             int(plan[P_K_IMU]),
             plan[P_K_ALT] if plan[P_K_ALT] > 0.0 else plan[P_K_POSITION],
             plan[P_K_HEADING],
-            plan[P_EKF_GYRO_VAR],
-            plan[P_EKF_ACCEL_VAR],
-            plan[P_EKF_HEADING_VAR],
-            plan[P_EKF_ALT_VAR],
-            plan[P_EKF_VERTICAL_VAR],
-            plan[P_EKF_BIAS_VAR],
+            plan[P_EKF : P_EKF + EKF_PLAN_COLS],
             plan[P_GRAVITY],
             plan[P_DT_IMU],
         )

@@ -300,6 +300,15 @@ estimator_needs_heading.yaml:
 estimator_without_sensors.yaml:
   field: estimator.type
   message: needs sensors
+ekf_needs_imu.yaml:
+  field: sensors.imu
+  message: the ekf estimator needs the gyro and accelerometer
+ekf_zero_noise.yaml:
+  field: estimator.heading_noise
+  message: needs a noise > 0
+ekf_negative_noise.yaml:
+  field: estimator.gyro_noise
+  message: '> 0'
 sensors_with_position_path.yaml:
   field: sensors
   message: not flown under a position path yet
