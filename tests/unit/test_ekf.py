@@ -125,7 +125,7 @@ def test_the_ekf_is_in_the_batch_kernels_cache_key() -> None:
 def test_the_bundled_sensed_scenario_flies_through_the_ekf_as_well_as_the_complementary() -> None:
     """scenarios/rotors_sensors.yaml (MuJoCo, 10 s) with `estimator: {type: ekf}`: PID, SMC and
     BTSMC end ok, and the EKF's estimation RMSE of phi, theta, psi and z is at most twice the
-    complementary filter's on the same run (measured: 0.4x to 1.1x)."""
+    complementary filter's on the same run (measured: 0.42x to 1.01x)."""
     from btsmc.batch.api import run_batch
     from btsmc.scenario import load_scenario
 
