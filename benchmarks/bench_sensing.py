@@ -12,7 +12,9 @@ moderate Dryden turbulence and a gust: everything on) and the "off" ones have `s
 `estimator:` and `wind:` removed.
 
 Usage: .venv/bin/python benchmarks/bench_sensing.py [--plant analytic|mujoco] [--cases 32]
-       [--seconds 2.0] [--repeat 3] [--threads 2] [--wind] [--json]
+       [--seconds 2.0] [--repeat 3] [--threads 2] [--wind] [--estimator ekf] [--json]
+
+--estimator flies the "on" cases with that estimator instead of the file's.
 """
 
 from __future__ import annotations
@@ -48,8 +50,13 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--wind", action="store_true", help="wind on too (everything on)")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument(
+        "--estimator", default=None, choices=("complementary", "ekf"), help="default: the file's"
+    )
     args = ap.parse_args()
     changes: dict = {"duration": args.seconds, "plant": args.plant}
+    if args.estimator is not None:
+        changes["estimator.type"] = args.estimator
     if args.wind:  # the file's gust starts at 5 s: move it into the run
         gust = [{"start": 0.5 * args.seconds, "duration": 0.2, "amplitude": [4.0, 0.0, 0.0]}]
         changes["wind.gusts"] = gust
@@ -67,6 +74,7 @@ def main() -> None:
     out = {
         "plant": args.plant,
         "wind": args.wind,
+        "estimator": args.estimator,
         "cases": args.cases,
         "seconds": args.seconds,
         "threads": args.threads,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from btsmc.sensing.ekf_plan import ekf_noise_problem
+from btsmc.sensing.ekf_plan import ekf_noise_problem, foreign_key_problem
 from btsmc.sensing.pipeline import period_steps
 
 TIME_TOLERANCE = 1e-9
@@ -20,6 +20,9 @@ Problem = tuple[tuple[Any, ...], str]
 def sensing_problem(spec: Any) -> Problem | None:
     """The first problem of `spec`'s sensing (a ScenarioSpec), or None."""
     sensors, estimator = spec.sensors, spec.estimator
+    foreign = foreign_key_problem(estimator) if estimator is not None else None
+    if foreign is not None:
+        return foreign
     if sensors is None:
         if estimator is not None and estimator.type != "truth":
             return (

@@ -96,3 +96,24 @@ def ekf_noise_problem(
                 f"give `estimator.{key}` > 0",
             )
     return None
+
+
+EKF_ONLY = (*EKF_NOISES, "accel_motion_noise", "vertical_bias_walk")
+"""the `estimator:` keys only the ekf reads"""
+COMPLEMENTARY_ONLY = ("attitude_gain", "bias_gain", "heading_gain", "altitude_bandwidth")
+"""the `estimator:` keys only the complementary filter reads"""
+
+
+def foreign_key_problem(estimator: EstimatorSpec) -> tuple[tuple[str, ...], str] | None:
+    """A key the file gives that the named estimator does not read (it would change nothing),
+    as (the field's path, what is wrong), or None."""
+    for key in sorted(estimator.model_fields_set):
+        reader = (
+            "ekf" if key in EKF_ONLY else "complementary" if key in COMPLEMENTARY_ONLY else None
+        )
+        if reader is not None and reader != estimator.type:
+            return (
+                ("estimator", key),
+                f"is read only by the {reader} estimator, and this one is {estimator.type!r}",
+            )
+    return None

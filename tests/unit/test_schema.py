@@ -53,6 +53,7 @@ SCHEMA_CANNOT_TELL = {
     "estimator_without_sensors.yaml": "the estimator's type against the sensors given",
     "ekf_needs_imu.yaml": "the estimator's type against the sensors given",
     "ekf_zero_noise.yaml": "a default taken from another block's field",
+    "ekf_key_under_complementary.yaml": "a key against the estimator's type",
     "sensors_with_position_path.yaml": "one block against another",
     "wind_gust_after_end.yaml": "compared with the duration",
 }

@@ -309,6 +309,9 @@ ekf_zero_noise.yaml:
 ekf_negative_noise.yaml:
   field: estimator.gyro_noise
   message: '> 0'
+ekf_key_under_complementary.yaml:
+  field: estimator.heading_noise
+  message: is read only by the ekf estimator
 sensors_with_position_path.yaml:
   field: sensors
   message: not flown under a position path yet
