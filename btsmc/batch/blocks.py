@@ -106,10 +106,19 @@ class _WindNoise:
         windy = np.array([w is not None for w in winds], dtype=np.int64)
         self.cases = WindCases(windy, packed.wind_rows, packed.wind_gusts, filters)
         self.winds = winds
+        turbulent = set(self.turbulent)
+        self.drawn = [w if i in turbulent else None for i, w in enumerate(winds)]
 
-    def next_block(self) -> np.ndarray:
+    def fill(self, i: int, rows: int = BLOCK_STEPS) -> None:
+        """Case i's draws of the next `rows` physics steps into block[i, :rows] (WindField.fill),
+        nothing unless it is turbulent."""
+        w = self.drawn[i]
+        if w is not None:
+            w.fill(self.block[i, :rows])
+
+    def next_block(self, rows: int = BLOCK_STEPS) -> np.ndarray:
         for i in self.turbulent:
-            self.block[i] = self.winds[i].next_block()  # type: ignore[union-attr]
+            self.fill(i, rows)
         return self.block
 
 
@@ -179,6 +188,7 @@ def run_analytic(
     noisy = bool(packed.noise_counts.any())
     sensing = _sensing(packed)
     wind = _WindNoise(packed)
+    sensed, turbulent = sensing.on, bool(wind.turbulent)
     stopped = False
     # each case's compiled stretch runs without the GIL; the cases are handed out one by one,
     # so that no thread waits for another's
@@ -189,9 +199,7 @@ def run_analytic(
                 break
             n1 = min(n0 + BLOCK_STEPS, packed.n_steps)
             draws = noise.next_block() if noisy else noise.block
-            if sensing.on:
-                sensing.next_block()
-            wind_draws = wind.next_block() if wind.turbulent else wind.block
+            wind_draws = wind.block
 
             def stretch(
                 c: int,
@@ -200,6 +208,12 @@ def run_analytic(
                 draws: np.ndarray = draws,
                 wind_draws: np.ndarray = wind_draws,
             ) -> None:
+                # the case's sensor and turbulence draws of this stretch, only the rows it
+                # reads, in its own thread (numpy fills them without the GIL)
+                if sensed:
+                    sensing.fill(c, n1 - n0)
+                if turbulent:
+                    wind.fill(c, n1 - n0)
                 advance(
                     c, n0, n1, timing, plant, rotors, law, record, packed.pushes, draws,
                     wind.cases, wind_draws, outcome, sensing.cases,
@@ -311,10 +325,11 @@ def run_mujoco(
                 progress(k)
             if noisy:
                 draws = noise.next_block()
+            rows = min(BLOCK_STEPS, packed.n_steps - k)  # (the rows the run reads)
             if sensing.on:
-                sensing.next_block()
+                sensing.next_block(rows)
             if wind.turbulent:
-                wind_draws = wind.next_block()
+                wind_draws = wind.next_block(rows)
         now = call(k, k > 0, True)
         if now != alive:
             alive = now

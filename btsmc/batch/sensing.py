@@ -110,11 +110,18 @@ class BlockSensing:
             np.zeros((rows, BLOCK_ROWS if self.on else 1, SENSOR_DRAWS)),
         )
 
-    def next_block(self) -> None:
-        """The next BLOCK_ROWS physics steps' draws of every case."""
-        draws = self.cases.draws
-        for i, rng in enumerate(self.rngs):
-            draws[i] = rng.standard_normal((BLOCK_ROWS, SENSOR_DRAWS))
+    def fill(self, i: int, rows: int = BLOCK_ROWS) -> None:
+        """Case i's draws of the next `rows` (at most BLOCK_ROWS) physics steps, into
+        draws[i, :rows]: the first `rows` rows of the BLOCK_ROWS the per-case loop draws at once
+        (numpy fills an array in order, one standard normal after the other), so that a block
+        the run's end cuts short draws only the rows it reads. numpy lets go of the GIL while it
+        fills: the batch's threads draw their own cases' rows side by side."""
+        self.rngs[i].standard_normal(out=self.cases.draws[i, :rows])
+
+    def next_block(self, rows: int = BLOCK_ROWS) -> None:
+        """The next `rows` (at most BLOCK_ROWS) physics steps' draws of every case (`fill`)."""
+        for i in range(len(self.rngs)):
+            self.fill(i, rows)
 
     def metrics(self, j: int) -> dict:
         """Case j's estimation metrics (empty without sensors)."""

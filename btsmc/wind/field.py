@@ -161,6 +161,13 @@ class WindField:
         """The next BLOCK physics steps' draws, (BLOCK, WIND_DRAWS), row n for step n."""
         return self._rng.standard_normal((self.BLOCK, WIND_DRAWS))
 
+    def fill(self, out: np.ndarray) -> None:
+        """The next len(out) (at most BLOCK) physics steps' draws into `out` (rows, WIND_DRAWS),
+        C-contiguous: the first rows of `next_block`'s (numpy fills an array in order), so that
+        the batch draws only the rows a block the run's end cuts short reads, in the thread that
+        flies the case (numpy lets go of the GIL while it fills)."""
+        self._rng.standard_normal(out=out)
+
     def __call__(self, t: float) -> Vec3:
         """The wind [m/s, world] at t [s]; the turbulence then steps on (one call per step)."""
         w = wind_at(self.row, self.gusts, self.filters, t)
