@@ -73,14 +73,16 @@ def translational_rates(
     x'' = y'' = 0 (eq12_rates says why). The one source of these rows for eq12_rates and the
     analytic plant's variants (btsmc/plants/analytic.py)."""
     m, kfd0, kfd1, kfd2, g = body[0], body[5], body[6], body[7], body[11]
-    cphi = math.cos(phi)
-    cth = math.cos(theta)
     ddx = ddy = 0.0
-    if horizontal:
-        sphi, sth = math.sin(phi), math.sin(theta)
+    if horizontal:  # (each angle's sine beside its cosine: compiled, one sincos call each)
+        sphi, cphi = math.sin(phi), math.cos(phi)
+        sth, cth = math.sin(theta), math.cos(theta)
         cpsi, spsi = math.cos(psi), math.sin(psi)
         ddx = (-kfd0 * (dx - wind[0]) + (cphi * sth * cpsi + sphi * spsi) * u1) / m
         ddy = (-kfd1 * (dy - wind[1]) + (cphi * sth * spsi - sphi * cpsi) * u1) / m
+    else:
+        cphi = math.cos(phi)
+        cth = math.cos(theta)
     ddz = (-kfd2 * (dz - wind[2]) + cphi * cth * u1 + force_z) / m - g
     return ddx, ddy, ddz
 
