@@ -2,12 +2,16 @@
 single run (btsmc/single/, docs/engines.md).
 
 `fly_mujoco` and `fly_analytic` run physics steps [n0, n1) of one case in the order of
-btsmc/loop.py `run`: per step n at t = n dt, the disturbance (btsmc/batch/step.py), the control
-step every control period (btsmc/batch/control.py `controlled`: references, controller, mixer,
-anti-windup, metrics, flight envelope), the rotors' lag, the plant's step and its health check.
-Every log_sub-th control step they write one row of `rows` (the SAMPLE_* columns below): what
-the per-case loop hands its recorders in a `Sample`, less what Python computes from it exactly
-(the reference of t, the mixer's output of u). The laws are the domain modules' own, as in the
+btsmc/loop.py `run`: per step n at t = n dt, the disturbance (btsmc/batch/step.py), the wind
+(btsmc/wind/field.py `wind_at`, `wind_advance`) and the sensors and estimator
+(btsmc/sensing/step.py `sense_step`) when the run has them, the control step every control
+period (btsmc/batch/control.py `controlled`: references or the position loop, the estimate
+through btsmc/batch/sensing.py `seen_channels`, controller, mixer, anti-windup, metrics, flight
+envelope), the rotors' lag, the plant's step (the wind on the drag) and its health check.
+Every log_sub-th control step they write one row of `rows` (the SAMPLE_* columns below, then
+the feature columns EXTRA_* of the features the run flies): what the per-case loop hands its
+recorders in a `Sample`, less what Python computes from it exactly (the reference of t, the
+mixer's output of u). The laws are the domain modules' own, as in the
 batch kernels (btsmc/batch/laws.py); MuJoCo is stepped by calling libmujoco's `mj_step` on the
 run's own MjModel and MjData (`call_mj_step`), so no Python runs between two steps.
 
@@ -30,7 +34,7 @@ from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from btsmc.batch.analytic import GYRO_PAPER
 from btsmc.batch.control import ControlLaw, ControlRecord, controlled
-from btsmc.batch.inputs import Rotors, Timing
+from btsmc.batch.inputs import Rotors, Timing, WindCases
 from btsmc.batch.laws import M_COUNT, healthy
 from btsmc.batch.mujoco_laws import (
     R_DZ,
@@ -46,15 +50,20 @@ from btsmc.batch.mujoco_laws import (
     R_Z,
     read_state,
 )
+from btsmc.batch.sensing import SensingCases, seen_channels
 from btsmc.batch.step import acting, disturbed, pushed
 from btsmc.plants.eq12 import BODY_CONSTANTS, ROTOR_CONSTANTS, eq12_rates, eq12_step
 from btsmc.plants.mujoco_io import write_inputs
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
+from btsmc.sensing.filters import FILTER_COLS
+from btsmc.sensing.measure import MEASUREMENT_COLS
+from btsmc.sensing.step import sense_step
+from btsmc.wind.field import WIND_DRAWS, wind_advance, wind_at
 
 STOP_END, STOP_FAILED, STOP_LOST, STOP_WARNED = 0, 1, 2, 3
 
 STILL_AIR = (0.0, 0.0, 0.0)
-"""the wind [m/s]: the compiled single run flies no `wind:` (btsmc/single/support.py)"""
+"""the wind [m/s] of a run without `wind:`"""
 
 # a sample row: the control step's t [s], then State's fields in order (t, phi, theta, psi
 # [rad], their rates [rad/s], z [m], z' [m/s], position (3) [m], velocity (3) [m/s],
@@ -66,6 +75,21 @@ STATE_COLS = 26
 SAMPLE_U = SAMPLE_STATE + STATE_COLS
 SAMPLE_DIST = SAMPLE_U + 4
 SAMPLE_DIAG = SAMPLE_DIST + 4
+
+# the feature columns, appended after the diagnostics only for a feature the run flies: the
+# kernels take `extra` (EXTRA_SLOTS,) int64, the first column of each block or -1 (off)
+EXTRA_AIR, EXTRA_HELD, EXTRA_SENSED = 0, 1, 2
+EXTRA_SLOTS = 3
+AIR_COLS = 3
+"""the wind the drag sees over the step that follows the sample [m/s, world] (docs/wind.md)"""
+HELD_COLS = 6
+"""the position loop's held output (phi_d, theta_d [rad], their rates [rad/s], accelerations
+[rad/s^2]: btsmc/batch/control.py ControlLaw.pos_held) after the control step"""
+EST_COLS = 8
+"""what the controller saw: (phi, theta, psi, their rates, z, z_rate), State's fields 1..8"""
+SENSED_COLS = EST_COLS + MEASUREMENT_COLS + FILTER_COLS
+"""with sensors: the estimate (EST_COLS), the reading it came from (the latency ring's row,
+MEASUREMENT_COLS: btsmc/sensing/measure.py) and the estimator's state (FILTER_COLS)"""
 
 
 class MujocoRun(NamedTuple):
@@ -162,6 +186,42 @@ def _keep(
 
 
 @njit(cache=True)
+def _keep_extra(
+    row: np.ndarray,
+    extra: np.ndarray,
+    air: tuple,
+    law: ControlLaw,
+    sensing: SensingCases,
+    ring_row: int,
+    sx: tuple,
+    sdx: tuple,
+) -> None:
+    """The feature columns of a row just kept (`extra` says which, btsmc/single/extras.py
+    reads them): the wind `air` [m/s], the position loop's held output, and with sensors the
+    estimate (sx, sdx: what `seen_channels` gave), the ring's row `ring_row` and the filter."""
+    c = extra[EXTRA_AIR]
+    if c >= 0:
+        for i in range(AIR_COLS):
+            row[c + i] = air[i]
+    c = extra[EXTRA_HELD]
+    if c >= 0:
+        for i in range(HELD_COLS):
+            row[c + i] = law.pos_held[0, i]
+    c = extra[EXTRA_SENSED]
+    if c >= 0:
+        for i in range(3):
+            row[c + i] = sx[i]
+            row[c + 3 + i] = sdx[i]
+        row[c + 6], row[c + 7] = sx[3], sdx[3]
+        c += EST_COLS
+        for i in range(MEASUREMENT_COLS):
+            row[c + i] = sensing.ring[0, ring_row, i]
+        c += MEASUREMENT_COLS
+        for i in range(FILTER_COLS):
+            row[c + i] = sensing.filt[0, i]
+
+
+@njit(cache=True)
 def _state_mujoco(row: np.ndarray, mj: MujocoRun) -> None:
     """The State MujocoPlant._read gives, from the read state and the MjData's arrays, into
     the (STATE_COLS,) `row`."""
@@ -207,6 +267,10 @@ def fly_mujoco(
     diag: np.ndarray,
     rows: np.ndarray,
     last: np.ndarray,
+    wind: WindCases,
+    wind_draws: np.ndarray,
+    sensing: SensingCases,
+    extra: np.ndarray,
 ) -> tuple[int, int, int]:
     """Steps [n0, n1) of the run on MuJoCo (the module docstring says what it returns).
 
@@ -214,7 +278,11 @@ def fly_mujoco(
     STOP_WARNED. timing, rotors, law, record: as the batch kernels take them, one case (row 0);
     pushes: (1, pushes, PUSH_COLS); draws: (1, rows, noise pushes) this block's draws, row
     n % rows for step n; diag: the controller's diagnostics (a view of its memory); rows:
-    (samples, cols) out; last: (cols,) out, the row of the control step that lost the vehicle.
+    (samples, cols) out; last: (cols,) out, the row of the control step that lost the vehicle;
+    wind, wind_draws: the run's wind (btsmc/batch/inputs.py WindCases, one case, its filters
+    in place) and this block's turbulence draws, row n % rows for step n; sensing: the run's
+    sensors and estimator (btsmc/batch/sensing.py, one case, in place; their draws row
+    n % rows for step n); extra: (EXTRA_SLOTS,) where the feature columns go (-1: not kept).
     """
     r = mj.read
     lay = mj.layout
@@ -229,6 +297,15 @@ def fly_mujoco(
     dt, sub = timing.dt, timing.sub
     state = np.empty(STATE_COLS)
     kept = 0
+    windy = wind.windy[0] != 0
+    wrow, gusts, wf = wind.rows[0], wind.gusts[0], wind.filters[0]
+    wind_block = wind_draws.shape[1]
+    air = STILL_AIR
+    sensed = sensing.on
+    vb = sensing.v_before[0]
+    sense_block = sensing.draws.shape[1]
+    ring_row = 0
+    featured = extra[EXTRA_AIR] >= 0 or extra[EXTRA_HELD] >= 0 or extra[EXTRA_SENSED] >= 0
     if read_first:
         read_state(mj.qpos, mj.qvel, lay, r)
         if n0 > 0 and not healthy(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]):
@@ -236,22 +313,47 @@ def fly_mujoco(
     for n in range(n0, n1):
         t = n * dt
         dist = pushed(on, push, draws[0, n % block], t)
+        if windy:  # the air's velocity, one value per step (btsmc/loop.py), filters in place
+            filters = (wf[0], wf[1], wf[2], wf[3], wf[4])
+            air = wind_at(wrow, gusts, filters, t)
+            filters = wind_advance(wrow, filters, wind_draws[0, n % wind_block])
+            for j in range(WIND_DRAWS):
+                wf[j] = filters[j]
         pqr = (r[R_P], r[R_Q], r[R_R])
+        if sensed:  # the sensors and estimator, every physics step (btsmc/loop.py)
+            qp = mj.qpos
+            q0 = int(lay[0])
+            velocity = (r[R_VX], r[R_VX + 1], r[R_VX + 2])
+            ring_row = sense_step(
+                n, sensing.plan[0], (qp[q0 + 4], qp[q0 + 5], qp[q0 + 6], qp[q0 + 3]), pqr,
+                velocity, (vb[0], vb[1], vb[2]), (qp[q0], qp[q0 + 1], qp[q0 + 2]), r[R_PSI],
+                sensing.draws[0, n % sense_block], sensing.bias[0], sensing.held[0],
+                sensing.ring[0], sensing.filt[0],
+            )  # fmt: skip
+            vb[0], vb[1], vb[2] = velocity
         if n % sub == 0:
             xs = (r[R_PHI], r[R_PHI + 1], r[R_PSI], r[R_Z])
             dxs = (r[R_PHI + 3], r[R_PHI + 4], r[R_PHI + 5], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
             pos, vel = (r[R_X], r[R_Y], r[R_Z]), (r[R_VX], r[R_VX + 1], r[R_VX + 2])
-            u, ok = controlled(0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel)
+            sx, sdx = xs, dxs
+            if sensed:
+                sx, sdx = seen_channels(sensing, 0, ring_row, xs, dxs)
+            u, ok = controlled(0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_mujoco(state, mj)
+                before = kept
                 kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
+                if featured and kept > before:
+                    _keep_extra(rows[before], extra, air, law, sensing, ring_row, sx, sdx)
+                if featured and not ok:
+                    _keep_extra(last, extra, air, law, sensing, ring_row, sx, sdx)
             if not ok:
                 return n, kept, STOP_LOST
         write_inputs(
             mj.ctrl, mj.qfrc, dof0, spin, acting(k, act, cmd), kfd, kfa,
             (r[R_VX], r[R_VX + 1], r[R_VX + 2]), pqr, (dist[0], dist[1], dist[2]), dist[3],
-            STILL_AIR,
+            air,
         )  # fmt: skip
         call_mj_step(mj.step_fn, mj.model, mj.data)
         if _new_warning(mj):
@@ -296,6 +398,10 @@ def fly_analytic(
     diag: np.ndarray,
     rows: np.ndarray,
     last: np.ndarray,
+    wind: WindCases,
+    wind_draws: np.ndarray,
+    sensing: SensingCases,
+    extra: np.ndarray,
 ) -> tuple[int, int, int]:
     """Steps [n0, n1) of the run on the analytic plant (Eq. 12 with RK4, x and y included);
     the arguments as `fly_mujoco`'s."""
@@ -314,26 +420,55 @@ def fly_analytic(
     kept = 0
     code = STOP_END
     end = n1
+    windy = wind.windy[0] != 0
+    wrow, gusts, wf = wind.rows[0], wind.gusts[0], wind.filters[0]
+    filters = (wf[0], wf[1], wf[2], wf[3], wf[4])
+    wind_block = wind_draws.shape[1]
+    air = STILL_AIR
+    sensed = sensing.on
+    vb = sensing.v_before[0]
+    v_before = (vb[0], vb[1], vb[2])
+    sense_block = sensing.draws.shape[1]
+    ring_row = 0
+    featured = extra[EXTRA_AIR] >= 0 or extra[EXTRA_HELD] >= 0 or extra[EXTRA_SENSED] >= 0
     for n in range(n0, n1):
         t = n * dt
         dist = pushed(on, push, draws[0, n % block], t)
+        if windy:  # the air's velocity, one value per step (btsmc/loop.py)
+            air = wind_at(wrow, gusts, filters, t)
+            filters = wind_advance(wrow, filters, wind_draws[0, n % wind_block])
+        if sensed:  # the sensors and estimator, every physics step (btsmc/loop.py)
+            velocity = (x[3], x[4], x[5])
+            ring_row = sense_step(
+                n, sensing.plan[0], quat_from_euler(x[6], x[7], x[8]),
+                body_from_euler_rates(x[6], x[7], x[9], x[10], x[11]), velocity, v_before,
+                (x[0], x[1], x[2]), x[8], sensing.draws[0, n % sense_block], sensing.bias[0],
+                sensing.held[0], sensing.ring[0], sensing.filt[0],
+            )  # fmt: skip
+            v_before = velocity
         if n % sub == 0:
             xs = (x[6], x[7], x[8], x[2])
             dxs = (x[9], x[10], x[11], x[5])
             pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
             pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
-            u, ok = controlled(0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel)
+            sx, sdx = xs, dxs
+            if sensed:
+                sx, sdx = seen_channels(sensing, 0, ring_row, xs, dxs)
+            u, ok = controlled(0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_analytic(state, tp, x, sp)
+                before = kept
                 kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
+                if featured and kept > before:
+                    _keep_extra(rows[before], extra, air, law, sensing, ring_row, sx, sdx)
+                if featured and not ok:
+                    _keep_extra(last, extra, air, law, sensing, ring_row, sx, sdx)
             if not ok:
                 code, end = STOP_LOST, n
                 break
         w = acting(k, act, cmd)
         torque = (dist[0], dist[1], dist[2])
-        x, sp = eq12_step(
-            eq12_rates, x, dt, w, torque, dist[3], STILL_AIR, body, rotor, GYRO_PAPER, True
-        )
+        x, sp = eq12_step(eq12_rates, x, dt, w, torque, dist[3], air, body, rotor, GYRO_PAPER, True)
         tp += dt
         if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
             code, end = STOP_FAILED, n + 1
@@ -342,4 +477,8 @@ def fly_analytic(
         plant.state[j] = x[j]
     spd[0], spd[1], spd[2], spd[3] = sp
     plant.time[0] = tp
+    if sensed:
+        vb[0], vb[1], vb[2] = v_before
+    for j in range(WIND_DRAWS):
+        wf[j] = filters[j]
     return end, kept, code

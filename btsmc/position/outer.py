@@ -98,6 +98,15 @@ class PositionLoop:
             )
         return _new(Reference, inner_reference(self._held, p, psi))
 
+    def reference_at(
+        self, t: float, held: AttitudeReference
+    ) -> tuple[Reference, tuple[float, float, float]]:
+        """The Reference `__call__` gives at t [s] with `held` the position law's output then,
+        and the path's point [m] (`point`): the compiled engine's log rebuilds the loop's
+        samples with it (btsmc/single/extras.py)."""
+        p = path_at(self._row, self._coeffs, t)
+        return _new(Reference, inner_reference(held, p, self._psi(t))), (p[0], p[1], p[2])
+
 
 def position_loop(scenario: object, vehicle: Vehicle) -> PositionLoop | None:
     """The scenario's position loop around the controller whose nominal vehicle is `vehicle`,

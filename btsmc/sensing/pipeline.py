@@ -176,29 +176,43 @@ class Sensing:
         est = tuple(
             map(float, seen_on_control_step(self.plan, self.filt, seen, state[1:9], self.errors))
         )
-        x, y, z, w = quat_from_euler(est[0], est[1], est[2])
-        px, py = (seen[M_POSITION], seen[M_POSITION + 1]) if self.plan[P_K_POSITION] else (0.0, 0.0)
-        p = seen[M_GYRO] - self.filt[4]
-        q = seen[M_GYRO + 1] - self.filt[5]
-        r = seen[M_GYRO + 2] - self.filt[6]
-        return State(
-            state.t,
-            *est,
-            (float(px), float(py), est[6]),
-            (0.0, 0.0, est[7]),
-            (x, y, z, w),
-            (float(p), float(q), float(r)),
-            state.rotor_speeds,  # the ESCs' measured speeds (docs/sensing.md#what-the-controller-sees)
-        )
+        return estimate_state(self.plan, self.filt, seen, state, est)
 
     def imu_reading(self) -> tuple[float, ...]:
         """The IMU reading the controller's estimate last used: gyro (3), accelerometer (3)."""
-        m = self.seen
-        return tuple(float(v) for v in m[M_GYRO : M_ACCEL + 3])
+        return imu_of(self.seen)
 
     def metrics(self) -> dict[str, dict[str, Any]]:
         """The estimation metrics of the run so far (`estimation_metrics`)."""
         return estimation_metrics(self.truth, self.errors)
+
+
+def estimate_state(plan: Any, filt: Any, seen: Any, state: State, est: tuple[float, ...]) -> State:
+    """The `State` the controller sees on a control step: the estimator's output `est`
+    (phi, theta, psi, their rates, z, z_rate) on the reading `seen` (MEASUREMENT_COLS), with
+    the filter's state `filt` (FILTER_COLS) after it and the sensing plan `plan`, around the
+    true `state` (docs/sensing.md#what-the-controller-sees). The per-case loop and the
+    compiled engine's log (btsmc/single/extras.py) both build it here."""
+    x, y, z, w = quat_from_euler(est[0], est[1], est[2])
+    px, py = (seen[M_POSITION], seen[M_POSITION + 1]) if plan[P_K_POSITION] else (0.0, 0.0)
+    p = seen[M_GYRO] - filt[4]
+    q = seen[M_GYRO + 1] - filt[5]
+    r = seen[M_GYRO + 2] - filt[6]
+    return State(
+        state.t,
+        *est,
+        (float(px), float(py), est[6]),
+        (0.0, 0.0, est[7]),
+        (x, y, z, w),
+        (float(p), float(q), float(r)),
+        state.rotor_speeds,  # the ESCs' measured speeds (docs/sensing.md#what-the-controller-sees)
+    )
+
+
+def imu_of(seen: Any) -> tuple[float, ...]:
+    """The IMU reading in a row of readings `seen` (MEASUREMENT_COLS): gyro (3) [rad/s],
+    accelerometer (3) [m/s^2]."""
+    return tuple(float(v) for v in seen[M_GYRO : M_ACCEL + 3])
 
 
 def estimation_metrics(truth: bool, errors: np.ndarray) -> dict[str, dict[str, Any]]:

@@ -19,7 +19,16 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from btsmc.batch.blocks import BLOCK_STEPS, _law, _Noise, _record, _rotors, _timing
+from btsmc.batch.blocks import (
+    BLOCK_STEPS,
+    _law,
+    _Noise,
+    _record,
+    _rotors,
+    _sensing,
+    _timing,
+    _WindNoise,
+)
 from btsmc.batch.mujoco_laws import LAYOUT_COLS, R_PSI, READ_COLS
 from btsmc.batch.pack import Case, metrics_of, pack
 from btsmc.batch.single import (
@@ -45,6 +54,7 @@ from btsmc.loop import (
     stopped_outcome,
 )
 from btsmc.recorders.base import Recorder, RunSummary
+from btsmc.single.extras import RowExtras
 from btsmc.single.samples import ChunkWriter, SampleFeed, _state
 from btsmc.vehicle import Vehicle
 
@@ -149,7 +159,10 @@ def fly(
     noise = _Noise(packed)
     noisy = bool(packed.noise_counts.any())
     diag, array_diag = _diagnostics(rig, packed)
-    cols = SAMPLE_DIAG + diag.shape[0]
+    extras = RowExtras(rig, SAMPLE_DIAG + diag.shape[0])  # wind, a position path, sensors
+    sensing, wind = _sensing(packed), _WindNoise(packed)
+    drawing = noisy or sensing.on or wind.turbulent
+    cols = SAMPLE_DIAG + diag.shape[0] + extras.cols
     rows = np.zeros((BLOCK_STEPS // packed.sub + 2, cols))
     last = np.zeros(cols)
     started: list[Recorder] = []
@@ -164,12 +177,14 @@ def fly(
         hover = vehicle.hover_speed_rad_s
         plant.reset(scenario.initial_state(), (hover, hover, hover, hover))
         if started:
-            feed = SampleFeed([r.record for r in started], rig.references, rig.mixer, array_diag)
+            feed = SampleFeed(
+                [r.record for r in started], rig.references, rig.mixer, array_diag, extras
+            )
             writer = ChunkWriter(feed)
         on_mujoco = scenario.plant == "mujoco"
         mj = _mujoco_run(rig) if on_mujoco else None
         an = None if on_mujoco else _analytic_run(packed)
-        draws = noise.block
+        draws, wind_draws = noise.block, wind.block
         n_steps = scenario.n_steps
         read_first = True
         drawn = -1  # the noise block drawn last
@@ -181,20 +196,26 @@ def fly(
             chunk1 = min(chunk0 + CHUNK_STEPS, n_steps)
             n = chunk0
             while n < chunk1:
-                if noisy and n // BLOCK_STEPS != drawn:
-                    draws = noise.next_block()
+                if drawing and n // BLOCK_STEPS != drawn:
+                    if noisy:
+                        draws = noise.next_block()
+                    if sensing.on:
+                        sensing.next_block()
+                    if wind.turbulent:
+                        wind_draws = wind.next_block()
                     drawn = n // BLOCK_STEPS
                 n1 = min(chunk1, (n // BLOCK_STEPS + 1) * BLOCK_STEPS)
                 if mj is not None:
                     n, kept, code = fly_mujoco(
                         n, n1, read_first, timing, mj, rotors, law, record, packed.pushes,
-                        draws, diag, rows, last,
+                        draws, diag, rows, last, wind.cases, wind_draws, sensing.cases,
+                        extras.slots,
                     )  # fmt: skip
                     read_first = False
                 else:
                     n, kept, code = fly_analytic(
                         n, n1, timing, an, rotors, law, record, packed.pushes, draws, diag,
-                        rows, last,
+                        rows, last, wind.cases, wind_draws, sensing.cases, extras.slots,
                     )  # fmt: skip
                 steps = n
                 if writer is not None:
@@ -205,7 +226,9 @@ def fly(
                     read_first = True
                 elif code == STOP_LOST:
                     v = last.tolist()
-                    reason = rig.envelope.check(v[0], _state(v), rig.references(v[0]))
+                    outer = extras.reference(v)  # the position loop's, with a path
+                    ref = rig.references(v[0]) if outer is None else outer[0]
+                    reason = rig.envelope.check(v[0], _state(v), ref)
                     raise VehicleLost(reason or f"t={v[0]:.3f} s: left the flight envelope")
                 elif code == STOP_FAILED:
                     raise _Failed
@@ -227,7 +250,7 @@ def fly(
             if writer is not None:
                 writer.close()
         finally:
-            metrics = metrics_of(scenario, acc[0])
+            metrics = metrics_of(scenario, acc[0], packed.outer.acc[0], sensing, 0)
             if status == "failed" and exit_code == 3:
                 again = rerun()
                 status, steps, metrics = again.status, again.steps, again.metrics

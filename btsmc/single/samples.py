@@ -13,13 +13,16 @@ from __future__ import annotations
 import queue
 import threading
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from btsmc.batch.single import SAMPLE_DIAG, SAMPLE_DIST, SAMPLE_STATE, SAMPLE_U
 from btsmc.recorders.base import Sample
 from btsmc.state import Disturbance, State
+
+if TYPE_CHECKING:
+    from btsmc.single.extras import RowExtras
 
 QUEUE_CHUNKS = 4
 """chunks waiting for the writer at most (memory stays flat in the run's length)"""
@@ -32,7 +35,8 @@ class SampleFeed:
 
     references: the rig's ReferenceSet; mixer: its Mixer; array_diagnostics: True when the
     controller's diagnostics are a float64 array (BTSMC: the recorders then get an array view,
-    as from the loop), False for a list of floats."""
+    as from the loop), False for a list of floats; extras: the rows' feature columns (wind,
+    position path, sensors: btsmc/single/extras.py), None when the run flies none."""
 
     def __init__(
         self,
@@ -40,12 +44,15 @@ class SampleFeed:
         references: Callable[[float], Any],
         mixer: Callable[[Any], Any],
         array_diagnostics: bool,
+        extras: RowExtras | None = None,
     ) -> None:
         self.record = list(record)
         self.references = references
         self.mixer = mixer
         self.array_diagnostics = array_diagnostics
         self.sample: Sample | None = None
+        self.extras = extras if extras is not None and extras.on else None
+        self.diag_end = self.extras.first if self.extras is not None else None
 
     def one(self, row: np.ndarray) -> Sample:
         """The Sample of one kernel row (a new one: what the loop hands over at that step)."""
@@ -53,16 +60,21 @@ class SampleFeed:
         t = v[0]
         u = (v[SAMPLE_U], v[SAMPLE_U + 1], v[SAMPLE_U + 2], v[SAMPLE_U + 3])
         d = SAMPLE_DIST
-        diag: Any = row[SAMPLE_DIAG:] if self.array_diagnostics else v[SAMPLE_DIAG:]
-        return Sample(
+        end = self.diag_end
+        diag: Any = row[SAMPLE_DIAG:end] if self.array_diagnostics else v[SAMPLE_DIAG:end]
+        state = _state(v)
+        sample = Sample(
             t,
-            _state(v),
+            state,
             self.references(t),
             u,
             self.mixer(u),
             Disturbance((v[d], v[d + 1], v[d + 2]), v[d + 3]),
             diag,
         )
+        if self.extras is not None:  # wind, a position path, sensors
+            self.extras.fill(sample, v, state)
+        return sample
 
     def feed(self, rows: np.ndarray) -> None:
         """Every row of a chunk, in order, to every recorder."""

@@ -21,6 +21,7 @@ SCENARIO_FIELDS = frozenset(
         "description",
         "disturbances",
         "duration",
+        "estimator",
         "initial_state",
         "limits",
         "log",
@@ -30,16 +31,19 @@ SCENARIO_FIELDS = frozenset(
         "plant",
         "references",
         "seed",
+        "sensors",
         "timestep",
         "version",
+        "wind",
     ]
 )
 """the scenario fields btsmc/batch/single.py's kernels implement: a field added to the format
 (and perhaps to the batch's kernels) flies on the loop until these kernels implement it too"""
 
-ABSENT_ONLY = ("sensors", "estimator", "wind")
+ABSENT_ONLY: tuple[str, ...] = ()
 """scenario fields the single-run kernels fly only when the file leaves them out (the batch's
-kernels fly them; these do not yet): a run that gives one flies on the loop"""
+kernels fly them; these do not yet): a run that gives one flies on the loop. None today:
+sensors, the estimator, wind and a position path are flown (docs/engines.md)"""
 
 
 def compiled_supports(scenario: Scenario) -> str | None:
@@ -65,8 +69,6 @@ def compiled_supports(scenario: Scenario) -> str | None:
     given = [name for name in ABSENT_ONLY if getattr(scenario.spec, name, None) is not None]
     if given:
         return f"the compiled engine does not fly {', '.join(given)} yet (the loop does)"
-    if scenario.position_path is not None:
-        return "the compiled engine does not fly a position path (references.position) yet"
     for signal in scenario.references().signals:
         if signal.row() is None:
             return f"the reference {type(signal).__name__} has no compiled form"
