@@ -113,6 +113,26 @@ class _WindNoise:
         return self.block
 
 
+def next_draws(
+    noise: _Noise,
+    noisy: bool,
+    sensing: BlockSensing,
+    wind: _WindNoise,
+    draws: np.ndarray,
+    wind_draws: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The next block's draws of whatever draws: the disturbances' noise (when `noisy`), the
+    sensors' (in `sensing`, when on) and the turbulence's; returns the noise and the
+    turbulence blocks, `draws` and `wind_draws` as they were where nothing draws."""
+    if noisy:
+        draws = noise.next_block()
+    if sensing.on:
+        sensing.next_block()
+    if wind.turbulent:
+        wind_draws = wind.next_block()
+    return draws, wind_draws
+
+
 def _timing(packed: Packed) -> Timing:
     return Timing(packed.dt, packed.sub)
 
@@ -309,12 +329,7 @@ def run_mujoco(
                 break
             if progress is not None and k:
                 progress(k)
-            if noisy:
-                draws = noise.next_block()
-            if sensing.on:
-                sensing.next_block()
-            if wind.turbulent:
-                wind_draws = wind.next_block()
+            draws, wind_draws = next_draws(noise, noisy, sensing, wind, draws, wind_draws)
         now = call(k, k > 0, True)
         if now != alive:
             alive = now

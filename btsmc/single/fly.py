@@ -28,6 +28,7 @@ from btsmc.batch.blocks import (
     _sensing,
     _timing,
     _WindNoise,
+    next_draws,
 )
 from btsmc.batch.mujoco_laws import LAYOUT_COLS, R_PSI, READ_COLS
 from btsmc.batch.pack import Case, metrics_of, pack
@@ -197,12 +198,7 @@ def fly(
             n = chunk0
             while n < chunk1:
                 if drawing and n // BLOCK_STEPS != drawn:
-                    if noisy:
-                        draws = noise.next_block()
-                    if sensing.on:
-                        sensing.next_block()
-                    if wind.turbulent:
-                        wind_draws = wind.next_block()
+                    draws, wind_draws = next_draws(noise, noisy, sensing, wind, draws, wind_draws)
                     drawn = n // BLOCK_STEPS
                 n1 = min(chunk1, (n // BLOCK_STEPS + 1) * BLOCK_STEPS)
                 if mj is not None:
