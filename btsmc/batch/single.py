@@ -304,6 +304,7 @@ def fly_mujoco(
     sensed = sensing.on
     vb = sensing.v_before[0]
     sense_block = sensing.draws.shape[1]
+    q0 = int(lay[0])
     ring_row = 0
     featured = extra[EXTRA_AIR] >= 0 or extra[EXTRA_HELD] >= 0 or extra[EXTRA_SENSED] >= 0
     if read_first:
@@ -322,7 +323,6 @@ def fly_mujoco(
         pqr = (r[R_P], r[R_Q], r[R_R])
         if sensed:  # the sensors and estimator, every physics step (btsmc/loop.py)
             qp = mj.qpos
-            q0 = int(lay[0])
             velocity = (r[R_VX], r[R_VX + 1], r[R_VX + 2])
             ring_row = sense_step(
                 n, sensing.plan[0], (qp[q0 + 4], qp[q0 + 5], qp[q0 + 6], qp[q0 + 3]), pqr,
