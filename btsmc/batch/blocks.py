@@ -122,6 +122,28 @@ class _WindNoise:
         return self.block
 
 
+def next_draws(
+    noise: _Noise,
+    noisy: bool,
+    sensing: BlockSensing,
+    wind: _WindNoise,
+    draws: np.ndarray,
+    wind_draws: np.ndarray,
+    rows: int = BLOCK_STEPS,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The next block's draws of whatever draws: the disturbances' noise (when `noisy`), the
+    sensors' and the turbulence's of the `rows` physics steps the run reads (in `sensing`,
+    when on); returns the noise and the turbulence blocks, `draws` and `wind_draws` as they
+    were where nothing draws."""
+    if noisy:
+        draws = noise.next_block()
+    if sensing.on:
+        sensing.next_block(rows)
+    if wind.turbulent:
+        wind_draws = wind.next_block(rows)
+    return draws, wind_draws
+
+
 def _timing(packed: Packed) -> Timing:
     return Timing(packed.dt, packed.sub)
 
@@ -323,13 +345,8 @@ def run_mujoco(
                 break
             if progress is not None and k:
                 progress(k)
-            if noisy:
-                draws = noise.next_block()
             rows = min(BLOCK_STEPS, packed.n_steps - k)  # (the rows the run reads)
-            if sensing.on:
-                sensing.next_block(rows)
-            if wind.turbulent:
-                wind_draws = wind.next_block(rows)
+            draws, wind_draws = next_draws(noise, noisy, sensing, wind, draws, wind_draws, rows)
         now = call(k, k > 0, True)
         if now != alive:
             alive = now
