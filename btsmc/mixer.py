@@ -157,6 +157,35 @@ def realised_u(k: MixerConstants, w: Vec4) -> Vec4:
     )
 
 
+_UNSATURATED = (False, False, False, False)
+
+
+def mixer_outputs(
+    k: MixerConstants, u: Vec4
+) -> tuple[Vec4, Vec4, Vec4, tuple[bool, bool, bool, bool], Vec4, bool]:
+    """`mix` and what the rotors make of it (Eq. 11, then Eq. 10; docs/model.md,
+    docs/allocation.md): (the applied w_i^2 [rad^2/s^2], the rotor speeds w_i =
+    sqrt(max(w_i^2, 0)) [rad/s], the realised (u1..u4), per rotor whether the limits changed
+    its w_i^2, the saturation: Eq. 11's w_i^2 minus the applied one [rad^2/s^2] (zeros when
+    the limits did not act), whether the limits acted). `Mixer.__call__` and the compiled
+    engine's log encoder (btsmc/single/encode.py) both call it."""
+    w, r, limited = mix(k, u)
+    realised = realised_u(k, w)
+    w1, w2, w3, w4 = w
+    if limited:
+        lost = (r[0] - w1, r[1] - w2, r[2] - w3, r[3] - w4)
+        saturated = (lost[0] != 0.0, lost[1] != 0.0, lost[2] != 0.0, lost[3] != 0.0)
+    else:
+        lost, saturated = _ZEROS, _UNSATURATED
+    speeds = (
+        math.sqrt(w1) if w1 > 0.0 else 0.0,
+        math.sqrt(w2) if w2 > 0.0 else 0.0,
+        math.sqrt(w3) if w3 > 0.0 else 0.0,
+        math.sqrt(w4) if w4 > 0.0 else 0.0,
+    )
+    return w, speeds, realised, saturated, lost, limited
+
+
 class MixerOutput(NamedTuple):
     """What the mixer hands the plant, and what it had to give up.
 
@@ -232,8 +261,6 @@ class Mixer:
             1.0 if allocation == "priority" else 0.0,
             float(s[0]),
         )
-        self._unsaturated = (False, False, False, False)
-        self._nothing_lost = _ZEROS
 
     def constants(self) -> MixerConstants:
         """The mixer's constants as one row in the MX_* layout (MIX_COLS floats), the first
@@ -251,13 +278,8 @@ class Mixer:
     def __call__(self, u: Vec4) -> MixerOutput:
         """Map a command to rotor speeds, within the rotors' limits when they are on (`mix`),
         with what the rotors realise (Eq. 10) and what each axis gave up."""
-        k = self._k
-        w, r, limited = mix(k, u)
-        realised = realised_u(k, w)
-        w1, w2, w3, w4 = w
+        w, speeds, realised, saturated, lost, limited = mixer_outputs(self._k, u)
         if limited:
-            lost = (r[0] - w1, r[1] - w2, r[2] - w3, r[3] - w4)
-            saturated = (lost[0] != 0.0, lost[1] != 0.0, lost[2] != 0.0, lost[3] != 0.0)
             given = (
                 given_up(u[0], realised[0]),
                 given_up(u[1], realised[1]),
@@ -265,26 +287,9 @@ class Mixer:
                 given_up(u[3], realised[3]),
             )
         else:
-            saturated = self._unsaturated
-            lost = given = self._nothing_lost
-        sqrt = math.sqrt
+            given = _ZEROS
         # tuple.__new__ builds the NamedTuple without its Python-level __new__ (every step)
-        return _new(
-            MixerOutput,
-            (
-                w,
-                (
-                    sqrt(w1) if w1 > 0.0 else 0.0,
-                    sqrt(w2) if w2 > 0.0 else 0.0,
-                    sqrt(w3) if w3 > 0.0 else 0.0,
-                    sqrt(w4) if w4 > 0.0 else 0.0,
-                ),
-                realised,
-                saturated,
-                lost,
-                given,
-            ),
-        )
+        return _new(MixerOutput, (w, speeds, realised, saturated, lost, given))
 
 
 class MixerSpec(BaseModel):

@@ -36,6 +36,7 @@ KERNEL_MODULES = (
     "btsmc.batch.sensing",
     "btsmc.wind.field",
     "btsmc.batch.single",
+    "btsmc.single.encode",
 )
 """the modules whose compiled functions the batch engine calls"""
 

@@ -11,7 +11,8 @@ batch's numbers equal the per-case loop's bit for bit because they are the same 
   btsmc/controllers/pid.py       pid_law, pid_unwind (conditional integration)
   btsmc/controllers/smc.py       nominal_drift, smc_law (with BTSMC's switching function)
   btsmc/mixer.py                 mix (Eq. 11, the clip and the priority allocation), prioritise,
-                                 realised_u (Eq. 10), given_up, channel_given_up
+                                 realised_u (Eq. 10), given_up, channel_given_up,
+                                 mixer_outputs (what the log's tracking message records)
   btsmc/health.py                healthy (the runaway bounds)
   btsmc/envelope.py              inside (the flight envelope)
   btsmc/metrics.py               accumulate (RunMetrics.add)
@@ -39,7 +40,15 @@ from btsmc.metrics import (
     STEP_COLS,
     accumulate,
 )
-from btsmc.mixer import MIX_COLS, channel_given_up, given_up, mix, prioritise, realised_u
+from btsmc.mixer import (
+    MIX_COLS,
+    channel_given_up,
+    given_up,
+    mix,
+    mixer_outputs,
+    prioritise,
+    realised_u,
+)
 from btsmc.signals import (
     PUSH_COLS,
     REF_COLS,
@@ -71,6 +80,7 @@ LAWS = (
     prioritise,
     mix,
     realised_u,
+    mixer_outputs,
     healthy_state,
     inside,
     accumulate,

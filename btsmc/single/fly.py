@@ -164,8 +164,11 @@ def fly(
         hover = vehicle.hover_speed_rad_s
         plant.reset(scenario.initial_state(), (hover, hover, hover, hover))
         if started:
+            from btsmc.single.bulk import bulk_feed  # the SDK's writer: loaded when logging
+
             feed = SampleFeed([r.record for r in started], rig.references, rig.mixer, array_diag)
-            writer = ChunkWriter(feed)
+            bulk = bulk_feed(started, info, law.refs[0], law.mix[0], feed)  # or the Sample path
+            writer = ChunkWriter(bulk or feed)
         on_mujoco = scenario.plant == "mujoco"
         mj = _mujoco_run(rig) if on_mujoco else None
         an = None if on_mujoco else _analytic_run(packed)

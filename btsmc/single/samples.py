@@ -13,7 +13,7 @@ from __future__ import annotations
 import queue
 import threading
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -94,11 +94,18 @@ def _state(v: list[float]) -> State:
     )
 
 
-class ChunkWriter:
-    """`SampleFeed.feed` on a thread of its own: `put(rows)` hands over a chunk (a copy is
-    taken), `close()` waits for every chunk to be written and raises what the writer raised."""
+class Feed(Protocol):
+    """What writes a chunk of kernel rows to the recorders: `SampleFeed`, or the bulk encoder's
+    `BulkFeed` (btsmc/single/encode.py)."""
 
-    def __init__(self, feed: SampleFeed) -> None:
+    def feed(self, rows: np.ndarray) -> None: ...
+
+
+class ChunkWriter:
+    """`feed.feed` on a thread of its own: `put(rows)` hands over a chunk (a copy is taken),
+    `close()` waits for every chunk to be written and raises what the writer raised."""
+
+    def __init__(self, feed: Feed) -> None:
         self.feed = feed
         self._queue: queue.Queue[np.ndarray | None] = queue.Queue(QUEUE_CHUNKS)
         self._error: BaseException | None = None

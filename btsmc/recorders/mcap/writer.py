@@ -22,9 +22,10 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
@@ -207,6 +208,21 @@ class McapLog:
         self.close()
 
 
+class RawChannels(NamedTuple):
+    """A started recorder's per-sample calls, for a writer that encodes the numeric messages
+    itself (the compiled engine's bulk encoder, btsmc/single/encode.py): the raw log calls of
+    /quad/tracking and /quad/diagnostics (None: no diagnostics), `(bytes, log time [ns])`;
+    the 3-D topics' `publish_3d(sample, seq, ns)` every `every_3d`-th sample; and
+    `flush_if_due()` every `check_every`-th."""
+
+    log_tracking: Callable[[bytes, int], Any]
+    log_diag: Callable[[bytes, int], Any] | None
+    publish_3d: Callable[[Sample, int, int], None]
+    every_3d: int
+    check_every: int
+    flush_if_due: Callable[[], None]
+
+
 class McapRecorder:
     """The Recorder (btsmc/recorders/base.py) that logs one run to MCAP.
 
@@ -236,6 +252,9 @@ class McapRecorder:
         self.prefix = topic_prefix
         self.frame_prefix = topic_prefix[1:] + "/" if topic_prefix else ""
         self.samples = 0
+        self.raw: RawChannels | None = None
+        """set by `start` when `record` writes only what they do (not live; no sensors, wind
+        or position path): the per-sample calls a bulk writer may use instead of `record`"""
         self._channels: list[Any] = []
         self._closed = False
 
@@ -291,6 +310,13 @@ class McapRecorder:
         )
         self._channels += scene.channels
         self._wall_zero: float | None = None
+        # look at the clock every 64 samples, or every 10 ms of simulated time if sooner
+        check_every = max(1, min(_FLUSH_CHECK_SAMPLES, int(0.01 / period)))
+        if not (log.live or info.sensing or info.position_path or info.wind):
+            # `record` writes tracking, diagnostics and the 3-D topics only: so may a bulk writer
+            self.raw = RawChannels(
+                log_tracking, log_diag, scene.publish, scene.every_3d, check_every, log.flush_if_due
+            )
         self.record = sample_writer(  # type: ignore[method-assign]
             self,
             log_tracking,
@@ -299,8 +325,7 @@ class McapRecorder:
             info.controller,
             scene.publish,
             scene.every_3d,
-            # look at the clock every 64 samples, or every 10 ms of simulated time if sooner
-            max(1, min(_FLUSH_CHECK_SAMPLES, int(0.01 / period))),
+            check_every,
             log.flush_if_due,
             self._pace if log.live else None,
             write_sensing,
