@@ -26,12 +26,11 @@ from typing import Any
 import numpy as np
 
 from btsmc.batch.single import SAMPLE_DIAG, SAMPLE_T
-from btsmc.recorders.base import Recorder, RunInfo
+from btsmc.recorders.base import Recorder, RunInfo, Sample
 from btsmc.recorders.mcap.ros1 import HEADER_FORMAT, Ros1Message
 from btsmc.recorders.mcap.topics import NS_PER_S, TRACKING, diagnostics_message
 from btsmc.recorders.mcap.writer import McapRecorder, RawChannels
 from btsmc.single.encode import TRACKING_LAYOUT, TRACKING_VALUES, tracking_values
-from btsmc.single.samples import SampleFeed
 
 if len(TRACKING.field_paths) != TRACKING_VALUES or any(
     TRACKING.field_paths[i] != name for i, name in TRACKING_LAYOUT.items()
@@ -86,7 +85,7 @@ class BulkFeed:
         mx: np.ndarray,
         diag_message: Ros1Message,
         diag_order: Sequence[int],
-        sample_of: Callable[[np.ndarray], Any],
+        sample_of: Callable[[np.ndarray], Sample],
     ) -> None:
         self.recorders = list(recorders)
         self.refs = np.ascontiguousarray(refs)
@@ -123,7 +122,7 @@ def _write(
     tracks: list[bytes],
     diags: list[bytes] | None,
     times: list[int],
-    sample_of: Callable[[np.ndarray], Any],
+    sample_of: Callable[[np.ndarray], Sample],
 ) -> None:
     """One recorder's messages of a chunk: the runs of plain samples by the SDK's log calls
     alone, the samples with a 3-D tick or a flush check (`sample_writer`'s) after their own."""
@@ -157,15 +156,16 @@ def bulk_feed(
     info: RunInfo,
     refs: np.ndarray,
     mx: np.ndarray,
-    samples: SampleFeed,
+    sample_of: Callable[[np.ndarray], Sample],
 ) -> BulkFeed | None:
     """The bulk path for a run's started `recorders`, or None when the Sample path writes the
     log: the one test of the two (the module docstring says when).
 
     info: the run's RunInfo; refs, mx: its packed reference rows and mixer constants;
-    samples: the run's SampleFeed (its `one` gives the 3-D topics their Sample)."""
+    sample_of: a kernel row's Sample, for the 3-D topics (btsmc/single/samples.py
+    `SampleFeed.one`)."""
     raws = [(r, r.raw) for r in recorders if isinstance(r, McapRecorder) and r.raw is not None]
     if not raws or len(raws) != len(recorders):
         return None
     message, order = diagnostics_message(info.controller, info.diagnostic_names)
-    return BulkFeed(raws, refs, mx, message, order, samples.one)  # type: ignore[arg-type]
+    return BulkFeed(raws, refs, mx, message, order, sample_of)  # type: ignore[arg-type]

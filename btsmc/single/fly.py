@@ -167,7 +167,7 @@ def fly(
             from btsmc.single.bulk import bulk_feed  # the SDK's writer: loaded when logging
 
             feed = SampleFeed([r.record for r in started], rig.references, rig.mixer, array_diag)
-            bulk = bulk_feed(started, info, law.refs[0], law.mix[0], feed)  # or the Sample path
+            bulk = bulk_feed(started, info, law.refs[0], law.mix[0], feed.one)  # or the Sample path
             writer = ChunkWriter(bulk or feed)
         on_mujoco = scenario.plant == "mujoco"
         mj = _mujoco_run(rig) if on_mujoco else None

@@ -124,7 +124,14 @@ def _engine_of(path: Path) -> str:
 
 @pytest.mark.parametrize(
     ("plant", "controller", "actuation"),
-    [("mujoco", "btsmc", "rotors"), ("analytic", "pid", "ideal"), ("mujoco", "smc", "ideal")],
+    [
+        ("mujoco", "btsmc", "rotors"),
+        ("analytic", "pid", "ideal"),
+        ("mujoco", "smc", "ideal"),
+        ("analytic", "btsmc", "rotors"),
+        ("analytic", "smc", "rotors"),
+        ("mujoco", "pid", "rotors"),
+    ],
 )
 def test_the_log_holds_the_loops_messages(
     tmp_path: Path, plant: str, controller: str, actuation: str
