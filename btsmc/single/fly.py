@@ -178,10 +178,17 @@ def fly(
         hover = vehicle.hover_speed_rad_s
         plant.reset(scenario.initial_state(), (hover, hover, hover, hover))
         if started:
+            from btsmc.single.bulk import bulk_feed  # the SDK's writer: loaded when logging
+
             feed = SampleFeed(
                 [r.record for r in started], rig.references, rig.mixer, array_diag, extras
             )
-            writer = ChunkWriter(feed)
+            # the bulk path for a run without wind, a position path or sensors (whose topics
+            # the Sample path writes), else the Sample path
+            bulk = None
+            if feed.extras is None:
+                bulk = bulk_feed(started, info, law.refs[0], law.mix[0], feed.one)
+            writer = ChunkWriter(bulk or feed)
         on_mujoco = scenario.plant == "mujoco"
         mj = _mujoco_run(rig) if on_mujoco else None
         an = None if on_mujoco else _analytic_run(packed)
