@@ -1,4 +1,5 @@
-"""The analytic plant over a batch: Eq. 12 with RK4, the whole closed loop of a case compiled
+"""The analytic plant over a batch: Eq. 12 with RK4 (or the block's `integrator:`,
+timing.integrator), the whole closed loop of a case compiled
 into one function (`advance`), no Python per step.
 
 `advance` runs physics steps [n0, n1) of one case, without the GIL (btsmc/batch/blocks.py runs
@@ -157,8 +158,9 @@ def advance(
         w = acting(k, act, cmd)
         torque = (dist[0], dist[1], dist[2])
         x, sp = eq12_step(
-            eq12_rates, x, dt, w, torque, dist[3], air, body, rotor, GYRO_PAPER, horizontal
-        )
+            eq12_rates, x, dt, w, torque, dist[3], air, body, rotor, GYRO_PAPER, horizontal,
+            timing.integrator,
+        )  # fmt: skip
         steps[c] = n + 1
         if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
             status[c] = STATUS_FAILED

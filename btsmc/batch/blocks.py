@@ -31,6 +31,7 @@ from btsmc.batch.inputs import (
 )
 from btsmc.batch.pack import Packed
 from btsmc.batch.sensing import BlockSensing
+from btsmc.plants.integrators import set_mujoco_integrator
 from btsmc.rotations import body_from_euler_rates, quat_from_euler
 from btsmc.sensing.pipeline import BLOCK_ROWS as SENSOR_BLOCK_ROWS
 from btsmc.signals import DisturbanceSet
@@ -114,7 +115,7 @@ class _WindNoise:
 
 
 def _timing(packed: Packed) -> Timing:
-    return Timing(packed.dt, packed.sub)
+    return Timing(packed.dt, packed.sub, packed.integrator)
 
 
 def _law(packed: Packed) -> ControlLaw:
@@ -165,7 +166,8 @@ def run_analytic(
     should_stop: Callable[[], bool] | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> BlockRun:
-    """Fly every case of `packed` on the analytic plant (Eq. 12, RK4) to its end."""
+    """Fly every case of `packed` on the analytic plant (Eq. 12, RK4 or the cases'
+    `integrator:`) to its end."""
     n = packed.size
     state = np.zeros((n, 12))
     ini = packed.initial
@@ -242,6 +244,7 @@ def run_mujoco(
     for case, is_ideal in zip(packed.cases, ideal, strict=True):
         m = copy.copy(case.model)
         m.opt.timestep = packed.dt
+        set_mujoco_integrator(m, case.scenario.spec.integrator)
         if is_ideal:
             for name in ROTOR_ACTUATORS:
                 m.actuator_ctrllimited[m.actuator(name).id] = 0

@@ -22,7 +22,7 @@ def _names(text: str) -> frozenset[str]:
 
 SCENARIO_FIELDS = _names(
     "actuation control_period controller description disturbances duration initial_state limits "
-    "log mixer model name plant references seed timestep version sensors estimator wind"
+    "log mixer model name plant references seed timestep version sensors estimator wind integrator"
 )
 VEHICLE_FIELDS = _names(
     "mass_kg inertia_kgm2 arm_length_m thrust_coeff yaw_drag_coeff yaw_signs rotor_inertia_kgm2 "

@@ -15,12 +15,15 @@ STATUS_RUNNING, STATUS_FAILED, STATUS_LOST = 0, 1, 2
 
 
 class Timing(NamedTuple):
-    """The block's clock: dt, the physics step [s]; sub, physics steps per control step. What
-    the control step takes (the controller, its rows, the metrics and the kept samples) is
-    btsmc/batch/control.py's ControlLaw and ControlRecord."""
+    """The block's clock: dt, the physics step [s]; sub, physics steps per control step;
+    integrator, the analytic plant's time-stepping scheme (btsmc/plants/eq12.py INTEGRATOR_*;
+    MuJoCo's is its models' opt.integrator). What the control step takes (the controller, its
+    rows, the metrics and the kept samples) is btsmc/batch/control.py's ControlLaw and
+    ControlRecord."""
 
     dt: float
     sub: int
+    integrator: int
 
 
 class Rotors(NamedTuple):

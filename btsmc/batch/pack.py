@@ -25,7 +25,8 @@ from btsmc.dynamics import ModelCoefficients
 from btsmc.envelope import Envelope
 from btsmc.metrics import RunMetrics, new_accumulator, step_plan
 from btsmc.mixer import Mixer
-from btsmc.plants.eq12 import body_constants, rotor_constants
+from btsmc.plants.eq12 import INTEGRATOR_RK4, body_constants, rotor_constants
+from btsmc.plants.integrators import analytic_code
 from btsmc.position.law import GAIN_COLS, MEMORY_COLS, VEHICLE_COLS
 from btsmc.position.metrics import new_position_accumulator, position_result
 from btsmc.position.outer import position_loop, vehicle_row
@@ -58,7 +59,8 @@ def flown_params(scenario: Scenario) -> ControllerParams:
 
 def group_key(scenario: Scenario) -> tuple[Any, ...]:
     """Cases with the same key step together: plant, controller, time step, duration, control
-    and log periods, and (BTSMC) the network size, which sets the arrays' shapes."""
+    and log periods, (BTSMC) the network size, which sets the arrays' shapes, and the
+    integrator (`integrator:`, one per block)."""
     nodes = getattr(flown_params(scenario), "rbf_nodes", 0)
     return (
         scenario.plant,
@@ -70,6 +72,7 @@ def group_key(scenario: Scenario) -> tuple[Any, ...]:
         scenario.log_substeps,
         nodes,
         sensing_key(scenario),
+        scenario.spec.integrator,
     )
 
 
@@ -117,6 +120,8 @@ class Packed:
     """(cases, WIND_COLS) the winds' rows (btsmc/wind/field.py), zeros without wind"""
     wind_gusts: np.ndarray
     """(cases, gusts, GUST_COLS) their gusts, padded with rows of duration 0"""
+    integrator: int = INTEGRATOR_RK4
+    """the analytic plant's scheme, one per block (group_key): btsmc/plants/eq12.py INTEGRATOR_*"""
 
     @property
     def size(self) -> int:
@@ -278,6 +283,7 @@ def pack(cases: Sequence[Case]) -> Packed:
         winds=winds,
         wind_rows=wind_rows,
         wind_gusts=wind_gusts,
+        integrator=analytic_code(first.spec.integrator) if first.plant == "analytic" else 0,
     )
 
 

@@ -332,8 +332,9 @@ def fly_analytic(
         w = acting(k, act, cmd)
         torque = (dist[0], dist[1], dist[2])
         x, sp = eq12_step(
-            eq12_rates, x, dt, w, torque, dist[3], STILL_AIR, body, rotor, GYRO_PAPER, True
-        )
+            eq12_rates, x, dt, w, torque, dist[3], STILL_AIR, body, rotor, GYRO_PAPER, True,
+            timing.integrator,
+        )  # fmt: skip
         tp += dt
         if not healthy(x[6], x[7], x[8], x[9], x[10], x[11], x[2], x[5]):
             code, end = STOP_FAILED, n + 1

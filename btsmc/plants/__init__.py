@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 from btsmc.plants.analytic import AnalyticPlant
 from btsmc.plants.base import InitialState, Plant
+from btsmc.plants.integrators import checked
 from btsmc.registry import PLANTS
 
 if TYPE_CHECKING:
@@ -41,7 +42,7 @@ def analytic_plant(
     model: Any, model_path: Path, timestep_s: float, actuation: str, **options: Any
 ) -> Plant:
     """The paper's Eq. 12-13 with RK4 for the vehicle in the MJCF (options: AnalyticPlant's,
-    e.g. gyro_sign, friction, euler_as_body_rates). The limits are the mixer's business; under
+    e.g. gyro_sign, friction, euler_as_body_rates, integrator). The limits are the mixer's business; under
     `rotors` the rotors' speed lags as in the MuJoCo plant (docs/allocation.md)."""
     from btsmc.vehicle import vehicle_from_model
 
@@ -57,7 +58,14 @@ def make_plant(
 
     `model`: an already compiled MjModel to fly instead of the scenario's model file (a sweep's
     edited vehicle); the plant takes it over (the MuJoCo plant sets its time step).
+    The scenario's `integrator:`, when it gives one, goes to the plant as its `integrator`
+    option (btsmc/plants/integrators.py; InputError when that plant has no such scheme).
     """
+    integrator = scenario.spec.integrator
+    if integrator is not None and "integrator" not in options:
+        where = str(scenario.path or scenario.name)
+        checked(name or scenario.plant, integrator, where)
+        options["integrator"] = integrator
     return plant_from_model(
         name or scenario.plant,
         scenario.model_path,

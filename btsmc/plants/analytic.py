@@ -1,4 +1,5 @@
-"""The paper's analytic model as a plant: Eq. 12 (docs/model.md#full-model-eq-12) with RK4.
+"""The paper's analytic model as a plant: Eq. 12 (docs/model.md#full-model-eq-12) with RK4
+(or the scenario's `integrator:`, docs/model.md#integrators).
 
 State: x, y, z [m], their rates [m/s], phi, theta, psi [rad] and their rates [rad/s]. The Euler
 rates stand in for the body rates (the paper drops Eq. 3 in Eq. 12), rotational friction is the
@@ -19,6 +20,7 @@ from __future__ import annotations
 from btsmc.health import overflow_fault
 from btsmc.plants.base import InitialState
 from btsmc.plants.eq12 import (
+    INTEGRATOR_SEMI_IMPLICIT_EULER,
     State12,
     Vec3,
     body_constants,
@@ -28,6 +30,7 @@ from btsmc.plants.eq12 import (
     rotor_drive,
     translational_rates,
 )
+from btsmc.plants.integrators import analytic_code
 from btsmc.plants.rotors import lagged
 from btsmc.rotations import body_from_euler_rates, euler_rates_from_body, quat_from_euler
 from btsmc.state import Disturbance, State, Vec4
@@ -37,7 +40,7 @@ _GYRO_SIGNS = {"paper": 1.0, "physical": -1.0, "none": 0.0}
 
 
 class AnalyticPlant:
-    """Eq. 12 with RK4 at a fixed step, inputs held over the step (ZOH,
+    """Eq. 12 with RK4 (or `integrator`) at a fixed step, inputs held over the step (ZOH,
     docs/model.md#time-stepping)."""
 
     name = "analytic"
@@ -51,6 +54,7 @@ class AnalyticPlant:
         friction: str = "paper",
         euler_as_body_rates: bool = True,
         motor_lag: bool = False,
+        integrator: str = "rk4",
     ) -> None:
         """Keyword options isolate the model's departures from rigid-body physics one at a time
         (docs/analytic-vs-mujoco.md); every default is the paper's Eq. 12.
@@ -64,6 +68,10 @@ class AnalyticPlant:
             the inverse of Eq. 3 for the angles (docs/model.md).
         motor_lag: False (the paper, and `ideal` actuation): w_i^2 act at once; True: each
             follows its command with the vehicle's motor_time_constant_s (0: at once).
+        integrator: the time step's scheme: 'rk4' (the paper's model as always), 'euler'
+            (explicit) or 'semi_implicit_euler' (btsmc/plants/integrators.py,
+            docs/model.md#integrators); semi-implicit Euler needs Eq. 12's angle rows
+            (euler_as_body_rates True).
         """
         if gyro_sign not in _GYRO_SIGNS:
             raise ValueError(f"gyro_sign must be one of {sorted(_GYRO_SIGNS)}, not {gyro_sign!r}")
@@ -72,6 +80,9 @@ class AnalyticPlant:
         self._gyro_sign = _GYRO_SIGNS[gyro_sign]
         self._signed_friction = friction == "signed"
         self.euler_as_body_rates = euler_as_body_rates
+        self._integrator = analytic_code(integrator)
+        if self._integrator == INTEGRATOR_SEMI_IMPLICIT_EULER and not euler_as_body_rates:
+            raise ValueError("semi_implicit_euler needs euler_as_body_rates=True (Eq. 12's rows)")
         self._rates = eq12_rates  # Eq. 12 (btsmc/plants/eq12.py), or the options' variant
         if self._signed_friction or not euler_as_body_rates:
             self._rates = self._variant_rates  # type: ignore[assignment]
@@ -155,7 +166,7 @@ class AnalyticPlant:
         try:  # a stage that overflows (cos(inf) raises) ends the run: btsmc/health.py
             self._x, self._speeds = eq12_step(
                 self._rates, self._x, h, acting, torque, force_z, disturbance.wind, self._body,
-                self._rotor, self._gyro_sign, True,
+                self._rotor, self._gyro_sign, True, self._integrator,
             )  # fmt: skip
         except (ValueError, OverflowError) as exc:
             raise self._overflow(acting, disturbance, exc) from None

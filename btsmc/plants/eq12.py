@@ -1,4 +1,5 @@
-"""Eq. 12 (docs/model.md#full-model-eq-12) and its classic RK4 step, as plain functions over
+"""Eq. 12 (docs/model.md#full-model-eq-12) and its time steps (classic RK4, the default;
+explicit and semi-implicit Euler: docs/model.md#integrators), as plain functions over
 floats and tuples: the one source of the analytic plant's physics.
 
 btsmc/plants/analytic.py's AnalyticPlant calls them as they are; the batch's compiled kernel
@@ -34,6 +35,10 @@ BODY_CONSTANTS = 12
 """the length of `body_constants`' tuple"""
 ROTOR_CONSTANTS = 7
 """the length of `rotor_constants`' tuple"""
+
+INTEGRATOR_RK4, INTEGRATOR_EULER, INTEGRATOR_SEMI_IMPLICIT_EULER = 0, 1, 2
+"""the analytic plant's time-stepping schemes (`integrate`; btsmc/plants/integrators.py names
+them for the scenario's `integrator:`, docs/model.md#integrators)"""
 
 
 def body_constants(v: Vehicle) -> tuple[float, ...]:
@@ -248,6 +253,112 @@ def rk4(
 
 
 @register_jitable
+def euler(
+    rates: Rates,
+    x: State12,
+    h: float,
+    u1: float,
+    tau: Vec3,
+    xi: float,
+    torque: Vec3,
+    force_z: float,
+    wind: Vec3,
+    body: tuple[float, ...],
+    horizontal: bool,
+) -> State12:
+    """One explicit (forward) Euler step of h [s] of `rates` from x, the inputs held over the
+    step: x + h f(x) for all 12 states, one evaluation, first order (crazyflow's `euler`;
+    docs/model.md#integrators). The arguments as `rk4`'s."""
+    x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
+    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = rates(
+        x, u1, tau, xi, torque, force_z, wind, body, horizontal
+    )
+    return (
+        x0 + h * a0,
+        x1 + h * a1,
+        x2 + h * a2,
+        x3 + h * a3,
+        x4 + h * a4,
+        x5 + h * a5,
+        x6 + h * a6,
+        x7 + h * a7,
+        x8 + h * a8,
+        x9 + h * a9,
+        x10 + h * a10,
+        x11 + h * a11,
+    )
+
+
+@register_jitable
+def semi_implicit_euler(
+    rates: Rates,
+    x: State12,
+    h: float,
+    u1: float,
+    tau: Vec3,
+    xi: float,
+    torque: Vec3,
+    force_z: float,
+    wind: Vec3,
+    body: tuple[float, ...],
+    horizontal: bool,
+) -> State12:
+    """One semi-implicit (symplectic) Euler step of h [s] of Eq. 12's `rates` from x: the rates
+    (slots 3-5, 9-11) first, v + h f_v(x), then the positions and angles (slots 0-2, 6-8) with
+    the new rates, p + h v_new. One evaluation, first order (crazyflow's `symplectic_euler`,
+    MuJoCo's `Euler`; docs/model.md#integrators). Eq. 12's kinematic rows are p' = v and
+    (phi, theta, psi)' = slots 9-11, which this uses: it is not for rates whose angle rows
+    differ (AnalyticPlant's body-rate variant refuses it)."""
+    x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
+    _, _, _, a3, a4, a5, _, _, _, a9, a10, a11 = rates(
+        x, u1, tau, xi, torque, force_z, wind, body, horizontal
+    )
+    v3, v4, v5 = x3 + h * a3, x4 + h * a4, x5 + h * a5
+    v9, v10, v11 = x9 + h * a9, x10 + h * a10, x11 + h * a11
+    return (
+        x0 + h * v3,
+        x1 + h * v4,
+        x2 + h * v5,
+        v3,
+        v4,
+        v5,
+        x6 + h * v9,
+        x7 + h * v10,
+        x8 + h * v11,
+        v9,
+        v10,
+        v11,
+    )
+
+
+@register_jitable
+def integrate(
+    integrator: int,
+    rates: Rates,
+    x: State12,
+    h: float,
+    u1: float,
+    tau: Vec3,
+    xi: float,
+    torque: Vec3,
+    force_z: float,
+    wind: Vec3,
+    body: tuple[float, ...],
+    horizontal: bool,
+) -> State12:
+    """One step of h [s] of `rates` from x by the scheme `integrator` (INTEGRATOR_RK4,
+    INTEGRATOR_EULER or INTEGRATOR_SEMI_IMPLICIT_EULER; docs/model.md#integrators); the other
+    arguments as `rk4`'s."""
+    if integrator == INTEGRATOR_EULER:
+        return euler(rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal)
+    if integrator == INTEGRATOR_SEMI_IMPLICIT_EULER:
+        return semi_implicit_euler(
+            rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal
+        )
+    return rk4(rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal)
+
+
+@register_jitable
 def eq12_step(
     rates: Rates,
     x: State12,
@@ -260,8 +371,14 @@ def eq12_step(
     rotor: tuple[float, ...],
     gyro: float,
     horizontal: bool,
+    integrator: int,
 ) -> tuple[State12, Vec4]:
     """One physics step of h [s] of the analytic plant: the acting w_i^2 [rad^2/s^2] through
-    `rotor_drive`, then `rk4` of `rates` (wind, horizontal: see eq12_rates). Returns (the new 12-state, the rotor speeds [rad/s])."""
+    `rotor_drive`, then one step of `rates` by the scheme `integrator` (`integrate`;
+    INTEGRATOR_RK4 is the default plant's; wind, horizontal: see eq12_rates). Returns (the new
+    12-state, the rotor speeds [rad/s])."""
     u1, tau, xi, speeds = rotor_drive(acting[0], acting[1], acting[2], acting[3], rotor, gyro)
-    return rk4(rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal), speeds
+    x_next = integrate(
+        integrator, rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal
+    )
+    return x_next, speeds

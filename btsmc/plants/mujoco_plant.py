@@ -19,6 +19,7 @@ import mujoco
 
 from btsmc.health import WarningWatch
 from btsmc.plants.base import InitialState
+from btsmc.plants.integrators import set_mujoco_integrator
 from btsmc.plants.mujoco_io import write_inputs
 from btsmc.plants.rotors import lagged
 from btsmc.rotations import body_from_euler_rates, euler_state, quat_from_euler
@@ -44,6 +45,8 @@ class MujocoPlant:
         spin_rotors: keyword only; False holds the rotor bodies at rest relative to the frame
             (the spin servos' gain is zeroed, so they only brake), which removes the gyroscopic
             and spin-up torques while keeping the inertia (docs/analytic-vs-mujoco.md).
+        integrator: keyword only; the scenario's `integrator:` mapped onto model.opt.integrator
+            (btsmc/plants/integrators.py); None keeps the MJCF's own.
     """
 
     name = "mujoco"
@@ -55,10 +58,12 @@ class MujocoPlant:
         ideal: bool = False,
         *,
         spin_rotors: bool = True,
+        integrator: str | None = None,
     ) -> None:
         self.model = model
         self.vehicle = vehicle_from_model(model, Path("<compiled>"))
         model.opt.timestep = timestep_s
+        set_mujoco_integrator(model, integrator)  # None: the MJCF's own <option integrator>
         self.timestep_s = timestep_s
         self.ideal = ideal
         # the rotors' first-order lag on w^2 (vehicle.motor_time_constant_s); none under `ideal`

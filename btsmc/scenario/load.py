@@ -20,6 +20,7 @@ from pydantic import ValidationError
 
 from btsmc.controllers.params import ControllerParams
 from btsmc.errors import InputError
+from btsmc.plants.integrators import integrator_problem
 from btsmc.registry import CONTROLLERS, PLANTS, UnknownName
 from btsmc.scenario.core import Scenario
 from btsmc.scenario.describe import (
@@ -117,6 +118,7 @@ def scenario_from_document(doc: YamlDocument, file: str, path: Path | None, text
     _check_timing(file, doc, spec)
     _check_angles(file, doc, spec)
     _check_sensing(file, doc, spec)
+    _check_integrator(file, doc, spec)
     scenario = Scenario(spec, path, text, params, data)
     _check_model(file, doc, scenario)
     _check_path(file, doc, scenario)
@@ -305,6 +307,13 @@ def _check_sensing(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
         if line is None and len(field) > 1:  # a sensor left out: the line of its block
             line = doc.line_of(field[:-1])
         raise ScenarioError(file, message, line, dotted(list(field)))
+
+
+def _check_integrator(file: str, doc: YamlDocument, spec: ScenarioSpec) -> None:
+    """`integrator:` must be a scheme of the scenario's plant (btsmc/plants/integrators.py)."""
+    problem = integrator_problem(spec.plant, spec.integrator)
+    if problem is not None:
+        raise ScenarioError(file, problem, doc.line_of(("integrator",)), "integrator")
 
 
 def _angles(spec: ScenarioSpec) -> list[tuple[tuple, float]]:

@@ -14,6 +14,7 @@ from btsmc.envelope import LimitsSpec
 from btsmc.errors import STRICT
 from btsmc.mixer import MixerSpec
 from btsmc.plants.base import InitialState
+from btsmc.plants.integrators import IntegratorName
 from btsmc.sensing.spec import EstimatorSpec, SensorsSpec
 from btsmc.signals import Constant, Ramp, Signal, Sine, Step
 from btsmc.wind.spec import WindSpec
@@ -208,3 +209,7 @@ class ScenarioSpec(BaseModel):
     `complementary` with sensors, `truth` without"""
     wind: WindSpec | None = None
     """mean wind, Dryden turbulence and gusts on the drag (docs/wind.md); none: still air"""
+    integrator: IntegratorName | None = None
+    """the plant's time-stepping scheme (docs/model.md#integrators): rk4, euler,
+    semi_implicit_euler (both plants but euler: analytic only), implicitfast, implicit (MuJoCo
+    only); none: rk4 on the analytic plant, the MJCF's own on MuJoCo"""

@@ -32,6 +32,7 @@ SCENARIO_FIELDS = frozenset(
         "seed",
         "timestep",
         "version",
+        "integrator",
     ]
 )
 """the scenario fields btsmc/batch/single.py's kernels implement: a field added to the format

@@ -24,10 +24,11 @@ ROTOR = eq12.rotor_constants(VEHICLE)
 
 
 @njit
-def _compiled_step(x, h, acting, torque, force_z, wind, body, rotor, gyro, horizontal):  # type: ignore[no-untyped-def]
+def _compiled_step(x, h, acting, torque, force_z, wind, body, rotor, gyro, horizontal, scheme):  # type: ignore[no-untyped-def]
     return eq12.eq12_step(
-        eq12.eq12_rates, x, h, acting, torque, force_z, wind, body, rotor, gyro, horizontal
-    )
+        eq12.eq12_rates, x, h, acting, torque, force_z, wind, body, rotor, gyro, horizontal,
+        scheme,
+    )  # fmt: skip
 
 
 def _states(n: int) -> list[tuple[float, ...]]:
@@ -35,13 +36,20 @@ def _states(n: int) -> list[tuple[float, ...]]:
     return [tuple(float(v) for v in rng.normal(0.0, 0.7, 12)) for _ in range(n)]
 
 
+SCHEMES = (eq12.INTEGRATOR_RK4, eq12.INTEGRATOR_EULER, eq12.INTEGRATOR_SEMI_IMPLICIT_EULER)
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
 @pytest.mark.parametrize("horizontal", [True, False])
-def test_compiled_eq12_step_is_the_interpreted_one_bit_for_bit(horizontal: bool) -> None:
+def test_compiled_eq12_step_is_the_interpreted_one_bit_for_bit(
+    horizontal: bool, scheme: int
+) -> None:
     hover = VEHICLE.hover_speed_rad_s**2
     for i, x in enumerate(_states(20)):
         acting = (hover * 1.1, hover * 0.9, hover * (1.0 + 0.01 * i), -1.0 if i % 5 == 0 else hover)
         wind = (0.0, 0.0, 0.0) if i % 2 else (3.0, -1.0, 0.5)
         args = (x, 1e-3, acting, (0.01, -0.02, 0.003), 0.4, wind, BODY, ROTOR, 1.0, horizontal)
+        args = (*args, scheme)
         want = eq12.eq12_step(eq12.eq12_rates, *args)
         got = _compiled_step(*args)
         assert got[0] == want[0] and got[1] == want[1], i
@@ -59,7 +67,7 @@ def test_the_analytic_plant_steps_with_eq12_step() -> None:
     state = plant.step(cmd, dist)
     x1, speeds = eq12.eq12_step(
         eq12.eq12_rates, x0, 1e-3, cmd, dist.torque_body, dist.force_z, dist.wind, BODY, ROTOR,
-        1.0, True,
+        1.0, True, eq12.INTEGRATOR_RK4,
     )  # fmt: skip
     assert (state.phi, state.theta, state.psi, state.z) == (x1[6], x1[7], x1[8], x1[2])
     assert state.rotor_speeds == speeds

@@ -53,6 +53,8 @@ SCHEMA_CANNOT_TELL = {
     "estimator_without_sensors.yaml": "the estimator's type against the sensors given",
     "sensors_with_position_path.yaml": "one block against another",
     "wind_gust_after_end.yaml": "compared with the duration",
+    "integrator_euler_on_mujoco.yaml": "the integrator against the plant",
+    "integrator_implicitfast_on_analytic.yaml": "the integrator against the plant",
 }
 
 

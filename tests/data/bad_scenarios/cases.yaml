@@ -324,3 +324,12 @@ wind_unknown_intensity.yaml:
 wind_unknown_model.yaml:
   field: wind.turbulence.model
   message: is not one of
+integrator_unknown.yaml:
+  field: integrator
+  message: is not one of
+integrator_euler_on_mujoco.yaml:
+  field: integrator
+  message: MuJoCo's Euler is semi-implicit
+integrator_implicitfast_on_analytic.yaml:
+  field: integrator
+  message: not an integrator of the analytic plant
