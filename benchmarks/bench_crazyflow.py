@@ -3,17 +3,18 @@
 crazyflow (JAX on the CPU) steps 1,024 worlds of its Crazyflie model at 500 Hz under its
 Mellinger attitude law in one fused `sim.step(1000)` call. Our side is
 benchmarks/sweep_pid_500hz.yaml: 1,024 cases of PID on the analytic plant (Eq. 12) at 500 Hz,
-20 s each, run as a whole `btsmc sweep --engine batch` process (start-up, compile-cache load,
-table and CSV included) and in-process on the warm compiled loop
-(`btsmc.sweep.batch_engine.run_tasks`). The two run alternately --repeat times, so that both see
-the same machine; every figure is drone-steps (physics steps summed over worlds or cases) per
-second, and the ratio is ours / crazyflow's, the median over adjacent pairs.
+20 s each, with classic RK4 (the default), and benchmarks/sweep_pid_500hz_euler.yaml, the same
+with `integrator: euler`; each run as a whole `btsmc sweep --engine batch` process (start-up,
+compile-cache load, table and CSV included) and in-process on the warm compiled loop
+(`btsmc.sweep.batch_engine.run_tasks`). Everything runs alternately --repeat times, so that all
+see the same machine (the load average is recorded each round); every figure is drone-steps
+(physics steps summed over worlds or cases) per second, and a ratio is ours / crazyflow's, the
+median over the rounds' pairs.
 
-The work per step is not equal, and the table says by how much: crazyflow integrates with
-explicit Euler by default (one evaluation of its dynamics per step), we with classic RK4 (four
-evaluations of Eq. 12 per step, docs/model.md#time-stepping). So the benchmark also runs
-crazyflow with its own `Integrator.rk4` (equal integrator), and prints our figure per dynamics
-evaluation beside crazyflow's Euler figure.
+The pairs are at equal integrator: crazyflow's default `Integrator.euler` is explicit Euler of
+all states (one evaluation of its dynamics per step), as our `integrator: euler`; its
+`Integrator.rk4` is classic RK4 (four evaluations per step), as ours
+(docs/model.md#integrators). Our RK4 figure per dynamics evaluation is printed too.
 
 crazyflow runs in its own virtual environment (JAX is no dependency of btsmc): --crazyflow-python
 names its interpreter; without it the benchmark makes one under benchmarks/.crazyflow-venv with
@@ -39,9 +40,20 @@ from typing import Any
 from btsmc.vehicle import PROJECT_ROOT
 
 SWEEP = PROJECT_ROOT / "benchmarks" / "sweep_pid_500hz.yaml"
+SWEEP_EULER = PROJECT_ROOT / "benchmarks" / "sweep_pid_500hz_euler.yaml"
+SWEEPS = {"rk4": SWEEP, "euler": SWEEP_EULER}
+"""our sweep at each integrator"""
 VENV = PROJECT_ROOT / "benchmarks" / ".crazyflow-venv"
 RK4_EVALUATIONS = 4
 """dynamics evaluations per classic RK4 step"""
+ROWS = (
+    "crazyflow euler",
+    "ours euler, whole process",
+    "ours euler, warm",
+    "crazyflow rk4",
+    "ours rk4, whole process",
+    "ours rk4, warm",
+)
 
 CRAZYFLOW_WORKER = r"""
 import json, sys, time
@@ -94,14 +106,14 @@ def run_crazyflow(python: str, worlds: int, steps: int, integrator: str) -> dict
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def run_ours_process(jobs: int, out: Path) -> float:
-    """Drone-steps/s of a whole `btsmc sweep --engine batch` process over SWEEP."""
+def run_ours_process(jobs: int, out: Path, sweep_file: Path = SWEEP) -> float:
+    """Drone-steps/s of a whole `btsmc sweep --engine batch` process over `sweep_file`."""
     from btsmc.sweep import load_sweep
 
-    steps = load_sweep(SWEEP).total_steps
+    steps = load_sweep(sweep_file).total_steps
     t0 = time.perf_counter()
     subprocess.run(
-        [sys.executable, "-m", "btsmc", "sweep", str(SWEEP), "--engine", "batch",
+        [sys.executable, "-m", "btsmc", "sweep", str(sweep_file), "--engine", "batch",
          "--jobs", str(jobs), "--out", str(out), "--no-plot", "--json"],
         check=True,
         capture_output=True,
@@ -109,12 +121,12 @@ def run_ours_process(jobs: int, out: Path) -> float:
     return steps / (time.perf_counter() - t0)
 
 
-def run_ours_warm(jobs: int) -> float:
+def run_ours_warm(jobs: int, sweep_file: Path = SWEEP) -> float:
     """Drone-steps/s of the batch engine in this process, its compiled loop already loaded."""
     from btsmc.sweep import load_sweep
     from btsmc.sweep.batch_engine import run_tasks
 
-    sweep = load_sweep(SWEEP)
+    sweep = load_sweep(sweep_file)
     t0 = time.perf_counter()
     run_tasks(sweep.tasks, lambda row: None, threads=jobs)
     return sweep.total_steps / (time.perf_counter() - t0)
@@ -134,53 +146,55 @@ def main() -> None:
     from btsmc.sweep import load_sweep
     from btsmc.sweep.batch_engine import run_tasks
 
-    run_tasks(load_sweep(SWEEP).tasks[:2], lambda row: None, threads=args.jobs)  # load the cache
-    rows: dict[str, list[float]] = {
-        "crazyflow euler": [],
-        "crazyflow rk4": [],
-        "ours rk4, whole process": [],
-        "ours rk4, warm": [],
-    }
+    for sweep_file in SWEEPS.values():  # load the compile cache
+        run_tasks(load_sweep(sweep_file).tasks[:2], lambda row: None, threads=args.jobs)
+    rows: dict[str, list[float]] = {name: [] for name in ROWS}
+    loads: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.repeat):
-            rows["crazyflow euler"].append(
-                run_crazyflow(python, args.worlds, args.steps, "euler")["rate"]
-            )
-            rows["ours rk4, whole process"].append(run_ours_process(args.jobs, Path(tmp) / str(i)))
-            rows["crazyflow rk4"].append(
-                run_crazyflow(python, args.worlds, args.steps, "rk4")["rate"]
-            )
-            rows["ours rk4, warm"].append(run_ours_warm(args.jobs))
+            loads.append(os.getloadavg()[0])
+            for integrator in ("euler", "rk4")[:: 1 if i % 2 == 0 else -1]:  # alternate the order
+                rows[f"crazyflow {integrator}"].append(
+                    run_crazyflow(python, args.worlds, args.steps, integrator)["rate"]
+                )
+                out = Path(tmp) / f"{integrator}{i}"
+                rows[f"ours {integrator}, whole process"].append(
+                    run_ours_process(args.jobs, out, SWEEPS[integrator])
+                )
+                rows[f"ours {integrator}, warm"].append(
+                    run_ours_warm(args.jobs, SWEEPS[integrator])
+                )
 
     def ratio(ours: str, theirs: str) -> float:
         return statistics.median(a / b for a, b in zip(rows[ours], rows[theirs], strict=True))
 
-    ours_warm = statistics.median(rows["ours rk4, warm"])
-    result = {
+    result: dict[str, Any] = {
         "median_drone_steps_per_s": {k: statistics.median(v) for k, v in rows.items()},
         "runs": rows,
-        "ratio_process_vs_crazyflow_euler": ratio("ours rk4, whole process", "crazyflow euler"),
-        "ratio_warm_vs_crazyflow_euler": ratio("ours rk4, warm", "crazyflow euler"),
-        "ratio_process_vs_crazyflow_rk4": ratio("ours rk4, whole process", "crazyflow rk4"),
-        "ratio_warm_vs_crazyflow_rk4": ratio("ours rk4, warm", "crazyflow rk4"),
-        "ours_warm_evaluations_per_s": ours_warm * RK4_EVALUATIONS,
-        "jobs": args.jobs,
-        "worlds": args.worlds,
+        "load_average_1min": loads,
     }
+    for integrator in ("euler", "rk4"):
+        for how in ("whole process", "warm"):
+            key = f"ratio_{how.replace('whole ', '')}_{integrator}_vs_crazyflow_{integrator}"
+            result[key] = ratio(f"ours {integrator}, {how}", f"crazyflow {integrator}")
+    ours_rk4_warm = result["median_drone_steps_per_s"]["ours rk4, warm"]
+    result["ours_rk4_warm_evaluations_per_s"] = ours_rk4_warm * RK4_EVALUATIONS
+    result.update(jobs=args.jobs, worlds=args.worlds)
     if args.json:
         print(json.dumps(result))
         return
     print(f"{args.worlds} worlds / cases at 500 Hz, {args.jobs} threads, {args.repeat} rounds")
+    print(f"  load average (1 min) at each round: {', '.join(f'{v:.2f}' for v in loads)}")
     for name, rates in rows.items():
         shown = ", ".join(f"{r / 1e6:.2f}" for r in rates)
         print(f"  {name:26s} {statistics.median(rates) / 1e6:6.2f} M drone-steps/s ({shown})")
-    print("ours / crazyflow (median of adjacent pairs):")
+    print("ours / crazyflow at equal integrator (median of the rounds' pairs):")
     for key in (k for k in result if k.startswith("ratio_")):
-        print(f"  {key[6:]:32s} {result[key]:.2f}")
+        print(f"  {key[6:]:40s} {result[key]:.2f}")
     print(
-        f"  ours per dynamics evaluation (warm, RK4 = {RK4_EVALUATIONS} evaluations/step): "
-        f"{result['ours_warm_evaluations_per_s'] / 1e6:.2f} M/s against crazyflow euler's "
-        f"{result['median_drone_steps_per_s']['crazyflow euler'] / 1e6:.2f} M/s"
+        f"  ours rk4 per dynamics evaluation (warm, {RK4_EVALUATIONS} evaluations/step): "
+        f"{result['ours_rk4_warm_evaluations_per_s'] / 1e6:.2f} M/s; crazyflow euler "
+        f"{result['median_drone_steps_per_s']['crazyflow euler'] / 1e6:.2f} M/s (1 a step)"
     )
 
 

@@ -5,7 +5,7 @@ semi_implicit_euler, against rk4 at 10 kHz (the reference, the same control inst
 over the run of the difference of (phi, theta, psi [rad], z [m]) from the reference's, and the
 tracking RMSE each gives beside the reference's.
 
-    .venv/bin/python scripts/integrator_table.py [--duration 20] [--hz 500]
+    .venv/bin/python scripts/integrator_table.py [--duration 20] [--hz 500] [--order]
 """
 
 from __future__ import annotations
@@ -39,11 +39,36 @@ def flown(controller: str, duration: float, physics_hz: float, control_hz: float
     return rec.x, result
 
 
+def print_order(duration: float, hz: float) -> None:
+    """Each Euler's RMS departure from the reference over all four channels with the physics at
+    hz, 2 hz and 4 hz (control at hz): a first-order scheme halves it with each halved step."""
+    for controller in ("pid", "btsmc"):
+        ref, _ = flown(controller, duration, REFERENCE_HZ, hz, "rk4")
+        for scheme in SCHEMES[1:]:
+            errors = [
+                float(
+                    np.sqrt(
+                        np.mean((flown(controller, duration, k * hz, hz, scheme)[0] - ref) ** 2)
+                    )
+                )
+                for k in (1, 2, 4)
+            ]
+            print(f"{controller} {scheme}: " + ", ".join(f"{e:.2e}" for e in errors))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="the run [s]")
     parser.add_argument("--hz", type=float, default=500.0, help="physics and control rate [Hz]")
+    parser.add_argument(
+        "--order",
+        action="store_true",
+        help="instead: each Euler's RMS departure (all channels) at 1, 2 and 4 times --hz physics",
+    )
     args = parser.parse_args()
+    if args.order:
+        print_order(args.duration, args.hz)
+        return
     print(
         "| controller | integrator at "
         f"{args.hz:g} Hz | status | "

@@ -30,6 +30,9 @@ State12 = tuple[float, float, float, float, float, float, float, float, float, f
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 Rates = Callable[[State12, float, Vec3, float, Vec3, float, Vec3, tuple[float, ...], bool], State12]
+Inputs = tuple[float, Vec3, float, Vec3, float, Vec3, tuple[float, ...], bool]
+"""what `rates` takes after the state, held over a step: (u1 [N], tau [N m], Xi-bar [rad/s],
+the disturbance torque [N m], its z force [N], the wind [m/s], body, horizontal): eq12_rates'"""
 
 BODY_CONSTANTS = 12
 """the length of `body_constants`' tuple"""
@@ -142,167 +145,63 @@ def rotor_drive(
 
 
 @register_jitable
-def rk4(
-    rates: Rates,
-    x: State12,
-    h: float,
-    u1: float,
-    tau: Vec3,
-    xi: float,
-    torque: Vec3,
-    force_z: float,
-    wind: Vec3,
-    body: tuple[float, ...],
-    horizontal: bool,
-) -> State12:
+def advanced(x: State12, h: float, k: State12) -> State12:
+    """x + h k, state by state: an Euler update, and RK4's stage states."""
+    return (
+        x[0] + h * k[0],
+        x[1] + h * k[1],
+        x[2] + h * k[2],
+        x[3] + h * k[3],
+        x[4] + h * k[4],
+        x[5] + h * k[5],
+        x[6] + h * k[6],
+        x[7] + h * k[7],
+        x[8] + h * k[8],
+        x[9] + h * k[9],
+        x[10] + h * k[10],
+        x[11] + h * k[11],
+    )
+
+
+@register_jitable
+def rk4(rates: Rates, x: State12, h: float, inputs: Inputs) -> State12:
     """One classic RK4 step of h [s] of `rates` (eq12_rates, or the plant's variants) from x,
-    the inputs held over the step (ZOH, docs/model.md#time-stepping). Unrolled over the 12 states:
-    the arithmetic of x + 0.5 h k per stage and x + h/6 (k1 + 2 k2 + 2 k3 + k4), term by term."""
+    `inputs` held over the step (ZOH, docs/model.md#time-stepping): the stages at x, x + h/2 k1,
+    x + h/2 k2, x + h k3, then x + h/6 (k1 + 2 k2 + 2 k3 + k4), term by term. Four
+    evaluations, fourth order (docs/model.md#integrators)."""
     hh = 0.5 * h
     x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
-    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = rates(
-        x, u1, tau, xi, torque, force_z, wind, body, horizontal
-    )
-    b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11 = rates(
-        (
-            x0 + hh * a0,
-            x1 + hh * a1,
-            x2 + hh * a2,
-            x3 + hh * a3,
-            x4 + hh * a4,
-            x5 + hh * a5,
-            x6 + hh * a6,
-            x7 + hh * a7,
-            x8 + hh * a8,
-            x9 + hh * a9,
-            x10 + hh * a10,
-            x11 + hh * a11,
-        ),
-        u1,
-        tau,
-        xi,
-        torque,
-        force_z,
-        wind,
-        body,
-        horizontal,
-    )
-    c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = rates(
-        (
-            x0 + hh * b0,
-            x1 + hh * b1,
-            x2 + hh * b2,
-            x3 + hh * b3,
-            x4 + hh * b4,
-            x5 + hh * b5,
-            x6 + hh * b6,
-            x7 + hh * b7,
-            x8 + hh * b8,
-            x9 + hh * b9,
-            x10 + hh * b10,
-            x11 + hh * b11,
-        ),
-        u1,
-        tau,
-        xi,
-        torque,
-        force_z,
-        wind,
-        body,
-        horizontal,
-    )
-    d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11 = rates(
-        (
-            x0 + h * c0,
-            x1 + h * c1,
-            x2 + h * c2,
-            x3 + h * c3,
-            x4 + h * c4,
-            x5 + h * c5,
-            x6 + h * c6,
-            x7 + h * c7,
-            x8 + h * c8,
-            x9 + h * c9,
-            x10 + h * c10,
-            x11 + h * c11,
-        ),
-        u1,
-        tau,
-        xi,
-        torque,
-        force_z,
-        wind,
-        body,
-        horizontal,
-    )
+    a = rates(x, *inputs)
+    b = rates(advanced(x, hh, a), *inputs)
+    c = rates(advanced(x, hh, b), *inputs)
+    d = rates(advanced(x, h, c), *inputs)
     h6 = h / 6.0
     return (
-        x0 + h6 * (a0 + 2.0 * b0 + 2.0 * c0 + d0),
-        x1 + h6 * (a1 + 2.0 * b1 + 2.0 * c1 + d1),
-        x2 + h6 * (a2 + 2.0 * b2 + 2.0 * c2 + d2),
-        x3 + h6 * (a3 + 2.0 * b3 + 2.0 * c3 + d3),
-        x4 + h6 * (a4 + 2.0 * b4 + 2.0 * c4 + d4),
-        x5 + h6 * (a5 + 2.0 * b5 + 2.0 * c5 + d5),
-        x6 + h6 * (a6 + 2.0 * b6 + 2.0 * c6 + d6),
-        x7 + h6 * (a7 + 2.0 * b7 + 2.0 * c7 + d7),
-        x8 + h6 * (a8 + 2.0 * b8 + 2.0 * c8 + d8),
-        x9 + h6 * (a9 + 2.0 * b9 + 2.0 * c9 + d9),
-        x10 + h6 * (a10 + 2.0 * b10 + 2.0 * c10 + d10),
-        x11 + h6 * (a11 + 2.0 * b11 + 2.0 * c11 + d11),
+        x0 + h6 * (a[0] + 2.0 * b[0] + 2.0 * c[0] + d[0]),
+        x1 + h6 * (a[1] + 2.0 * b[1] + 2.0 * c[1] + d[1]),
+        x2 + h6 * (a[2] + 2.0 * b[2] + 2.0 * c[2] + d[2]),
+        x3 + h6 * (a[3] + 2.0 * b[3] + 2.0 * c[3] + d[3]),
+        x4 + h6 * (a[4] + 2.0 * b[4] + 2.0 * c[4] + d[4]),
+        x5 + h6 * (a[5] + 2.0 * b[5] + 2.0 * c[5] + d[5]),
+        x6 + h6 * (a[6] + 2.0 * b[6] + 2.0 * c[6] + d[6]),
+        x7 + h6 * (a[7] + 2.0 * b[7] + 2.0 * c[7] + d[7]),
+        x8 + h6 * (a[8] + 2.0 * b[8] + 2.0 * c[8] + d[8]),
+        x9 + h6 * (a[9] + 2.0 * b[9] + 2.0 * c[9] + d[9]),
+        x10 + h6 * (a[10] + 2.0 * b[10] + 2.0 * c[10] + d[10]),
+        x11 + h6 * (a[11] + 2.0 * b[11] + 2.0 * c[11] + d[11]),
     )
 
 
 @register_jitable
-def euler(
-    rates: Rates,
-    x: State12,
-    h: float,
-    u1: float,
-    tau: Vec3,
-    xi: float,
-    torque: Vec3,
-    force_z: float,
-    wind: Vec3,
-    body: tuple[float, ...],
-    horizontal: bool,
-) -> State12:
-    """One explicit (forward) Euler step of h [s] of `rates` from x, the inputs held over the
-    step: x + h f(x) for all 12 states, one evaluation, first order (crazyflow's `euler`;
-    docs/model.md#integrators). The arguments as `rk4`'s."""
-    x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
-    a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11 = rates(
-        x, u1, tau, xi, torque, force_z, wind, body, horizontal
-    )
-    return (
-        x0 + h * a0,
-        x1 + h * a1,
-        x2 + h * a2,
-        x3 + h * a3,
-        x4 + h * a4,
-        x5 + h * a5,
-        x6 + h * a6,
-        x7 + h * a7,
-        x8 + h * a8,
-        x9 + h * a9,
-        x10 + h * a10,
-        x11 + h * a11,
-    )
+def euler(rates: Rates, x: State12, h: float, inputs: Inputs) -> State12:
+    """One explicit (forward) Euler step of h [s] of `rates` from x: x + h f(x) for all 12
+    states, one evaluation, first order (crazyflow's `euler`; docs/model.md#integrators). The
+    arguments as `rk4`'s."""
+    return advanced(x, h, rates(x, *inputs))
 
 
 @register_jitable
-def semi_implicit_euler(
-    rates: Rates,
-    x: State12,
-    h: float,
-    u1: float,
-    tau: Vec3,
-    xi: float,
-    torque: Vec3,
-    force_z: float,
-    wind: Vec3,
-    body: tuple[float, ...],
-    horizontal: bool,
-) -> State12:
+def semi_implicit_euler(rates: Rates, x: State12, h: float, inputs: Inputs) -> State12:
     """One semi-implicit (symplectic) Euler step of h [s] of Eq. 12's `rates` from x: the rates
     (slots 3-5, 9-11) first, v + h f_v(x), then the positions and angles (slots 0-2, 6-8) with
     the new rates, p + h v_new. One evaluation, first order (crazyflow's `symplectic_euler`,
@@ -310,11 +209,9 @@ def semi_implicit_euler(
     (phi, theta, psi)' = slots 9-11, which this uses: it is not for rates whose angle rows
     differ (AnalyticPlant's body-rate variant refuses it)."""
     x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11 = x
-    _, _, _, a3, a4, a5, _, _, _, a9, a10, a11 = rates(
-        x, u1, tau, xi, torque, force_z, wind, body, horizontal
-    )
-    v3, v4, v5 = x3 + h * a3, x4 + h * a4, x5 + h * a5
-    v9, v10, v11 = x9 + h * a9, x10 + h * a10, x11 + h * a11
+    k = rates(x, *inputs)
+    v3, v4, v5 = x3 + h * k[3], x4 + h * k[4], x5 + h * k[5]
+    v9, v10, v11 = x9 + h * k[9], x10 + h * k[10], x11 + h * k[11]
     return (
         x0 + h * v3,
         x1 + h * v4,
@@ -332,30 +229,15 @@ def semi_implicit_euler(
 
 
 @register_jitable
-def integrate(
-    integrator: int,
-    rates: Rates,
-    x: State12,
-    h: float,
-    u1: float,
-    tau: Vec3,
-    xi: float,
-    torque: Vec3,
-    force_z: float,
-    wind: Vec3,
-    body: tuple[float, ...],
-    horizontal: bool,
-) -> State12:
-    """One step of h [s] of `rates` from x by the scheme `integrator` (INTEGRATOR_RK4,
-    INTEGRATOR_EULER or INTEGRATOR_SEMI_IMPLICIT_EULER; docs/model.md#integrators); the other
-    arguments as `rk4`'s."""
+def integrate(integrator: int, rates: Rates, x: State12, h: float, inputs: Inputs) -> State12:
+    """One step of h [s] of `rates` from x, `inputs` held, by the scheme `integrator`
+    (INTEGRATOR_RK4, INTEGRATOR_EULER or INTEGRATOR_SEMI_IMPLICIT_EULER;
+    docs/model.md#integrators)."""
     if integrator == INTEGRATOR_EULER:
-        return euler(rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal)
+        return euler(rates, x, h, inputs)
     if integrator == INTEGRATOR_SEMI_IMPLICIT_EULER:
-        return semi_implicit_euler(
-            rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal
-        )
-    return rk4(rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal)
+        return semi_implicit_euler(rates, x, h, inputs)
+    return rk4(rates, x, h, inputs)
 
 
 @register_jitable
@@ -378,7 +260,5 @@ def eq12_step(
     INTEGRATOR_RK4 is the default plant's; wind, horizontal: see eq12_rates). Returns (the new
     12-state, the rotor speeds [rad/s])."""
     u1, tau, xi, speeds = rotor_drive(acting[0], acting[1], acting[2], acting[3], rotor, gyro)
-    x_next = integrate(
-        integrator, rates, x, h, u1, tau, xi, torque, force_z, wind, body, horizontal
-    )
-    return x_next, speeds
+    inputs = (u1, tau, xi, torque, force_z, wind, body, horizontal)
+    return integrate(integrator, rates, x, h, inputs), speeds

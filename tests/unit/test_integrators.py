@@ -72,8 +72,8 @@ def test_one_step_of_each_scheme() -> None:
     body = plant._body  # type: ignore[attr-defined]
     u1 = 2.0 * body[0] * body[11]  # twice the weight: a = g up (no drag at rest)
     x = (0.0,) * 12
-    args = (0.01, u1, (0.0, 0.0, 0.0), 0.0, (0.0, 0.0, 0.0), 0.0, (0.0, 0.0, 0.0), body, True)
     a, h = body[11], 0.01
+    args = (h, (u1, (0.0, 0.0, 0.0), 0.0, (0.0, 0.0, 0.0), 0.0, (0.0, 0.0, 0.0), body, True))
     assert euler(eq12_rates, x, *args)[2] == 0.0
     assert semi_implicit_euler(eq12_rates, x, *args)[2] == pytest.approx(a * h * h, rel=1e-4)
     assert rk4(eq12_rates, x, *args)[2] == pytest.approx(0.5 * a * h * h, rel=1e-4)
