@@ -35,6 +35,7 @@ SCENARIO_FIELDS = frozenset(
         "timestep",
         "version",
         "wind",
+        "integrator",
     ]
 )
 """the scenario fields btsmc/batch/single.py's kernels implement: a field added to the format
