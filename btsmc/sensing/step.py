@@ -31,9 +31,9 @@ from btsmc.sensing.measure import (
 )
 
 # the sensing plan as one row: the sensors' periods in physics steps (0: absent), the latency
-# in physics steps, the estimator (0 truth, 1 complementary, 2 ekf), its gains, gravity [m/s^2], the
-# physics step [s], the IMU's sample period [s], the scalar sensors' noise std, and the discrete
-# IMU sigmas (gyro white, gyro walk, accel white, accel walk)
+# in physics steps, the estimator (0 truth, 1 complementary, 2 ekf), its gains, gravity
+# [m/s^2], the physics step [s], the IMU's sample period [s], the scalar sensors' noise std,
+# and the discrete IMU sigmas (gyro white, gyro walk, accel white, accel walk)
 (
     P_K_IMU, P_K_ALT, P_K_HEADING, P_K_POSITION, P_LATENCY, P_ESTIMATOR, P_HEADING_WEIGHT,
     P_KP, P_KI, P_BANDWIDTH, P_GRAVITY, P_DT, P_DT_IMU, P_ALT_STD, P_HEADING_STD,
