@@ -112,7 +112,18 @@ def finite_difference(
     )
 
 
+TWO_PI = 2.0 * math.pi
+
+
 @register_jitable
 def wrap_angle(angle: float) -> float:
-    """`angle` [rad] wrapped into [-pi, pi)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+    """`angle` [rad] wrapped into [-pi, pi): (angle + pi) % 2 pi - pi, Python's float
+    remainder. Within one turn of the range it needs no fmod: the remainder of a in (0, 2 pi)
+    is a itself and of a in (-2 pi, 0) is a + 2 pi (fmod is exact there; Python adds the
+    divisor to a remainder of the other sign), the same floats."""
+    a = angle + math.pi
+    if 0.0 < a < TWO_PI:
+        return a - math.pi
+    if -TWO_PI < a < 0.0:
+        return (a + TWO_PI) - math.pi
+    return a % TWO_PI - math.pi
