@@ -6,10 +6,11 @@ altimeter, heading, 2 ms latency, the complementary estimator) and once with `se
 `estimator:` removed (the true state). The two are run alternately --repeat times (the machine's
 speed drifts: adjacent runs see the same machine) after one untimed run each (numba's cached
 machine code loads); the ratio is the median of the adjacent pairs' ratios of physics steps per
-second, sensing on / off. Target >= 0.6 (docs/sensing.md#the-batch-engine). With --wind, the
-"on" cases are scenarios/rotors_sensors_wind.yaml (the same sensors, plus a 3 m/s mean wind,
-moderate Dryden turbulence and a gust: everything on) and the "off" ones have `sensors:`,
-`estimator:` and `wind:` removed.
+second, sensing on / off. Target >= 0.6 (docs/sensing.md#the-batch-engine). The same ratio in
+steps per CPU second of the process (cpu_ratio_on_over_off) swings less on a shared machine.
+With --wind, the "on" cases are scenarios/rotors_sensors_wind.yaml (the same sensors, plus a
+3 m/s mean wind, moderate Dryden turbulence and a gust: everything on) and the "off" ones have
+`sensors:`, `estimator:` and `wind:` removed.
 
 Usage: .venv/bin/python benchmarks/bench_sensing.py [--plant analytic|mujoco] [--cases 32]
        [--seconds 2.0] [--repeat 3] [--threads 2] [--wind] [--json]
@@ -31,12 +32,14 @@ WINDY = PROJECT_ROOT / "scenarios" / "rotors_sensors_wind.yaml"
 TARGET = 0.6
 
 
-def _steps_per_s(scenarios: list, threads: int) -> float:
-    t0 = time.perf_counter()
+def _steps_per_s(scenarios: list, threads: int) -> tuple[float, float]:
+    """Physics steps per second of wall time and per CPU second of this process (all its
+    threads: on a machine shared with other jobs the CPU time swings less than the wall time)."""
+    t0, c0 = time.perf_counter(), time.process_time()
     result = run_batch(scenarios, threads=threads, keep=())
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     assert result.per_case == [] and result.rerun == [], "the batch must fly every case"
-    return result.steps / wall
+    return result.steps / wall, result.steps / max(cpu, 1e-9)
 
 
 def main() -> None:
@@ -59,11 +62,14 @@ def main() -> None:
     off = [sc.derive(**stripped) for sc in on]
     _steps_per_s(on[:2], args.threads)  # untimed: the compiled code loads
     _steps_per_s(off[:2], args.threads)
-    rates_on, rates_off = [], []
+    rates_on, rates_off, cpu_on, cpu_off = [], [], [], []
     for _ in range(args.repeat):
-        rates_off.append(_steps_per_s(off, args.threads))
-        rates_on.append(_steps_per_s(on, args.threads))
+        for rates, cpu, cases in ((rates_off, cpu_off, off), (rates_on, cpu_on, on)):
+            wall_rate, cpu_rate = _steps_per_s(cases, args.threads)
+            rates.append(wall_rate)
+            cpu.append(cpu_rate)
     ratio = statistics.median(a / b for a, b in zip(rates_on, rates_off, strict=True))
+    cpu_ratio = statistics.median(a / b for a, b in zip(cpu_on, cpu_off, strict=True))
     out = {
         "plant": args.plant,
         "wind": args.wind,
@@ -73,6 +79,7 @@ def main() -> None:
         "steps_per_s_off": rates_off,
         "steps_per_s_on": rates_on,
         "ratio_on_over_off": ratio,
+        "cpu_ratio_on_over_off": cpu_ratio,
         "target": TARGET,
         "met": ratio >= TARGET,
     }
@@ -83,6 +90,7 @@ def main() -> None:
     for label, rates in (("off", rates_off), ("on", rates_on)):
         print(f"  sensing {label:3s}: " + ", ".join(f"{r:,.0f}" for r in rates) + " steps/s")
     print(f"  on / off: {ratio:.3f} (target >= {TARGET}: {'met' if out['met'] else 'MISSED'})")
+    print(f"  on / off in steps per CPU second of the process: {cpu_ratio:.3f}")
 
 
 if __name__ == "__main__":
