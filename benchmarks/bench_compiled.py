@@ -10,13 +10,18 @@
   btsmc run, analytic, logged   the same on the analytic plant: steps / wall time of the
                                 process, and steps / the run's own wall_s (in the process,
                                 after start-up)
+  btsmc run, analytic, --no-log the same without the log: steps / the run's wall_s (the
+                                kernel's own speed, what bounds the logged analytic run)
   --with-loop                   also the two MuJoCo processes with --engine loop (before/after)
 
 Then: the peak resident memory of a fresh process flying a 10 s and a 600 s logged MuJoCo run on
 the compiled engine at --memory-timestep (benchmarks/bench_step.py's memory child), and whether a
 2 s logged run's MCAP holds the loop's messages (topics, log times, bytes, message by message,
-read with the mcap reader); and the first-run cost of a 0.1 s run with a cold numba cache (an
-empty NUMBA_CACHE_DIR) and a warm one.
+read with the mcap reader); the Foxglove SDK's log call, the one per-message call left on the
+compiled engine's bulk log path (btsmc/single/bulk.py): this thread's CPU per message, logging
+a 4 s analytic run's tracking and diagnostics messages again, uncompressed, lz4 and zstd (the
+default: the SDK compresses a full chunk inside the log call that fills it); and the first-run
+cost of a 0.1 s run with a cold numba cache (an empty NUMBA_CACHE_DIR) and a warm one.
 
 Targets: logged MuJoCo process >= 0.8 of bare, --no-log >= 0.9, a logged analytic run >= 1 M
 steps/s, memory 600 s / 10 s <= 1.2, the log's messages identical.
@@ -89,6 +94,51 @@ def same_log(base: Path, folder: Path) -> dict:
     return {"messages": len(a), "identical": a == b, "first_difference": first}
 
 
+def sdk_log_cost(base: Path, folder: Path) -> dict:
+    """The Foxglove SDK's raw log call, the one per-message call left on the compiled engine's
+    bulk log path (btsmc/single/bulk.py): this thread's CPU per message [us], logging again the
+    /quad/tracking and /quad/diagnostics messages of a 4 s logged analytic run (read back with
+    the mcap reader) into a fresh McapLog, for each chunk compression (the SDK compresses a
+    full chunk inside the log call that fills it)."""
+    from mcap.reader import make_reader
+
+    import foxglove
+    from btsmc.recorders.mcap import McapLog
+    from btsmc.simulation import simulate
+
+    sc = scenario_with(base, {"plant": "analytic", "actuation": "rotors", "duration": 4.0})
+    run = simulate(sc, log=folder, engine="compiled")
+    topics = ["/quad/tracking", "/quad/diagnostics"]
+    with open(run.log, "rb") as f:  # type: ignore[arg-type]
+        messages = [
+            (schema, channel.topic, bytes(m.data), m.log_time)
+            for schema, channel, m in make_reader(f).iter_messages(
+                topics=topics, log_time_order=False
+            )
+        ]
+    cost = {}
+    for compression in (None, "lz4", "zstd"):
+        log = McapLog(folder / f"sdk_cost_{compression}.mcap", compression=compression)
+        log.open()
+        calls = {}
+        for schema, topic, _, _ in messages:
+            if topic not in calls:
+                sdk_schema = foxglove.Schema(
+                    name=schema.name, encoding=schema.encoding, data=schema.data
+                )
+                calls[topic] = foxglove.Channel(
+                    topic, schema=sdk_schema, message_encoding="ros1", context=log.context
+                ).base.log
+        plan = [(calls[topic], data, ns) for _, topic, data, ns in messages]
+        cpu0 = time.thread_time()
+        for call, data, ns in plan:
+            call(data, ns)
+        log.flush()
+        cost[compression or "none"] = (time.thread_time() - cpu0) / len(plan) * 1e6
+        log.close()
+    return {"messages": len(messages), "us_per_message": {k: round(v, 2) for k, v in cost.items()}}
+
+
 def first_run(file: Path) -> dict:
     """A 0.1 s --no-log run in a fresh process with a cold numba cache, then with it warm."""
     with tempfile.TemporaryDirectory() as cache:
@@ -143,7 +193,10 @@ def main() -> None:
             got = _process(an_file, folder, "compiled")
             rates.setdefault("analytic_logged_process", []).append(an_steps / got["process_s"])
             rates.setdefault("analytic_logged_in_run", []).append(an_steps / got["wall_s"])
+            got = _process(an_file, None, "compiled")
+            rates.setdefault("analytic_no_log_in_run", []).append(an_steps / got["wall_s"])
         log_check = same_log(args.scenario, folder)
+        log_cost = sdk_log_cost(args.scenario, folder)
         start = first_run(short)
     median = statistics.median
     report: dict = {
@@ -153,6 +206,7 @@ def main() -> None:
         "steps_per_s": {k: round(median(v)) for k, v in rates.items()},
         "ratio_to_bare": {k: round(median(v), 4) for k, v in rows.items()},
         "log": log_check,
+        "sdk_log_call": log_cost,
         "first_run": {k: round(v, 2) for k, v in start.items()},
         "load_average": os.getloadavg(),
     }
@@ -191,6 +245,7 @@ def main() -> None:
         f"  analytic in-run target >= {TARGET_ANALYTIC_STEPS_S:,}: {'ok' if a >= TARGET_ANALYTIC_STEPS_S else 'MISSED'}"
     )
     print(f"  log vs loop: {log_check}")
+    print(f"  the SDK's log call, CPU per message by chunk compression [us]: {log_cost}")
     print(f"  first run, 0.1 s --no-log process: {report['first_run']}")
     if "memory" in report:
         m = report["memory"]
