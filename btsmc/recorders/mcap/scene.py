@@ -101,6 +101,11 @@ class SceneWriter:
         self._rotor_xyz = ((0.0, -arm, _HUB_HEIGHT_M), (arm, 0.0, _HUB_HEIGHT_M),
                            (0.0, arm, _HUB_HEIGHT_M), (-arm, 0.0, _HUB_HEIGHT_M))  # fmt: skip
         self._rotor_angle = [0.0, 0.0, 0.0, 0.0]
+        # what every 3-D tick names or places the same way, built once
+        self._base_frame = self.frame("base_link")
+        self._rotor_frames = tuple(self.frame(f"rotor{i + 1}") for i in range(4))
+        self._reference_frame = self.frame("reference")
+        self._rotor_translations = tuple(Vector3(x=x, y=y, z=z) for x, y, z in self._rotor_xyz)
         self._path = [Point3(x=x, y=y, z=z) for x, y, z in position_path]
         self._flown: list[Point3] = []
 
@@ -121,7 +126,7 @@ class SceneWriter:
         stamp = Timestamp(sec, nsec)
         speeds = sample.mix.rotor_speeds
         angles = self._rotor_angle
-        base = self.frame("base_link")
+        base = self._base_frame
         transforms = [
             FrameTransform(
                 timestamp=stamp,
@@ -137,13 +142,12 @@ class SceneWriter:
             angles[i] = math.remainder(
                 angles[i] + _ROTOR_SPIN[i] * speeds[i] * self._dt_3d, math.tau
             )
-            x, y, z = self._rotor_xyz[i]
             transforms.append(
                 FrameTransform(
                     timestamp=stamp,
                     parent_frame_id=base,
-                    child_frame_id=self.frame(f"rotor{i + 1}"),
-                    translation=Vector3(x=x, y=y, z=z),
+                    child_frame_id=self._rotor_frames[i],
+                    translation=self._rotor_translations[i],
                     rotation=Quaternion(
                         x=0.0, y=0.0, z=math.sin(0.5 * angles[i]), w=math.cos(0.5 * angles[i])
                     ),
@@ -159,7 +163,7 @@ class SceneWriter:
             FrameTransform(
                 timestamp=stamp,
                 parent_frame_id="world",
-                child_frame_id=self.frame("reference"),
+                child_frame_id=self._reference_frame,
                 translation=Vector3(x=px, y=py, z=pz),
                 rotation=Quaternion(x=qx, y=qy, z=qz, w=qw),
             )
