@@ -6,9 +6,12 @@ and what first-order Euler costs in accuracy against RK4."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pytest
+import yaml
 
 from btsmc.batch import run_batch
 from btsmc.errors import InputError
@@ -18,8 +21,9 @@ from btsmc.recorders.memory import MemoryRecorder
 from btsmc.scenario import load_scenario
 from btsmc.scenario.load import ScenarioError
 from btsmc.simulation import simulate
-from btsmc.sweep import scenario_with
-from tests.unit.test_batch import BASE, DISTURBANCES, _assert_same
+from btsmc.sweep import load_sweep, run_case, scenario_with
+from btsmc.sweep.batch_engine import run_tasks, unsupported
+from tests.unit.test_batch import BASE, DISTURBANCES, _assert_same, _comparable
 
 ANALYTIC = ("rk4", "euler", "semi_implicit_euler")
 
@@ -79,6 +83,41 @@ def test_one_step_of_each_scheme() -> None:
     assert rk4(eq12_rates, x, *args)[2] == pytest.approx(0.5 * a * h * h, rel=1e-4)
     for step in (euler, semi_implicit_euler, rk4):
         assert step(eq12_rates, x, *args)[5] == pytest.approx(a * h, rel=1e-4)
+
+
+def test_a_sweep_grid_over_the_integrator_batches_each_scheme(tmp_path: Path) -> None:
+    """`grid: {integrator: [...]}`: the batch engine's rows equal the per-case runs', and the
+    integrator is a column of the table."""
+    doc = {
+        "version": 1,
+        "name": "integrators",
+        "base": str(BASE),
+        "overrides": {"duration": 0.2, "timestep": 0.002, "controller.type": "pid"},
+        "grid": {"integrator": list(ANALYTIC), "vehicle.mass_scale": [0.9, 1.1]},
+    }
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    sweep = load_sweep(path)
+    assert all(unsupported(task) is None for task in sweep.tasks)
+    rows: list[dict] = []
+    run_tasks(sweep.tasks, rows.append, None)
+    rows.sort(key=lambda r: r["case"])
+    assert sorted({r["integrator"] for r in rows}) == sorted(ANALYTIC)
+    for task, row in zip(sweep.tasks, rows, strict=True):
+        assert _comparable(row) == _comparable(run_case(task))
+    assert len({r["rmse.phi"] for r in rows}) == len(rows)
+
+
+def test_the_compiled_mujoco_run_equals_the_loop_under_semi_implicit_euler() -> None:
+    scenario = _case("mujoco", "semi_implicit_euler", actuation="rotors")
+    loop = simulate(scenario, engine="loop")
+    compiled = simulate(scenario, engine="compiled")
+    assert compiled.extra["engine"] == "compiled"
+    assert (compiled.status, compiled.steps, compiled.metrics) == (
+        loop.status,
+        loop.steps,
+        loop.metrics,
+    )
 
 
 def test_the_names_set_mujocos_own_integrator() -> None:
