@@ -1,7 +1,8 @@
 """The sensing of a block of cases (docs/sensing.md): the arrays btsmc/sensing/step.py's
 `sense_step` and `seen_on_control_step` work on, one row per case, and the per-case sensor
 generators that fill the draws block by block exactly as btsmc/sensing/pipeline.py's `Sensing`
-does per case (one row of SENSOR_DRAWS per physics step, BLOCK_ROWS rows at a time).
+does per case (one row of SENSOR_DRAWS per physics step, BLOCK_ROWS rows at a time; a block the
+run's end cuts short gets only its first rows, `BlockSensing.fill`).
 
 A block's cases all have sensors or all have none, and share one latency (btsmc/batch/pack.py
 `group_key`), so the ring has one shape.
