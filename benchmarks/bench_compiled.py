@@ -26,6 +26,13 @@ cost of a 0.1 s run with a cold numba cache (an empty NUMBA_CACHE_DIR) and a war
 Targets: logged MuJoCo process >= 0.8 of bare, --no-log >= 0.9, a logged analytic run >= 1 M
 steps/s, memory 600 s / 10 s <= 1.2, the log's messages identical.
 
+The bulk log path (2026-12-18, load average 6 to 14 on the 2-core machine; docs/engines.md,
+Speed, has the whole table): the logged 40 s analytic run 47,790 -> 66,766 steps/s in the run
+and 27,976 -> 35,905 as a process (`--seconds 40 --json`), 30,423 -> 44,073 and 16,054 ->
+22,540 pinned (`taskset -c 0 ... --no-memory --json`), the unlogged one 62,883 in the pinned
+run; the SDK's log call 1.12 us of CPU per message uncompressed, 1.52 lz4, 4.95 zstd. The
+1 M steps/s target is missed: the unlogged kernel itself takes 1.5 to 1.9 us of CPU a step.
+
 Usage: .venv/bin/python benchmarks/bench_compiled.py [--scenario FILE] [--seconds 40]
        [--repeat 1] [--with-loop] [--no-memory] [--json]
 """
