@@ -116,3 +116,15 @@ def test_a_run_with_another_recorder_keeps_the_sample_path_and_the_loop_s_log(
     assert memories[0].n == memories[1].n == 300
     for name in ("t", "ref", "x", "u_real", "omega", "saturated", "diagnostics"):
         assert np.array_equal(getattr(memories[0], name), getattr(memories[1], name)), name
+
+
+def test_sine_and_ramp_references_log_the_loop_s_bytes(tmp_path: Path) -> None:
+    """The bulk path's references of t (sine, ramp: btsmc/signals.py's laws compiled) are the
+    loop's floats: the two logs hold the same messages."""
+    sine = BASE.with_name("paper_sine.yaml")
+    sc = scenario_with(sine, {"duration": 0.3, "plant": "analytic", "actuation": "rotors"})
+    loop = simulate(sc, engine="loop", log=tmp_path)
+    compiled = simulate(sc, engine="compiled", log=tmp_path)
+    assert compiled.extra["engine"] == "compiled"
+    got, expected = _messages(Path(compiled.log)), _messages(Path(loop.log))  # type: ignore[arg-type]
+    assert len(got) > 600 and got == expected
