@@ -36,6 +36,8 @@ KERNEL_MODULES = (
     "btsmc.batch.sensing",
     "btsmc.wind.field",
     "btsmc.batch.single",
+    "btsmc.batch.flown_law",
+    "btsmc.single.kernels",
 )
 """the modules whose compiled functions the batch engine calls"""
 

@@ -14,31 +14,38 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from btsmc.batch.flown_law import (
+    CTRL_BTSMC,
+    CTRL_PID,
+    CTRL_SMC,
+    controller_u,
+    controller_unwind,
+)
 from btsmc.batch.laws import M_COUNT, metrics_add, reference
-from btsmc.controllers.base import input_gains
-from btsmc.controllers.btsmc_law import btsmc_law, btsmc_unwind
-from btsmc.controllers.pid import MEMORY_COLS, pid_law, pid_unwind
-from btsmc.controllers.smc import smc_law
+from btsmc.controllers.pid import MEMORY_COLS
 from btsmc.envelope import ENV_COLS, inside
-from btsmc.mixer import MIX_COLS, channel_given_up, mix, realised_u
+from btsmc.mixer import MIX_COLS, mix, realised_u
 from btsmc.position.law import inner_reference, position_law
 from btsmc.position.metrics import position_accumulate
 from btsmc.state import Vec3, Vec4
 from btsmc.trajectories.paths import path_at
 
-CTRL_PID, CTRL_SMC, CTRL_BTSMC = 0, 1, 2
-
 PID_COLS = MEMORY_COLS
 """a controller's memory row: PID's integrals and last steps, or SMC's diagnostics (8 each)"""
 
 __all__ = [
+    "CTRL_BTSMC",
+    "CTRL_PID",
+    "CTRL_SMC",
     "ENV_COLS",
     "MIX_COLS",
     "PID_COLS",
     "ControlLaw",
     "ControlRecord",
     "command",
+    "command_as",
     "controlled",
+    "controlled_as",
 ]
 
 
@@ -123,42 +130,69 @@ def command(
     ddxd: Vec4,
     wsq: np.ndarray,
 ) -> tuple[Vec4, bool]:
+    """`command_as` for the block's own controller, law.ctype (a runtime value: the kernel
+    compiles all three laws in)."""
+    return command_as(law.ctype, law, c, t, s, speeds, xd, dxd, ddxd, wsq)
+
+
+@njit(cache=True, inline="always")
+def command_as(
+    ctype: int,
+    law: ControlLaw,
+    c: int,
+    t: float,
+    s: tuple[float, float, float, float, float, float, float, float, float],
+    speeds: Vec4,
+    xd: Vec4,
+    dxd: Vec4,
+    ddxd: Vec4,
+    wsq: np.ndarray,
+) -> tuple[Vec4, bool]:
     """One control step of case `c`: the controller's u, the mixer's w_i^2 into `wsq`, and the
     anti-windup when the mixer gave something up; returns (u, any rotor saturated).
 
-    law: the block's ControlLaw (case c's rows); t [s]; s: the state in State's field order
-    (t, phi, theta, psi [rad], their rates [rad/s], z [m], z' [m/s]); speeds: (4,) the rotor
-    speeds [rad/s]; xd, dxd, ddxd: (4,) the references and their two time derivatives; wsq:
-    (4,) out, the commanded w_i^2 [rad^2/s^2]."""
-    ctype = law.ctype
-    mx, model, gains = law.mix[c], law.model[c], law.gains[c]
-    bt_params, bt_memory, memory = law.bt_params[c], law.bt_memory[c], law.memory[c]
-    if ctype == CTRL_BTSMC:
-        g = input_gains(model, s[1], s[2])
-        xs = (s[1], s[2], s[3], s[7])
-        dxs = (s[4], s[5], s[6], s[8])
-        u = btsmc_law(t, xs, dxs, xd, dxd, ddxd, g, bt_params, bt_memory)
-    elif ctype == CTRL_SMC:
-        u = smc_law(gains, model, s, speeds, xd, dxd, ddxd, memory)
-    else:
-        u = pid_law(gains, model, memory, law.control_dt, s, xd, dxd, ddxd)
+    ctype: the controller, law.ctype (a compile-time constant compiles that law alone,
+    btsmc/batch/flown_law.py); law: the block's ControlLaw (case c's rows); t [s]; s: the state
+    in State's field order (t, phi, theta, psi [rad], their rates [rad/s], z [m], z' [m/s]);
+    speeds: (4,) the rotor speeds [rad/s]; xd, dxd, ddxd: (4,) the references and their two
+    time derivatives; wsq: (4,) out, the commanded w_i^2 [rad^2/s^2]."""
+    mx = law.mix[c]
+    u = controller_u(ctype, law, c, t, s, speeds, xd, dxd, ddxd)
     w, r, limited = mix(mx, u)
     wsq[0], wsq[1], wsq[2], wsq[3] = w
     sat = limited and (
         r[0] - w[0] != 0.0 or r[1] - w[1] != 0.0 or r[2] - w[2] != 0.0 or r[3] - w[3] != 0.0
     )
     if sat and ctype != CTRL_SMC:  # SMC has no integrating state (Controller.realised)
-        got = realised_u(mx, w)
-        if ctype == CTRL_BTSMC:
-            g = input_gains(model, s[1], s[2])
-            btsmc_unwind(t, channel_given_up(u, got), g, bt_params, bt_memory)
-        else:
-            pid_unwind(gains, memory, u, got)
+        controller_unwind(ctype, law, c, t, s, u, realised_u(mx, w))
     return u, sat
 
 
 @njit(cache=True)
 def controlled(
+    c: int,
+    t: float,
+    xs: Vec4,
+    dxs: Vec4,
+    seen_xs: Vec4,
+    seen_dxs: Vec4,
+    sp: Vec4,
+    pqr: Vec3,
+    wsq: np.ndarray,
+    law: ControlLaw,
+    record: ControlRecord,
+    pos: Vec3,
+    vel: Vec3,
+) -> tuple[Vec4, bool]:
+    """`controlled_as` for the block's own controller, law.ctype (a runtime value)."""
+    return controlled_as(
+        law.ctype, c, t, xs, dxs, seen_xs, seen_dxs, sp, pqr, wsq, law, record, pos, vel
+    )
+
+
+@njit(cache=True, inline="always")
+def controlled_as(
+    ctype: int,
     c: int,
     t: float,
     xs: Vec4,
@@ -184,7 +218,8 @@ def controlled(
     w_i [rad/s]; pqr: the body rates [rad/s]; wsq: (4,) out, the commanded w_i^2
     [rad^2/s^2]; law: the block's ControlLaw; record: the block's ControlRecord (written);
     pos, vel: the position [m] and velocity [m/s] (world x, y, z), which only a position loop
-    reads (btsmc/position/outer.py's PositionLoop, step for step)."""
+    reads (btsmc/position/outer.py's PositionLoop, step for step); ctype: the controller,
+    law.ctype (a compile-time constant compiles that law alone: `command_as`)."""
     refs = law.refs
     acc = record.acc[c]
     k = int(acc[M_COUNT])
@@ -214,7 +249,7 @@ def controlled(
         t, seen_xs[0], seen_xs[1], seen_xs[2], seen_dxs[0], seen_dxs[1], seen_dxs[2],
         seen_xs[3], seen_dxs[3],
     )  # fmt: skip
-    u, sat = command(law, c, t, seen, sp, xd, dxd, ddxd, wsq)
+    u, sat = command_as(ctype, law, c, t, seen, sp, xd, dxd, ddxd, wsq)
     metrics_add(acc, law.plan[c], t, xs, xd, u, sat)
     if record.keep and k % record.log_sub == 0:
         j = k // record.log_sub

@@ -29,7 +29,7 @@ from numba.extending import intrinsic
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from btsmc.batch.analytic import GYRO_PAPER
-from btsmc.batch.control import ControlLaw, ControlRecord, controlled
+from btsmc.batch.control import ControlLaw, ControlRecord, controlled_as
 from btsmc.batch.inputs import Rotors, Timing
 from btsmc.batch.laws import M_COUNT, healthy
 from btsmc.batch.mujoco_laws import (
@@ -192,8 +192,9 @@ def _new_warning(mj: MujocoRun) -> bool:
     return warned
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def fly_mujoco(
+    ctype: int,
     n0: int,
     n1: int,
     read_first: bool,
@@ -210,7 +211,9 @@ def fly_mujoco(
 ) -> tuple[int, int, int]:
     """Steps [n0, n1) of the run on MuJoCo (the module docstring says what it returns).
 
-    read_first: read (and, after a step, check) the state first: at the start and after
+    ctype: the controller (law.ctype), a compile-time constant in the kernels of
+    btsmc/single/kernels.py, which so compile the flown law alone; read_first: read (and,
+    after a step, check) the state first: at the start and after
     STOP_WARNED. timing, rotors, law, record: as the batch kernels take them, one case (row 0);
     pushes: (1, pushes, PUSH_COLS); draws: (1, rows, noise pushes) this block's draws, row
     n % rows for step n; diag: the controller's diagnostics (a view of its memory); rows:
@@ -242,7 +245,9 @@ def fly_mujoco(
             dxs = (r[R_PHI + 3], r[R_PHI + 4], r[R_PHI + 5], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
             pos, vel = (r[R_X], r[R_Y], r[R_Z]), (r[R_VX], r[R_VX + 1], r[R_VX + 2])
-            u, ok = controlled(0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel)
+            u, ok = controlled_as(
+                ctype, 0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel
+            )
             if _wanted(record, ok):
                 _state_mujoco(state, mj)
                 kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
@@ -282,8 +287,9 @@ def _state_analytic(row: np.ndarray, tp: float, x: tuple, sp: tuple) -> None:
         row[s + 19 + i] = w[i]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def fly_analytic(
+    ctype: int,
     n0: int,
     n1: int,
     timing: Timing,
@@ -322,7 +328,9 @@ def fly_analytic(
             dxs = (x[9], x[10], x[11], x[5])
             pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
             pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
-            u, ok = controlled(0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel)
+            u, ok = controlled_as(
+                ctype, 0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel
+            )
             if _wanted(record, ok):
                 _state_analytic(state, tp, x, sp)
                 kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)

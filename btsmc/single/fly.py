@@ -21,6 +21,7 @@ import numpy as np
 
 from btsmc.batch.blocks import BLOCK_STEPS, _law, _Noise, _record, _rotors, _timing
 from btsmc.batch.mujoco_laws import LAYOUT_COLS, R_PSI, READ_COLS
+from btsmc.batch.numba_target import ready_target
 from btsmc.batch.pack import Case, metrics_of, pack
 from btsmc.batch.single import (
     SAMPLE_DIAG,
@@ -30,8 +31,6 @@ from btsmc.batch.single import (
     STOP_WARNED,
     AnalyticRun,
     MujocoRun,
-    fly_analytic,
-    fly_mujoco,
 )
 from btsmc.health import HealthError
 from btsmc.loop import (
@@ -45,6 +44,7 @@ from btsmc.loop import (
     stopped_outcome,
 )
 from btsmc.recorders.base import Recorder, RunSummary
+from btsmc.single.kernels import kernel_for
 from btsmc.single.samples import ChunkWriter, SampleFeed, _state
 from btsmc.vehicle import Vehicle
 
@@ -169,6 +169,8 @@ def fly(
         on_mujoco = scenario.plant == "mujoco"
         mj = _mujoco_run(rig) if on_mujoco else None
         an = None if on_mujoco else _analytic_run(packed)
+        ready_target()  # numba's CPU target, without its BLAS probe's scipy.linalg import
+        kernel = kernel_for(scenario.plant, packed.ctype)  # the flown law's machine code only
         draws = noise.block
         n_steps = scenario.n_steps
         read_first = True
@@ -186,13 +188,13 @@ def fly(
                     drawn = n // BLOCK_STEPS
                 n1 = min(chunk1, (n // BLOCK_STEPS + 1) * BLOCK_STEPS)
                 if mj is not None:
-                    n, kept, code = fly_mujoco(
+                    n, kept, code = kernel(
                         n, n1, read_first, timing, mj, rotors, law, record, packed.pushes,
                         draws, diag, rows, last,
                     )  # fmt: skip
                     read_first = False
                 else:
-                    n, kept, code = fly_analytic(
+                    n, kept, code = kernel(
                         n, n1, timing, an, rotors, law, record, packed.pushes, draws, diag,
                         rows, last,
                     )  # fmt: skip
