@@ -8,11 +8,13 @@ import sys
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from btsmc import CHANNELS
 from btsmc.errors import InputError
-from btsmc.scenario import Scenario, ScenarioError, load_scenario
+
+if TYPE_CHECKING:
+    from btsmc.scenario import Scenario
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
@@ -77,6 +79,8 @@ def emit_json(obj: dict[str, Any]) -> None:
 
 def load_all(files: Iterable[str]) -> list[Scenario]:
     """Load every file first, so that one bad file stops the command before any physics runs."""
+    from btsmc.scenario import ScenarioError, load_scenario
+
     scenarios, problems = [], []
     for f in files:
         try:

@@ -29,7 +29,10 @@ COMMANDS = (
 )
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The command line's parser, with every command; `only`: with that command alone (the
+    parser of a command line that names it first: the other commands' modules stay unimported,
+    docs/engines.md#start-up)."""
     parser = argparse.ArgumentParser(
         prog="btsmc",
         description="Quadrotor flight-control testbed: BTSMC, SMC and PID on MuJoCo and the "
@@ -37,7 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"btsmc {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name in COMMANDS:
+    for name in COMMANDS if only is None else (only,):
         try:
             module = importlib.import_module(f"btsmc.cli.{name}")
         except ModuleNotFoundError as exc:
@@ -46,6 +49,11 @@ def build_parser() -> argparse.ArgumentParser:
             continue
         module.add_parser(sub)
     return parser
+
+
+def command_of(argv: list[str]) -> str | None:
+    """The command a command line names first, or None (no command, or an option first)."""
+    return argv[0] if argv and argv[0] in COMMANDS else None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -65,7 +73,7 @@ def _main(argv: list[str] | None) -> int:
     from btsmc.cli import common
     from btsmc.errors import InputError, RunError
 
-    parser = build_parser()
+    parser = build_parser(command_of(sys.argv[1:] if argv is None else argv))
     args = parser.parse_args(argv)
     try:
         return int(args.handler(args))
@@ -89,8 +97,10 @@ def _main(argv: list[str] | None) -> int:
 
 
 def entry() -> None:
+    from btsmc.cli.exit import leave
+
     signals.install_process_defaults()
-    sys.exit(main())
+    leave(main(), command_of(sys.argv[1:]))
 
 
 if __name__ == "__main__":
