@@ -8,6 +8,12 @@ through the globals each one names (functions, modules, and names imported from 
 modules, such as btsmc/health.py's bounds), and collects their source files; `cache_key` is
 the digest of those files. `fresh_cache` drops the cached machine code of every one of those
 files whenever the key changed, so that a kernel can never run an old copy of a law.
+
+Deriving the key parses and hashes some thirty files; a process's start-up would pay it each
+time (docs/engines.md#start-up). `fresh_cache` therefore remembers the last derivation (MEMO):
+the sources, the key, and the modification time and size of every source file of the package,
+the way numba stamps its own cache; while every file of the package stands as it was, the key
+is taken from there, and any edit anywhere in btsmc/ derives it again.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ import ast
 import hashlib
 import importlib
 import inspect
+import json
 import os
 import sys
 from collections.abc import Iterator
@@ -43,6 +50,10 @@ KERNEL_MODULES = (
 
 MARK = "batch_sources.sha256"
 """the file, in each cache directory, that holds the key its cached machine code was built at"""
+
+MEMO = "batch_sources.json"
+"""the file, in btsmc/batch/'s cache directory, that remembers the last derivation: the
+package's file stamps, the kernel modules, the sources and the key"""
 
 
 def _names(code: CodeType) -> Iterator[str]:
@@ -146,11 +157,60 @@ def _cache_dirs(source_dir: Path) -> list[Path]:
     return dirs
 
 
+def package_stamps() -> dict[str, list[int]]:
+    """{file: [mtime_ns, size]} of every Python source file of btsmc/ (names relative to it)."""
+    stamps = {}
+    for folder, dirs, files in os.walk(PACKAGE_ROOT):
+        dirs[:] = [d for d in dirs if d != "__pycache__"]
+        for name in files:
+            if name.endswith(".py"):
+                path = os.path.join(folder, name)
+                st = os.stat(path)
+                stamps[os.path.relpath(path, PACKAGE_ROOT)] = [st.st_mtime_ns, st.st_size]
+    return stamps
+
+
+def _memo_file() -> Path:
+    return _cache_dirs(Path(__file__).resolve().parent)[-1] / MEMO
+
+
+def _remembered(stamps: dict[str, list[int]]) -> tuple[tuple[Path, ...], str] | None:
+    """The sources and key of the last derivation, if the package's files and the kernel
+    modules are the same as then."""
+    try:
+        memo = json.loads(_memo_file().read_text(encoding="utf-8"))
+        if memo["stamps"] != stamps or memo["modules"] != list(KERNEL_MODULES):
+            return None
+        return tuple(PACKAGE_ROOT / name for name in memo["sources"]), str(memo["key"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _remember(stamps: dict[str, list[int]], sources: tuple[Path, ...], key: str) -> None:
+    memo = {
+        "stamps": stamps,
+        "modules": list(KERNEL_MODULES),
+        "sources": [str(p.relative_to(PACKAGE_ROOT)) for p in sources],
+        "key": key,
+    }
+    try:
+        _memo_file().parent.mkdir(parents=True, exist_ok=True)
+        _memo_file().write_text(json.dumps(memo), encoding="utf-8")
+    except OSError:  # a read-only install: derived again next time
+        pass
+
+
 def fresh_cache() -> str:
     """Drop the cached machine code of every kernel source wherever it was built at another
     key; returns the key."""
-    sources = kernel_sources()
-    stamp = cache_key(sources)
+    stamps = package_stamps()
+    known = _remembered(stamps)
+    if known is None:
+        sources = kernel_sources()
+        stamp = cache_key(sources)
+        _remember(stamps, sources, stamp)
+    else:
+        sources, stamp = known
     by_dir: dict[Path, list[str]] = {}
     for path in sources:
         by_dir.setdefault(path.parent, []).append(path.stem)

@@ -86,3 +86,18 @@ def test_compiled_code_is_dropped_when_a_law_changes(
         f.write_bytes(b"current machine code")
     assert fresh_cache() == stamp  # the same sources: kept
     assert all(f.exists() for f in stale)
+
+
+def test_the_derivation_is_remembered_while_the_package_stands(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    key = fresh_cache()  # derived here (a new cache directory), and remembered
+    assert key == cache_key()
+    stamps = cache.package_stamps()
+    assert "health.py" in stamps and "batch/cache.py" in stamps
+    assert cache._remembered(stamps) == (kernel_sources(), key)
+    assert fresh_cache() == key  # now from the memo
+    mtime_ns, size = stamps["health.py"]
+    assert cache._remembered({**stamps, "health.py": [mtime_ns + 1, size]}) is None  # an edit
+    assert cache._remembered({**stamps, "new.py": [mtime_ns, size]}) is None  # a new file
