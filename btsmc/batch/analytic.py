@@ -151,7 +151,9 @@ def advance(
             if sensed:
                 sx, sdx = seen_channels(sensing, c, row, xs, dxs)
             pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
-            if not controlled(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)[1]:
+            if not controlled(
+                law.ctype, c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel
+            )[1]:
                 status[c] = STATUS_LOST
                 break
         w = acting(k, act, cmd)

@@ -43,9 +43,7 @@ __all__ = [
     "ControlLaw",
     "ControlRecord",
     "command",
-    "command_as",
     "controlled",
-    "controlled_as",
 ]
 
 
@@ -120,23 +118,6 @@ class ControlRecord(NamedTuple):
 
 @njit(cache=True)
 def command(
-    law: ControlLaw,
-    c: int,
-    t: float,
-    s: tuple[float, float, float, float, float, float, float, float, float],
-    speeds: Vec4,
-    xd: Vec4,
-    dxd: Vec4,
-    ddxd: Vec4,
-    wsq: np.ndarray,
-) -> tuple[Vec4, bool]:
-    """`command_as` for the block's own controller, law.ctype (a runtime value: the kernel
-    compiles all three laws in)."""
-    return command_as(law.ctype, law, c, t, s, speeds, xd, dxd, ddxd, wsq)
-
-
-@njit(cache=True, inline="always")
-def command_as(
     ctype: int,
     law: ControlLaw,
     c: int,
@@ -168,30 +149,8 @@ def command_as(
     return u, sat
 
 
-@njit(cache=True)
-def controlled(
-    c: int,
-    t: float,
-    xs: Vec4,
-    dxs: Vec4,
-    seen_xs: Vec4,
-    seen_dxs: Vec4,
-    sp: Vec4,
-    pqr: Vec3,
-    wsq: np.ndarray,
-    law: ControlLaw,
-    record: ControlRecord,
-    pos: Vec3,
-    vel: Vec3,
-) -> tuple[Vec4, bool]:
-    """`controlled_as` for the block's own controller, law.ctype (a runtime value)."""
-    return controlled_as(
-        law.ctype, c, t, xs, dxs, seen_xs, seen_dxs, sp, pqr, wsq, law, record, pos, vel
-    )
-
-
 @njit(cache=True, inline="always")
-def controlled_as(
+def controlled(
     ctype: int,
     c: int,
     t: float,
@@ -219,7 +178,7 @@ def controlled_as(
     [rad^2/s^2]; law: the block's ControlLaw; record: the block's ControlRecord (written);
     pos, vel: the position [m] and velocity [m/s] (world x, y, z), which only a position loop
     reads (btsmc/position/outer.py's PositionLoop, step for step); ctype: the controller,
-    law.ctype (a compile-time constant compiles that law alone: `command_as`)."""
+    law.ctype (a compile-time constant compiles that law alone: `command`)."""
     refs = law.refs
     acc = record.acc[c]
     k = int(acc[M_COUNT])
@@ -249,7 +208,7 @@ def controlled_as(
         t, seen_xs[0], seen_xs[1], seen_xs[2], seen_dxs[0], seen_dxs[1], seen_dxs[2],
         seen_xs[3], seen_dxs[3],
     )  # fmt: skip
-    u, sat = command_as(ctype, law, c, t, seen, sp, xd, dxd, ddxd, wsq)
+    u, sat = command(ctype, law, c, t, seen, sp, xd, dxd, ddxd, wsq)
     metrics_add(acc, law.plan[c], t, xs, xd, u, sat)
     if record.keep and k % record.log_sub == 0:
         j = k // record.log_sub

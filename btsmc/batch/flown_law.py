@@ -95,7 +95,7 @@ def controller_u(
     ctype: int, law: Any, c: int, t: float, s: State9, speeds: Vec4, xd: Vec4, dxd: Vec4, ddxd: Vec4
 ) -> Vec4:
     """The controller `ctype`'s u1..u4 for case c of the ControlLaw `law` at t [s] (the
-    arguments as btsmc/batch/control.py `command_as` takes them)."""
+    arguments as btsmc/batch/control.py `command` takes them)."""
     if ctype == CTRL_BTSMC:
         return btsmc_u(ctype, law, c, t, s, speeds, xd, dxd, ddxd)
     if ctype == CTRL_SMC:

@@ -154,7 +154,9 @@ def between(
             sx, sdx = xs, dxs
             if sensing.on:
                 sx, sdx = seen_channels(sensing, c, row, xs, dxs)
-            if not controlled(c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)[1]:
+            if not controlled(
+                law.ctype, c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel
+            )[1]:
                 status[c] = STATUS_LOST
                 running -= 1
                 continue

@@ -29,7 +29,7 @@ from numba.extending import intrinsic
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from btsmc.batch.analytic import GYRO_PAPER
-from btsmc.batch.control import ControlLaw, ControlRecord, controlled_as
+from btsmc.batch.control import ControlLaw, ControlRecord, controlled
 from btsmc.batch.inputs import Rotors, Timing
 from btsmc.batch.laws import M_COUNT, healthy
 from btsmc.batch.mujoco_laws import (
@@ -245,9 +245,7 @@ def fly_mujoco(
             dxs = (r[R_PHI + 3], r[R_PHI + 4], r[R_PHI + 5], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
             pos, vel = (r[R_X], r[R_Y], r[R_Z]), (r[R_VX], r[R_VX + 1], r[R_VX + 2])
-            u, ok = controlled_as(
-                ctype, 0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel
-            )
+            u, ok = controlled(ctype, 0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_mujoco(state, mj)
                 kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
@@ -328,9 +326,7 @@ def fly_analytic(
             dxs = (x[9], x[10], x[11], x[5])
             pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
             pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
-            u, ok = controlled_as(
-                ctype, 0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel
-            )
+            u, ok = controlled(ctype, 0, t, xs, dxs, xs, dxs, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_analytic(state, tp, x, sp)
                 kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
