@@ -96,9 +96,15 @@ def _main(argv: list[str] | None) -> int:
         return common.EXIT_INTERNAL
 
 
+HEADLESS_GL = ("MUJOCO_GL", "disable")
+"""every command is headless: unless the user names an OpenGL backend, MuJoCo and dm_control
+load none (mujoco's import of glfw alone runs a Python subprocess to read glfw's version)"""
+
+
 def entry() -> None:
     from btsmc.cli.exit import leave
 
+    os.environ.setdefault(*HEADLESS_GL)
     signals.install_process_defaults()
     leave(main(), command_of(sys.argv[1:]))
 

@@ -3,6 +3,7 @@ without scipy.linalg, one command's parser, the quick exit."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -84,3 +85,20 @@ def test_the_quick_exit_keeps_the_status_and_the_output() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 3
     assert out.stdout == "bufferedexit handler ran\n"
+
+
+def test_a_command_loads_no_opengl_unless_asked(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    code = (
+        "import atexit, os, sys\n"
+        "from btsmc.cli.main import entry\n"
+        "atexit.register(lambda: print(os.environ['MUJOCO_GL']))\n"
+        f"sys.argv = ['btsmc', 'schema', '--output', {str(tmp_path / 's.json')!r}]\n"
+        "entry()\n"
+    )
+    for given, seen in ((None, "disable"), ("egl", "egl")):
+        env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+        if given is not None:
+            env["MUJOCO_GL"] = given
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.split()[-1] == seen
