@@ -42,6 +42,8 @@ marks = [("start", time.perf_counter())]
 def mark(name):
     marks.append((name, time.perf_counter()))
 import btsmc.cli.main, btsmc.cli.run
+import os
+os.environ.setdefault(*getattr(btsmc.cli.main, "HEADLESS_GL", ("BTSMC_UNSET", "")))  # as entry()
 mark("imports")
 from btsmc.simulation import load_scenario
 scenario = load_scenario(sys.argv[1])
