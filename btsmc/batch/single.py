@@ -252,8 +252,9 @@ def _new_warning(mj: MujocoRun) -> bool:
     return warned
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def fly_mujoco(
+    ctype: int,
     n0: int,
     n1: int,
     read_first: bool,
@@ -274,7 +275,9 @@ def fly_mujoco(
 ) -> tuple[int, int, int]:
     """Steps [n0, n1) of the run on MuJoCo (the module docstring says what it returns).
 
-    read_first: read (and, after a step, check) the state first: at the start and after
+    ctype: the controller (law.ctype), a compile-time constant in the kernels of
+    btsmc/single/kernels.py, which so compile the flown law alone; read_first: read (and,
+    after a step, check) the state first: at the start and after
     STOP_WARNED. timing, rotors, law, record: as the batch kernels take them, one case (row 0);
     pushes: (1, pushes, PUSH_COLS); draws: (1, rows, noise pushes) this block's draws, row
     n % rows for step n; diag: the controller's diagnostics (a view of its memory); rows:
@@ -339,7 +342,7 @@ def fly_mujoco(
             sx, sdx = xs, dxs
             if sensed:
                 sx, sdx = seen_channels(sensing, 0, ring_row, xs, dxs)
-            u, ok = controlled(0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
+            u, ok = controlled(ctype, 0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_mujoco(state, mj)
                 before = kept
@@ -384,8 +387,9 @@ def _state_analytic(row: np.ndarray, tp: float, x: tuple, sp: tuple) -> None:
         row[s + 19 + i] = w[i]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def fly_analytic(
+    ctype: int,
     n0: int,
     n1: int,
     timing: Timing,
@@ -454,7 +458,7 @@ def fly_analytic(
             sx, sdx = xs, dxs
             if sensed:
                 sx, sdx = seen_channels(sensing, 0, ring_row, xs, dxs)
-            u, ok = controlled(0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
+            u, ok = controlled(ctype, 0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_analytic(state, tp, x, sp)
                 before = kept
