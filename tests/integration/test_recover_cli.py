@@ -23,17 +23,21 @@ def test_kill_9_file_is_recovered(tmp_path: Path) -> None:
     )
     try:
         deadline = time.monotonic() + 120
-        flushed = 0
-        while flushed < 20_000:  # a few flushed chunks on disk
+        size = 0
+        # a few flushed chunks on disk, watched by the file's size: parsing the growing file at
+        # every look takes longer than the rest of a fast run
+        while size < 8_000_000:
             assert proc.poll() is None and time.monotonic() < deadline
             time.sleep(0.2)
             partials = list(logs.glob("*.mcap.partial"))
-            flushed = flushed_messages(partials[0]) if partials else 0
+            size = partials[0].stat().st_size if partials else 0
     finally:
         proc.kill()  # SIGKILL: no handler, no close, no rename
         proc.wait()
     assert proc.returncode == -9
     (partial,) = logs.glob("*.mcap.partial")
+    flushed = flushed_messages(partial)  # every message on disk at the kill
+    assert flushed >= 20_000
     assert not list(logs.glob("*.mcap"))
     with open(partial, "rb") as f, pytest.raises(McapError):  # no footer: not indexed
         make_reader(f).get_summary()
