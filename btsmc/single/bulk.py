@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable, Sequence
-from time import sleep
 from typing import Any
 
 import numpy as np
@@ -149,9 +148,6 @@ def _write(
             raw.publish_3d(sample_of(rows[e]), seq, times[e])
         if seq % raw.check_every == 0:
             raw.flush_if_due()
-            # hand the GIL over: the SDK's log call keeps it, and the kernel's thread, back
-            # from a chunk, would wait the interpreter's switch interval (5 ms) to go on
-            sleep(0.0)
         a = e + 1
 
 
