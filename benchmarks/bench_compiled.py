@@ -32,6 +32,8 @@ and 27,976 -> 35,905 as a process (`--seconds 40 --json`), 30,423 -> 44,073 and 
 22,540 pinned (`taskset -c 0 ... --no-memory --json`), the unlogged one 62,883 in the pinned
 run; the SDK's log call 1.12 us of CPU per message uncompressed, 1.52 lz4, 4.95 zstd. The
 1 M steps/s target is missed: the unlogged kernel itself takes 1.5 to 1.9 us of CPU a step.
+Back to back pinned at load average about 2.5: analytic logged in-run 192,253 -> 224,338
+steps/s (process 115,310 -> 123,426; unlogged 367,219), MuJoCo logged 0.51 -> 0.78 of bare.
 
 Usage: .venv/bin/python benchmarks/bench_compiled.py [--scenario FILE] [--seconds 40]
        [--repeat 1] [--with-loop] [--no-memory] [--json]
