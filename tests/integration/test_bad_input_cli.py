@@ -10,6 +10,7 @@ also goes through a fresh `python -m btsmc` interpreter (`test_fresh_interpreter
 
 from __future__ import annotations
 
+import atexit
 import io
 import json
 import os
@@ -63,6 +64,9 @@ def forked_cli(args: list[str], cwd: Path) -> int:
         return pid
     code = 1
     try:  # the child: never return into pytest
+        # a `btsmc` process of its own: none of pytest's exit handlers (entry()'s quick exit
+        # runs the process's handlers, and the parent's would remove the parent's files)
+        atexit._clear()
         os.chdir(cwd)
         for fd, name in ((1, ".stdout"), (2, ".stderr")):
             target = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
