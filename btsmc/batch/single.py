@@ -166,9 +166,19 @@ def _keep(
     u: tuple,
     dist: tuple,
     diag: np.ndarray,
+    featured: bool,
+    extra: np.ndarray,
+    air: tuple,
+    law: ControlLaw,
+    sensing: SensingCases,
+    ring_row: int,
+    sx: tuple,
+    sdx: tuple,
 ) -> int:
     """The control step's row at t [s] into rows[kept] when it is logged, and into `last` when
-    it lost the vehicle (not ok); returns the rows kept. state: (STATE_COLS,) its State."""
+    it lost the vehicle (not ok); returns the rows kept. state: (STATE_COLS,) its State;
+    featured: the run flies a feature with columns of its own (`_keep_extra` writes them, from
+    extra, air, law, sensing, ring_row, sx and sdx)."""
     logged = (int(record.acc[0, M_COUNT]) - 1) % record.log_sub == 0
     for target in range(2):
         if (target == 0 and not logged) or (target == 1 and ok):
@@ -182,6 +192,8 @@ def _keep(
             row[SAMPLE_DIST + i] = dist[i]
         for i in range(diag.shape[0]):
             row[SAMPLE_DIAG + i] = diag[i]
+        if featured:
+            _keep_extra(row, extra, air, law, sensing, ring_row, sx, sdx)
     return kept + 1 if logged else kept
 
 
@@ -345,12 +357,10 @@ def fly_mujoco(
             u, ok = controlled(ctype, 0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_mujoco(state, mj)
-                before = kept
-                kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
-                if featured and kept > before:
-                    _keep_extra(rows[before], extra, air, law, sensing, ring_row, sx, sdx)
-                if featured and not ok:
-                    _keep_extra(last, extra, air, law, sensing, ring_row, sx, sdx)
+                kept = _keep(
+                    rows, kept, last, record, ok, t, state, u, dist, diag, featured, extra, air,
+                    law, sensing, ring_row, sx, sdx,
+                )  # fmt: skip
             if not ok:
                 return n, kept, STOP_LOST
         write_inputs(
@@ -461,12 +471,10 @@ def fly_analytic(
             u, ok = controlled(ctype, 0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_analytic(state, tp, x, sp)
-                before = kept
-                kept = _keep(rows, kept, last, record, ok, t, state, u, dist, diag)
-                if featured and kept > before:
-                    _keep_extra(rows[before], extra, air, law, sensing, ring_row, sx, sdx)
-                if featured and not ok:
-                    _keep_extra(last, extra, air, law, sensing, ring_row, sx, sdx)
+                kept = _keep(
+                    rows, kept, last, record, ok, t, state, u, dist, diag, featured, extra, air,
+                    law, sensing, ring_row, sx, sdx,
+                )  # fmt: skip
             if not ok:
                 code, end = STOP_LOST, n
                 break
