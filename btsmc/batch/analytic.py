@@ -148,9 +148,7 @@ def advance(
             dxs = (x[9], x[10], x[11], x[5])
             if not sensed:  # (with sensors: this step's, computed above)
                 pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
-            sx, sdx = xs, dxs
-            if sensed:
-                sx, sdx = seen_channels(sensing, c, row, xs, dxs)
+            sx, sdx = seen_channels(sensing, c, row, xs, dxs)
             pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
             if not controlled(
                 law.ctype, c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel

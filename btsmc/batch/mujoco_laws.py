@@ -151,9 +151,7 @@ def between(
             pos = (r[R_X], r[R_Y], r[R_Z])
             vel = (r[R_VX], r[R_VY], r[R_VZ])
             cmd = rotors.command[c]
-            sx, sdx = xs, dxs
-            if sensing.on:
-                sx, sdx = seen_channels(sensing, c, row, xs, dxs)
+            sx, sdx = seen_channels(sensing, c, row, xs, dxs)
             if not controlled(
                 law.ctype, c, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel
             )[1]:

@@ -62,9 +62,12 @@ class SensingCases(NamedTuple):
 def seen_channels(
     sensing: SensingCases, c: int, row: int, xs: Vec4, dxs: Vec4
 ) -> tuple[Vec4, Vec4]:
-    """Case c's control step with sensors: the (phi, theta, psi, z) and their rates the
-    controller sees, from the ring row `row` `sense_step` returned, against the true xs, dxs
-    (the estimation errors added up in sensing.errors)."""
+    """Case c's control step: the (phi, theta, psi, z) and their rates the controller sees.
+    With sensors (sensing.on), the estimate from the ring row `row` `sense_step` returned,
+    against the true xs, dxs (the estimation errors added up in sensing.errors); without, the
+    true xs, dxs themselves."""
+    if not sensing.on:
+        return xs, dxs
     truth = (xs[0], xs[1], xs[2], dxs[0], dxs[1], dxs[2], xs[3], dxs[3])
     e = seen_on_control_step(
         sensing.plan[c], sensing.filt[c], sensing.ring[c, row], truth, sensing.errors[c]

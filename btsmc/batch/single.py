@@ -351,9 +351,7 @@ def fly_mujoco(
             dxs = (r[R_PHI + 3], r[R_PHI + 4], r[R_PHI + 5], r[R_DZ])
             sp = (r[R_SPEED], r[R_SPEED + 1], r[R_SPEED + 2], r[R_SPEED + 3])
             pos, vel = (r[R_X], r[R_Y], r[R_Z]), (r[R_VX], r[R_VX + 1], r[R_VX + 2])
-            sx, sdx = xs, dxs
-            if sensed:
-                sx, sdx = seen_channels(sensing, 0, ring_row, xs, dxs)
+            sx, sdx = seen_channels(sensing, 0, ring_row, xs, dxs)
             u, ok = controlled(ctype, 0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_mujoco(state, mj)
@@ -465,9 +463,7 @@ def fly_analytic(
             dxs = (x[9], x[10], x[11], x[5])
             pqr = body_from_euler_rates(x[6], x[7], x[9], x[10], x[11])
             pos, vel = (x[0], x[1], x[2]), (x[3], x[4], x[5])
-            sx, sdx = xs, dxs
-            if sensed:
-                sx, sdx = seen_channels(sensing, 0, ring_row, xs, dxs)
+            sx, sdx = seen_channels(sensing, 0, ring_row, xs, dxs)
             u, ok = controlled(ctype, 0, t, xs, dxs, sx, sdx, sp, pqr, cmd, law, record, pos, vel)
             if _wanted(record, ok):
                 _state_analytic(state, tp, x, sp)
